@@ -1,0 +1,107 @@
+//! N independent detectors stepped on an (N, H, W) stack, in parallel.
+
+use rayon::prelude::*;
+
+use crate::error::LgmdError;
+use crate::frame::{FrameRef, Pixel};
+use crate::params::LgmdParams;
+use crate::pipeline::Lgmd;
+
+/// N detectors with the same parameters and frame size (one per robot of a
+/// vectorised environment). Steps run on rayon's pool, one detector per task.
+#[derive(Clone, Debug)]
+pub struct LgmdBatch {
+    detectors: Vec<Lgmd>,
+    height: usize,
+    width: usize,
+}
+
+impl LgmdBatch {
+    pub fn new(
+        count: usize,
+        height: usize,
+        width: usize,
+        params: LgmdParams,
+    ) -> Result<Self, LgmdError> {
+        if count == 0 {
+            return Err(LgmdError::param("n", "must be ≥ 1".into()));
+        }
+        let one = Lgmd::new(height, width, params)?;
+        Ok(Self {
+            detectors: vec![one; count],
+            height,
+            width,
+        })
+    }
+
+    /// Step detector k on frame k of the contiguous stack `frames` (N·H·W values);
+    /// writes u_f of each into `out` (N values).
+    pub fn step<T: Pixel>(&mut self, frames: &[T], out: &mut [f64]) -> Result<(), LgmdError> {
+        let frame_len = self.height * self.width;
+        let count = self.detectors.len();
+        if frames.len() != count * frame_len {
+            return Err(LgmdError::Input {
+                name: "frames",
+                reason: format!(
+                    "expected {count}·{}·{} values, got {}",
+                    self.height,
+                    self.width,
+                    frames.len()
+                ),
+            });
+        }
+        if out.len() != count {
+            return Err(LgmdError::Input {
+                name: "out",
+                reason: format!("expected {count} values, got {}", out.len()),
+            });
+        }
+        let (h, w) = (self.height, self.width);
+        // Check every frame before any detector moves, so an error leaves all state as it was.
+        frames
+            .par_chunks_exact(frame_len)
+            .enumerate()
+            .try_for_each(|(k, f)| {
+                FrameRef::new(f, h, w)?.check_finite("frames").map_err(|e| match e {
+                    LgmdError::Input { reason, .. } => LgmdError::Input {
+                        name: "frames",
+                        reason: format!("frame {k} {reason}"),
+                    },
+                    other => other,
+                })
+            })?;
+        self.detectors
+            .par_iter_mut()
+            .zip(frames.par_chunks_exact(frame_len))
+            .zip(out.par_iter_mut())
+            .for_each(|((det, f), o)| {
+                let frame = FrameRef::new(f, h, w).expect("length checked above");
+                *o = det.step_checked(frame);
+            });
+        Ok(())
+    }
+
+    pub fn reset(&mut self) {
+        for d in &mut self.detectors {
+            d.reset();
+        }
+    }
+    pub fn len(&self) -> usize {
+        self.detectors.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.detectors.is_empty()
+    }
+    pub fn detector(&self, k: usize) -> Option<&Lgmd> {
+        self.detectors.get(k)
+    }
+    pub fn detectors(&self) -> &[Lgmd] {
+        &self.detectors
+    }
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    pub fn width(&self) -> usize {
+        self.width
+    }
+}

@@ -1,0 +1,32 @@
+//! # bioavoid-lgmd
+//!
+//! The Lobula Giant Movement Detector (LGMD) as one parameterised pipeline:
+//! photoreceptor → excitation/inhibition → summation → optional grouping → LGMD
+//! cell → optional feed-forward inhibition (FFI) and spikes.
+//!
+//! * [`Lgmd`] — one detector, seed 000 eqs. (1)–(8) and the Yue & Rind (2006)
+//!   extensions, chosen by [`LgmdParams`] (presets `cizek2017`,
+//!   `yue_rind_binocular`, `yue_rind2006`, or any odd kernel from 3×3 to 9×9).
+//! * [`BinocularLgmd`] — left/right halves of one frame with an overlap (seed 000
+//!   §4, seed 001 §II).
+//! * [`LgmdBatch`] — N independent detectors stepped in parallel.
+//!
+//! Pure Rust: no Python types. The hot path allocates nothing per frame.
+
+mod batch;
+mod binocular;
+mod error;
+mod frame;
+mod inhibition;
+mod params;
+mod pipeline;
+
+pub use batch::LgmdBatch;
+pub use binocular::{half_width, BinocularLgmd};
+pub use error::LgmdError;
+pub use frame::{FrameRef, Pixel};
+pub use params::{LgmdParams, MAX_KERNEL_SIZE, MAX_PERSISTENCE};
+pub use pipeline::{Layers, Lgmd};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,300 @@
+//! Parameters of the LGMD pipeline and the published presets.
+
+use crate::error::LgmdError;
+
+/// Largest inhibition kernel accepted (9×9, i.e. radius 4).
+pub const MAX_KERNEL_SIZE: usize = 9;
+/// Longest persistence history accepted (number of past P frames, Yue & Rind 2006 eq. 1).
+pub const MAX_PERSISTENCE: usize = 8;
+
+/// Every parameter of the LGMD pipeline.
+///
+/// Grey levels are the units of the input frame (0–255 for 8-bit frames); the
+/// thresholds `threshold`, `t_de` and `ffi_threshold` are in those units too.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LgmdParams {
+    /// Name of the preset these parameters came from ("custom" when built by hand).
+    pub preset: String,
+    /// Local inhibition weights w_I(i, j), row-major, `kernel_size`² values, centre 0
+    /// (seed 000 eq. 2–3).
+    pub kernel: Vec<f32>,
+    /// Side of the square kernel: odd, 3..=9.
+    pub kernel_size: usize,
+    /// Global inhibition weight W_I (seed 000 eq. 5).
+    pub w_i: f32,
+    /// Summation threshold T_r (seed 000 eq. 6), grey levels.
+    pub threshold: f32,
+    /// Persistence coefficients p_1..p_np: P_f = ΔL + Σ p_i·P_{f−i} (Yue & Rind 2006 eq. 1).
+    /// Empty for the plain model of seed 000 eq. (1).
+    pub persistence: Vec<f32>,
+    /// Enable the grouping layer (Yue & Rind 2006 eqs. 6–9).
+    pub grouping: bool,
+    /// Grouping: Δc, the small constant of ω = Δc + max|Ce|/C_w.
+    pub delta_c: f32,
+    /// Grouping: C_w, the scale of ω.
+    pub c_w: f32,
+    /// Grouping: C_de, the decay coefficient in the test G·C_de ≥ T_de.
+    pub c_de: f32,
+    /// Grouping: T_de, the threshold of that test.
+    pub t_de: f32,
+    /// Feed-forward inhibition threshold T_FFI on F = Σ|P_{f−1}|/n_cell; `None` = no FFI.
+    pub ffi_threshold: Option<f32>,
+    /// Spike threshold T_sp on u_f; `None` = no spiking stage.
+    pub spike_threshold: Option<f32>,
+    /// Consecutive spikes that signal a collision (n_ts).
+    pub n_ts: u32,
+}
+
+impl LgmdParams {
+    /// Seed 000 (Čížek et al. 2017), eqs. (1)–(8): the 5×5 kernel of eq. (3),
+    /// W_I = 0.4, no feed-forward inhibition.
+    ///
+    /// The seed does not give T_r. We use T_r = 10 grey levels: on 8-bit frames
+    /// with sensor noise of σ = 2 grey levels (a webcam image after subsampling
+    /// to 176×144) the frame difference of a static scene has σ ≈ 2.8, so
+    /// |P| ≥ 10 happens in < 0.05 % of cells (3.5 σ), while an edge of contrast
+    /// ≥ 10 moving by a pixel passes. Seed 001 uses 15 for a coarser, noisier
+    /// panoramic image; 10 keeps the low-contrast clutter of seed 000 §4 visible.
+    pub fn cizek2017() -> Self {
+        #[rustfmt::skip]
+        let kernel = vec![
+            0.06, 0.12, 0.25, 0.12, 0.06,
+            0.12, 0.06, 0.12, 0.06, 0.12,
+            0.25, 0.12, 0.00, 0.12, 0.25,
+            0.12, 0.06, 0.12, 0.06, 0.12,
+            0.06, 0.12, 0.25, 0.12, 0.06,
+        ];
+        Self {
+            preset: "cizek2017".into(),
+            kernel,
+            kernel_size: 5,
+            w_i: 0.4,
+            threshold: 10.0,
+            ..Self::plain_defaults()
+        }
+    }
+
+    /// Seed 001 (Yue & Rind, binocular navigation) §II.A: 3×3 kernel with 0.25 for
+    /// the direct and 0.125 for the diagonal neighbours, W_I = 0.3, T_r = 15.
+    pub fn yue_rind_binocular() -> Self {
+        Self {
+            preset: "yue_rind_binocular".into(),
+            kernel: Self::lincoln_3x3(),
+            kernel_size: 3,
+            w_i: 0.3,
+            threshold: 15.0,
+            ..Self::plain_defaults()
+        }
+    }
+
+    /// The full Yue & Rind (2006) model as the Lincoln group's public code runs it:
+    /// persistence of P, grouping layer, FFI cell, spikes and a collision signal.
+    ///
+    /// Choices: W_I = 0.6 (the value of the group's single-pathway LGMD1 code; 0.3
+    /// in the binocular paper, where no grouping layer follows and FFI is off — with
+    /// FFI and grouping doing the noise rejection, the stronger local inhibition is
+    /// what keeps translating edges below the looming response). T_r = 0: the S
+    /// layer is only rectified, since the grouping test G·C_de ≥ T_de is the
+    /// threshold of this model. One persistence term p_1 = 1/(1 + e) ≈ 0.269
+    /// (Yue & Rind 2006 eq. 1 with n_p = 1, p_i = (1 + e^{i})^−1).
+    pub fn yue_rind2006() -> Self {
+        Self {
+            preset: "yue_rind2006".into(),
+            kernel: Self::lincoln_3x3(),
+            kernel_size: 3,
+            w_i: 0.6,
+            threshold: 0.0,
+            persistence: vec![1.0 / (1.0 + std::f32::consts::E)],
+            grouping: true,
+            ffi_threshold: Some(10.0),
+            spike_threshold: Some(0.78),
+            ..Self::plain_defaults()
+        }
+    }
+
+    /// Look a preset up by name.
+    pub fn preset(name: &str) -> Result<Self, LgmdError> {
+        match name {
+            "cizek2017" => Ok(Self::cizek2017()),
+            "yue_rind_binocular" => Ok(Self::yue_rind_binocular()),
+            "yue_rind2006" => Ok(Self::yue_rind2006()),
+            _ => Err(LgmdError::param(
+                "preset",
+                format!(
+                    "unknown preset {name:?}; expected one of {:?}",
+                    Self::PRESETS
+                ),
+            )),
+        }
+    }
+
+    /// Names accepted by [`LgmdParams::preset`].
+    pub const PRESETS: [&'static str; 3] = ["cizek2017", "yue_rind_binocular", "yue_rind2006"];
+
+    #[rustfmt::skip]
+    fn lincoln_3x3() -> Vec<f32> {
+        vec![
+            0.125, 0.25, 0.125,
+            0.25,  0.0,  0.25,
+            0.125, 0.25, 0.125,
+        ]
+    }
+
+    /// Grouping, FFI and spike fields at the published Yue & Rind (2006) defaults,
+    /// switched off; kernel fields must be filled in by the caller.
+    fn plain_defaults() -> Self {
+        Self {
+            preset: "custom".into(),
+            kernel: Vec::new(),
+            kernel_size: 0,
+            w_i: 0.0,
+            threshold: 0.0,
+            persistence: Vec::new(),
+            grouping: false,
+            delta_c: 0.01,
+            c_w: 4.0,
+            c_de: 0.5,
+            t_de: 15.0,
+            ffi_threshold: None,
+            spike_threshold: None,
+            n_ts: 5,
+        }
+    }
+
+    /// Radius n of the kernel (kernel_size = 2n + 1).
+    pub fn radius(&self) -> usize {
+        self.kernel_size / 2
+    }
+
+    /// Check every field; the error names the field and what was expected.
+    pub fn validate(&self) -> Result<(), LgmdError> {
+        let k = self.kernel_size;
+        if k % 2 == 0 || !(3..=MAX_KERNEL_SIZE).contains(&k) {
+            return Err(LgmdError::param(
+                "kernel",
+                format!("must be an odd square from 3×3 to 9×9, got {k}×{k}"),
+            ));
+        }
+        if self.kernel.len() != k * k {
+            return Err(LgmdError::param(
+                "kernel",
+                format!("has {} values, expected {}", self.kernel.len(), k * k),
+            ));
+        }
+        if let Some(bad) = self.kernel.iter().find(|w| !w.is_finite() || **w < 0.0) {
+            return Err(LgmdError::param(
+                "kernel",
+                format!("weights must be finite and ≥ 0, got {bad}"),
+            ));
+        }
+        let centre = self.kernel[(k / 2) * k + k / 2];
+        if centre != 0.0 {
+            return Err(LgmdError::param(
+                "kernel",
+                format!("centre weight must be 0 (seed 000 eq. 2 excludes the cell itself), got {centre}"),
+            ));
+        }
+        non_negative("w_i", self.w_i)?;
+        non_negative("threshold", self.threshold)?;
+        if self.persistence.len() > MAX_PERSISTENCE {
+            return Err(LgmdError::param(
+                "persistence",
+                format!(
+                    "at most {MAX_PERSISTENCE} coefficients, got {}",
+                    self.persistence.len()
+                ),
+            ));
+        }
+        for p in &self.persistence {
+            non_negative("persistence", *p)?;
+        }
+        positive("delta_c", self.delta_c)?;
+        positive("c_w", self.c_w)?;
+        non_negative("c_de", self.c_de)?;
+        non_negative("t_de", self.t_de)?;
+        if let Some(t) = self.ffi_threshold {
+            non_negative("ffi_threshold", t)?;
+        }
+        if let Some(t) = self.spike_threshold {
+            non_negative("spike_threshold", t)?;
+        }
+        if self.n_ts == 0 {
+            return Err(LgmdError::param("n_ts", "must be ≥ 1".to_string()));
+        }
+        Ok(())
+    }
+
+    /// True when w(i, j) = w(i, −j) = w(−i, j): the inhibition then needs about
+    /// half the multiply-adds (see `inhibition.rs`).
+    pub fn kernel_is_mirror_symmetric(&self) -> bool {
+        let k = self.kernel_size;
+        (0..k).all(|r| {
+            (0..k).all(|c| {
+                let w = self.kernel[r * k + c];
+                w == self.kernel[r * k + (k - 1 - c)] && w == self.kernel[(k - 1 - r) * k + c]
+            })
+        })
+    }
+}
+
+fn non_negative(name: &'static str, v: f32) -> Result<(), LgmdError> {
+    if !v.is_finite() || v < 0.0 {
+        return Err(LgmdError::param(name, format!("must be finite and ≥ 0, got {v}")));
+    }
+    Ok(())
+}
+
+fn positive(name: &'static str, v: f32) -> Result<(), LgmdError> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(LgmdError::param(name, format!("must be finite and > 0, got {v}")));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_validate_and_are_symmetric() {
+        for name in LgmdParams::PRESETS {
+            let p = LgmdParams::preset(name).unwrap();
+            p.validate().unwrap();
+            assert!(p.kernel_is_mirror_symmetric(), "{name}");
+            assert_eq!(p.preset, name);
+        }
+        assert!(LgmdParams::preset("nope").is_err());
+    }
+
+    #[test]
+    fn bad_params_are_rejected_with_their_name() {
+        let mut p = LgmdParams::cizek2017();
+        p.kernel_size = 4;
+        p.kernel = vec![0.0; 16];
+        assert!(p.validate().unwrap_err().to_string().contains("kernel"));
+        let mut p = LgmdParams::cizek2017();
+        p.kernel[12] = 1.0;
+        assert!(p.validate().unwrap_err().to_string().contains("centre"));
+        let mut p = LgmdParams::cizek2017();
+        p.w_i = f32::NAN;
+        assert!(p.validate().unwrap_err().to_string().contains("w_i"));
+        let mut p = LgmdParams::cizek2017();
+        p.threshold = -1.0;
+        assert!(p.validate().unwrap_err().to_string().contains("threshold"));
+        let mut p = LgmdParams::yue_rind2006();
+        p.delta_c = 0.0;
+        assert!(p.validate().unwrap_err().to_string().contains("delta_c"));
+        let mut p = LgmdParams::cizek2017();
+        p.kernel_size = 11;
+        p.kernel = vec![0.0; 121];
+        assert!(p.validate().is_err());
+    }
+
+    #[test]
+    fn asymmetric_kernel_is_detected() {
+        let mut p = LgmdParams::yue_rind_binocular();
+        p.kernel[0] = 0.5;
+        p.validate().unwrap();
+        assert!(!p.kernel_is_mirror_symmetric());
+    }
+}

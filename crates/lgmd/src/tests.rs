@@ -1,0 +1,341 @@
+//! Unit tests against a direct, unfused f64 transcription of the equations.
+
+use crate::*;
+
+/// Small deterministic generator (xorshift) so the crate needs no rand dependency.
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    fn frame(&mut self, len: usize) -> Vec<u8> {
+        (0..len).map(|_| (self.next() >> 56) as u8).collect()
+    }
+}
+
+/// Reference model: keeps full images, loops over every tap, f64 throughout.
+struct Reference {
+    p: LgmdParams,
+    h: usize,
+    w: usize,
+    prev: Option<Vec<f64>>,
+    p_hist: Vec<Vec<f64>>, // [P_{f-1}, P_{f-2}, ...]
+    last_u: f64,
+    last_excitation: f64,
+    /// Σ|S| (or Σ|G|) of cells within 1e-3 of a threshold: f32 and f64 may decide
+    /// those differently, so they bound the allowed disagreement.
+    ambiguous: f64,
+}
+
+impl Reference {
+    fn new(h: usize, w: usize, p: LgmdParams) -> Self {
+        let hist = vec![vec![0.0; h * w]; p.persistence.len().max(1)];
+        Self {
+            p,
+            h,
+            w,
+            prev: None,
+            p_hist: hist,
+            last_u: 0.5,
+            last_excitation: 0.0,
+            ambiguous: 0.0,
+        }
+    }
+
+    fn step(&mut self, frame: &[u8]) -> f64 {
+        let (h, w) = (self.h, self.w);
+        let l: Vec<f64> = frame.iter().map(|v| *v as f64).collect();
+        let Some(prev) = self.prev.replace(l.clone()) else {
+            self.last_excitation = 0.0;
+            self.last_u = 0.5;
+            return 0.5;
+        };
+        let mut pf: Vec<f64> = l.iter().zip(&prev).map(|(a, b)| a - b).collect();
+        for (coef, past) in self.p.persistence.iter().zip(&self.p_hist) {
+            for (x, q) in pf.iter_mut().zip(past) {
+                *x += *coef as f64 * q;
+            }
+        }
+        let p_prev = self.p_hist[0].clone();
+        let ffi = p_prev.iter().map(|v| v.abs()).sum::<f64>() / (h * w) as f64;
+        self.p_hist.rotate_right(1);
+        self.p_hist[0] = pf.clone();
+        let k = self.p.kernel_size as isize;
+        let n = k / 2;
+        let mut s = vec![0.0; h * w];
+        let tie = |v: f64, t: f64| (v - t).abs() < 1e-3;
+        let mut ambiguous = 0.0;
+        for y in 0..h as isize {
+            for x in 0..w as isize {
+                let mut inh = 0.0;
+                for i in -n..=n {
+                    for j in -n..=n {
+                        let (yy, xx) = (y + i, x + j);
+                        if yy < 0 || xx < 0 || yy >= h as isize || xx >= w as isize {
+                            continue;
+                        }
+                        let wt = self.p.kernel[((i + n) * k + (j + n)) as usize] as f64;
+                        inh += p_prev[(yy * w as isize + xx) as usize] * wt;
+                    }
+                }
+                let idx = (y * w as isize + x) as usize;
+                let sv = pf[idx].abs() - inh.abs() * self.p.w_i as f64;
+                s[idx] = if sv >= self.p.threshold as f64 { sv } else { 0.0 };
+                if tie(sv, self.p.threshold as f64) {
+                    ambiguous += sv.abs();
+                }
+            }
+        }
+        let mut excitation: f64 = s.iter().map(|v| v.abs()).sum();
+        if self.p.grouping {
+            let mut ce = vec![0.0; h * w];
+            for y in 0..h as isize {
+                for x in 0..w as isize {
+                    let mut acc = 0.0;
+                    for i in -1..=1 {
+                        for j in -1..=1 {
+                            let (yy, xx) = (y + i, x + j);
+                            if yy >= 0 && xx >= 0 && yy < h as isize && xx < w as isize {
+                                acc += s[(yy * w as isize + xx) as usize];
+                            }
+                        }
+                    }
+                    ce[(y * w as isize + x) as usize] = acc / 9.0;
+                }
+            }
+            let max_ce = ce.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+            let omega = self.p.delta_c as f64 + max_ce / self.p.c_w as f64;
+            ambiguous = 0.0;
+            excitation = s
+                .iter()
+                .zip(&ce)
+                .map(|(sv, c)| {
+                    let g = sv * c / omega;
+                    if tie(g * self.p.c_de as f64, self.p.t_de as f64) {
+                        ambiguous += g.abs();
+                    }
+                    if g * self.p.c_de as f64 >= self.p.t_de as f64 {
+                        g.abs()
+                    } else {
+                        0.0
+                    }
+                })
+                .sum();
+        }
+        if self.p.ffi_threshold.is_some_and(|t| ffi >= t as f64) {
+            excitation = 0.0;
+        }
+        self.last_excitation = excitation;
+        self.ambiguous = ambiguous;
+        self.last_u = 1.0 / (1.0 + (-excitation / (h * w) as f64).exp());
+        self.last_u
+    }
+}
+
+/// A dark square growing on a textured background: the looming case.
+fn looming_frames(h: usize, w: usize, count: usize) -> Vec<Vec<u8>> {
+    (0..count)
+        .map(|t| {
+            let half = 1.0 + t as f64 * 1.5;
+            let (cy, cx) = (h as f64 / 2.0, w as f64 / 2.0);
+            (0..h * w)
+                .map(|i| {
+                    let (y, x) = ((i / w) as f64, (i % w) as f64);
+                    if (y - cy).abs() < half && (x - cx).abs() < half {
+                        20
+                    } else {
+                        (150 + ((x as usize * 7 + y as usize * 3) % 40)) as u8
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+fn check_against_reference(params: LgmdParams, h: usize, w: usize, frames: &[Vec<u8>]) {
+    let mut fast = Lgmd::new(h, w, params.clone()).unwrap();
+    let mut slow = Reference::new(h, w, params);
+    for (f, frame) in frames.iter().enumerate() {
+        let u = fast.step(FrameRef::new(frame, h, w).unwrap()).unwrap();
+        let u_ref = slow.step(frame);
+        let (e, e_ref) = (fast.excitation(), slow.last_excitation);
+        // f32 against f64: relative 1e-4, with an absolute floor for U near zero.
+        assert!(
+            (e - e_ref).abs() <= 1e-4 * e_ref.abs() + 1e-2 + slow.ambiguous,
+            "frame {f} ({h}x{w}): U = {e}, reference {e_ref}"
+        );
+        assert!((u - u_ref).abs() < 1e-6, "frame {f}: u = {u}, reference {u_ref}");
+    }
+}
+
+#[test]
+fn first_frame_gives_one_half() {
+    let mut lgmd = Lgmd::new(4, 6, LgmdParams::cizek2017()).unwrap();
+    let frame = vec![200u8; 24];
+    assert_eq!(lgmd.step(FrameRef::new(&frame, 4, 6).unwrap()).unwrap(), 0.5);
+    assert_eq!(lgmd.excitation(), 0.0);
+}
+
+#[test]
+fn matches_reference_on_random_and_looming_frames() {
+    let mut rng = Rng(0x9e3779b97f4a7c15);
+    for name in LgmdParams::PRESETS {
+        // The stimulus offsets are chosen so that thresholds see real signal.
+        for &(h, w) in &[(17, 23), (3, 2), (1, 1), (36, 44)] {
+            let random: Vec<Vec<u8>> = (0..5).map(|_| rng.frame(h * w)).collect();
+            check_against_reference(LgmdParams::preset(name).unwrap(), h, w, &random);
+        }
+        check_against_reference(
+            LgmdParams::preset(name).unwrap(),
+            40,
+            48,
+            &looming_frames(40, 48, 12),
+        );
+    }
+}
+
+#[test]
+fn general_kernel_path_matches_reference() {
+    let mut rng = Rng(42);
+    let mut params = LgmdParams::cizek2017();
+    params.kernel = (0..49).map(|i| ((i * 13) % 7) as f32 * 0.05).collect();
+    params.kernel[24] = 0.0;
+    params.kernel_size = 7;
+    assert!(!params.kernel_is_mirror_symmetric());
+    let frames: Vec<Vec<u8>> = (0..4).map(|_| rng.frame(19 * 13)).collect();
+    check_against_reference(params, 19, 13, &frames);
+}
+
+#[test]
+fn portable_and_avx2_builds_agree_bitwise() {
+    let mut rng = Rng(7);
+    for name in LgmdParams::PRESETS {
+        let params = LgmdParams::preset(name).unwrap();
+        let mut a = Lgmd::new(29, 37, params.clone()).unwrap();
+        let mut b = Lgmd::new(29, 37, params).unwrap();
+        b.force_portable();
+        for _ in 0..6 {
+            let f = rng.frame(29 * 37);
+            let fr = FrameRef::new(&f, 29, 37).unwrap();
+            assert_eq!(a.step(fr).unwrap().to_bits(), b.step(fr).unwrap().to_bits());
+            assert_eq!(a.excitation().to_bits(), b.excitation().to_bits());
+        }
+    }
+}
+
+#[test]
+fn batch_equals_singles() {
+    let (h, w, count) = (12, 15, 5);
+    let mut rng = Rng(3);
+    let params = LgmdParams::yue_rind_binocular();
+    let mut batch = LgmdBatch::new(count, h, w, params.clone()).unwrap();
+    let mut singles: Vec<Lgmd> = (0..count)
+        .map(|_| Lgmd::new(h, w, params.clone()).unwrap())
+        .collect();
+    let mut out = vec![0.0; count];
+    for _ in 0..4 {
+        let stack = rng.frame(count * h * w);
+        batch.step(&stack, &mut out).unwrap();
+        for (k, det) in singles.iter_mut().enumerate() {
+            let f = FrameRef::new(&stack[k * h * w..(k + 1) * h * w], h, w).unwrap();
+            assert_eq!(det.step(f).unwrap(), out[k]);
+        }
+    }
+}
+
+#[test]
+fn binocular_halves_equal_cropped_singles() {
+    let (h, w) = (10, 40);
+    let params = LgmdParams::cizek2017();
+    let mut bino = BinocularLgmd::new(h, w, params.clone(), 0.1).unwrap();
+    let hw = bino.half_width();
+    assert_eq!(hw, 22);
+    let mut left = Lgmd::new(h, hw, params.clone()).unwrap();
+    let mut right = Lgmd::new(h, hw, params).unwrap();
+    let mut rng = Rng(11);
+    for _ in 0..4 {
+        let f = rng.frame(h * w);
+        let full = FrameRef::new(&f, h, w).unwrap();
+        let (ul, ur) = bino.step(full).unwrap();
+        let crop = |x0: usize| -> Vec<u8> {
+            (0..h)
+                .flat_map(|y| f[y * w + x0..y * w + x0 + hw].to_vec())
+                .collect()
+        };
+        let (lf, rf) = (crop(0), crop(w - hw));
+        assert_eq!(ul, left.step(FrameRef::new(&lf, h, hw).unwrap()).unwrap());
+        assert_eq!(ur, right.step(FrameRef::new(&rf, h, hw).unwrap()).unwrap());
+    }
+}
+
+#[test]
+fn ffi_suppresses_whole_field_change() {
+    // Frames alternating between two unrelated random images: mean |P| ≈ 85 ≫ T_FFI.
+    let (h, w) = (20, 20);
+    let mut rng = Rng(5);
+    let mut lgmd = Lgmd::new(h, w, LgmdParams::yue_rind2006()).unwrap();
+    for _ in 0..5 {
+        let f = rng.frame(h * w);
+        lgmd.step(FrameRef::new(&f, h, w).unwrap()).unwrap();
+    }
+    assert!(lgmd.ffi() > 10.0);
+    assert_eq!(lgmd.excitation(), 0.0);
+    assert_eq!(lgmd.output(), 0.5);
+}
+
+#[test]
+fn layers_are_consistent_with_the_excitation() {
+    let (h, w) = (40, 48);
+    let params = LgmdParams::cizek2017();
+    let mut lgmd = Lgmd::new(h, w, params.clone()).unwrap();
+    for f in looming_frames(h, w, 6) {
+        lgmd.step(FrameRef::new(&f, h, w).unwrap()).unwrap();
+    }
+    let layers = lgmd.layers();
+    let u_from_s: f64 = layers
+        .s
+        .iter()
+        .filter(|s| **s >= params.threshold)
+        .map(|s| *s as f64)
+        .sum();
+    assert!(lgmd.excitation() > 0.0);
+    assert!((u_from_s - lgmd.excitation()).abs() <= 1e-4 * lgmd.excitation());
+    assert!(layers.g.is_none());
+}
+
+#[test]
+fn bad_frames_are_rejected_without_changing_state() {
+    let mut lgmd = Lgmd::new(4, 4, LgmdParams::cizek2017()).unwrap();
+    let ok = vec![1.0f32; 16];
+    lgmd.step(FrameRef::new(&ok, 4, 4).unwrap()).unwrap();
+    let mut bad = vec![1.0f32; 16];
+    bad[5] = f32::NAN;
+    let err = lgmd.step(FrameRef::new(&bad, 4, 4).unwrap()).unwrap_err();
+    assert!(err.to_string().contains("row 1, column 1"), "{err}");
+    assert_eq!(lgmd.frames_seen(), 1);
+    let wrong = vec![0u8; 20];
+    assert!(lgmd.step(FrameRef::new(&wrong, 4, 5).unwrap()).is_err());
+    assert!(FrameRef::new(&wrong, 0, 5).is_err());
+    assert!(Lgmd::new(0, 5, LgmdParams::cizek2017()).is_err());
+    assert!(BinocularLgmd::new(4, 4, LgmdParams::cizek2017(), 1.0).is_err());
+    assert!(LgmdBatch::new(0, 4, 4, LgmdParams::cizek2017()).is_err());
+}
+
+#[test]
+fn reset_restarts_from_a_first_frame() {
+    let (h, w) = (40, 48);
+    let frames = looming_frames(h, w, 5);
+    let mut lgmd = Lgmd::new(h, w, LgmdParams::yue_rind2006()).unwrap();
+    let run = |lgmd: &mut Lgmd| -> Vec<f64> {
+        frames
+            .iter()
+            .map(|f| lgmd.step(FrameRef::new(f, h, w).unwrap()).unwrap())
+            .collect()
+    };
+    let first = run(&mut lgmd);
+    lgmd.reset();
+    assert_eq!(first, run(&mut lgmd));
+}

@@ -1,0 +1,94 @@
+//! Shared argument checks: integer sizes and frame arrays.
+
+use numpy::{
+    PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use std::borrow::Cow;
+
+/// A positive size argument; negative or zero values name the argument.
+pub fn positive_size(name: &str, value: i64) -> PyResult<usize> {
+    if value < 1 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: must be a positive integer, got {value}"
+        )));
+    }
+    Ok(value as usize)
+}
+
+/// Pixels of a frame or stack, contiguous (a non-contiguous array is copied once).
+pub enum Pixels<'a> {
+    U8(Cow<'a, [u8]>),
+    F32(Cow<'a, [f32]>),
+}
+
+/// A uint8 or float32 numpy array borrowed read-only for the duration of a call.
+pub enum FrameArg<'py> {
+    U8(PyReadonlyArrayDyn<'py, u8>),
+    F32(PyReadonlyArrayDyn<'py, f32>),
+}
+
+impl FrameArg<'_> {
+    pub fn shape(&self) -> &[usize] {
+        match self {
+            Self::U8(a) => a.shape(),
+            Self::F32(a) => a.shape(),
+        }
+    }
+
+    pub fn pixels(&self) -> Pixels<'_> {
+        match self {
+            Self::U8(a) => Pixels::U8(match a.as_slice() {
+                Ok(s) => Cow::Borrowed(s),
+                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+            }),
+            Self::F32(a) => Pixels::F32(match a.as_slice() {
+                Ok(s) => Cow::Borrowed(s),
+                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+            }),
+        }
+    }
+}
+
+/// Borrow a grey-level array of `ndim` dimensions named `name` in errors.
+pub fn borrow_frames<'py>(
+    name: &str,
+    obj: &Bound<'py, PyAny>,
+    ndim: usize,
+) -> PyResult<FrameArg<'py>> {
+    let expected = if ndim == 2 { "(H, W)" } else { "(N, H, W)" };
+    let Ok(untyped) = obj.cast::<PyUntypedArray>() else {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected a numpy array of shape {expected}, got {}",
+            obj.get_type().name()?
+        )));
+    };
+    if untyped.ndim() != ndim {
+        let hint = if untyped.ndim() == ndim + 1 {
+            "; convert colour frames with bioavoid.lgmd.to_gray"
+        } else {
+            ""
+        };
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a {ndim}-D array {expected}, got shape {:?}{hint}",
+            untyped.shape()
+        )));
+    }
+    if untyped.shape().contains(&0) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: must not be empty, got shape {:?}",
+            untyped.shape()
+        )));
+    }
+    if let Ok(a) = obj.cast::<PyArrayDyn<u8>>() {
+        return Ok(FrameArg::U8(a.readonly()));
+    }
+    if let Ok(a) = obj.cast::<PyArrayDyn<f32>>() {
+        return Ok(FrameArg::F32(a.readonly()));
+    }
+    Err(PyTypeError::new_err(format!(
+        "{name}: expected dtype uint8 or float32, got {}",
+        untyped.dtype()
+    )))
+}

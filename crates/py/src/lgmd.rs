@@ -1,0 +1,583 @@
+//! Bindings of bioavoid-lgmd: LgmdParams, Lgmd, BinocularLgmd, LgmdBatch.
+
+use bioavoid_lgmd as core;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::arrays::{borrow_frames, positive_size, Pixels};
+
+fn value_error(e: core::LgmdError) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+const FIELDS: [&str; 12] = [
+    "kernel",
+    "w_i",
+    "threshold",
+    "persistence",
+    "grouping",
+    "delta_c",
+    "c_w",
+    "c_de",
+    "t_de",
+    "ffi_threshold",
+    "spike_threshold",
+    "n_ts",
+];
+
+/// Parameters of the LGMD pipeline (immutable; change with `replace(**fields)`).
+#[pyclass(name = "LgmdParams", module = "bioavoid._core", frozen, eq)]
+#[derive(Clone, PartialEq)]
+pub struct PyLgmdParams {
+    pub inner: core::LgmdParams,
+}
+
+fn extract_f32(name: &str, v: &Bound<'_, PyAny>) -> PyResult<f32> {
+    let x: f64 = v
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{name}: expected a float, got {}", type_name(v))))?;
+    Ok(x as f32)
+}
+
+fn extract_opt_f32(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<f32>> {
+    if v.is_none() {
+        Ok(None)
+    } else {
+        extract_f32(name, v).map(Some)
+    }
+}
+
+fn type_name(v: &Bound<'_, PyAny>) -> String {
+    v.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}
+
+fn extract_kernel(v: &Bound<'_, PyAny>) -> PyResult<(Vec<f32>, usize)> {
+    let rows: Vec<Vec<f64>> = v.extract().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "kernel: expected a square 2-D array of floats, got {}",
+            type_name(v)
+        ))
+    })?;
+    let k = rows.len();
+    if rows.iter().any(|r| r.len() != k) {
+        return Err(PyValueError::new_err(format!(
+            "kernel: must be square, got {k} rows of lengths {:?}",
+            rows.iter().map(Vec::len).collect::<Vec<_>>()
+        )));
+    }
+    Ok((rows.into_iter().flatten().map(|w| w as f32).collect(), k))
+}
+
+fn apply_overrides(
+    mut p: core::LgmdParams,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<core::LgmdParams> {
+    if let Some(kw) = overrides {
+        if !kw.is_empty() {
+            p.preset = format!("{} (modified)", p.preset.trim_end_matches(" (modified)"));
+        }
+        for (key, value) in kw.iter() {
+            let key: String = key.extract()?;
+            let v = &value;
+            match key.as_str() {
+                "kernel" => (p.kernel, p.kernel_size) = extract_kernel(v)?,
+                "w_i" => p.w_i = extract_f32("w_i", v)?,
+                "threshold" => p.threshold = extract_f32("threshold", v)?,
+                "persistence" => {
+                    let xs: Vec<f64> = v.extract().map_err(|_| {
+                        PyTypeError::new_err("persistence: expected a sequence of floats")
+                    })?;
+                    p.persistence = xs.into_iter().map(|x| x as f32).collect();
+                }
+                "grouping" => {
+                    p.grouping = v.extract().map_err(|_| {
+                        PyTypeError::new_err(format!("grouping: expected a bool, got {}", type_name(v)))
+                    })?
+                }
+                "delta_c" => p.delta_c = extract_f32("delta_c", v)?,
+                "c_w" => p.c_w = extract_f32("c_w", v)?,
+                "c_de" => p.c_de = extract_f32("c_de", v)?,
+                "t_de" => p.t_de = extract_f32("t_de", v)?,
+                "ffi_threshold" => p.ffi_threshold = extract_opt_f32("ffi_threshold", v)?,
+                "spike_threshold" => p.spike_threshold = extract_opt_f32("spike_threshold", v)?,
+                "n_ts" => {
+                    let n: i64 = v.extract().map_err(|_| {
+                        PyTypeError::new_err(format!("n_ts: expected an int, got {}", type_name(v)))
+                    })?;
+                    if !(1..=u32::MAX as i64).contains(&n) {
+                        return Err(PyValueError::new_err(format!("n_ts: must be ≥ 1, got {n}")));
+                    }
+                    p.n_ts = n as u32;
+                }
+                other => {
+                    return Err(PyTypeError::new_err(format!(
+                        "unknown LGMD parameter {other:?}; expected one of {FIELDS:?}"
+                    )))
+                }
+            }
+        }
+    }
+    p.validate().map_err(value_error)?;
+    Ok(p)
+}
+
+#[pymethods]
+impl PyLgmdParams {
+    /// Build parameters by hand: `LgmdParams(kernel=..., w_i=..., threshold=..., ...)`.
+    /// Unlisted fields take the Yue & Rind (2006) defaults with grouping, FFI and
+    /// spikes off.
+    #[new]
+    #[pyo3(signature = (**fields))]
+    fn new(fields: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let has = |k: &str| fields.is_some_and(|f| f.contains(k).unwrap_or(false));
+        for required in ["kernel", "w_i", "threshold"] {
+            if !has(required) {
+                return Err(PyTypeError::new_err(format!(
+                    "LgmdParams() needs {required}=...; or start from a preset such as LgmdParams.cizek2017()"
+                )));
+            }
+        }
+        let mut base = core::LgmdParams::yue_rind_binocular();
+        base.preset = "custom".into();
+        let mut inner = apply_overrides(base, fields)?;
+        inner.preset = "custom".into();
+        Ok(Self { inner })
+    }
+
+    /// Seed 000 (Čížek et al. 2017) eqs. (1)–(8): 5×5 kernel of eq. (3), W_I = 0.4, T_r = 10.
+    #[staticmethod]
+    #[pyo3(signature = (**overrides))]
+    fn cizek2017(overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Ok(Self {
+            inner: apply_overrides(core::LgmdParams::cizek2017(), overrides)?,
+        })
+    }
+
+    /// Seed 001 §II.A: 3×3 kernel (0.25 direct, 0.125 diagonal), W_I = 0.3, T_r = 15.
+    #[staticmethod]
+    #[pyo3(signature = (**overrides))]
+    fn yue_rind_binocular(overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Ok(Self {
+            inner: apply_overrides(core::LgmdParams::yue_rind_binocular(), overrides)?,
+        })
+    }
+
+    /// Yue & Rind (2006): persistence, grouping, FFI, spikes and collision signal.
+    #[staticmethod]
+    #[pyo3(signature = (**overrides))]
+    fn yue_rind2006(overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Ok(Self {
+            inner: apply_overrides(core::LgmdParams::yue_rind2006(), overrides)?,
+        })
+    }
+
+    /// A preset by name (see `PRESETS`), with overrides.
+    #[staticmethod]
+    #[pyo3(signature = (name, **overrides))]
+    fn preset(name: &str, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let base = core::LgmdParams::preset(name).map_err(value_error)?;
+        Ok(Self {
+            inner: apply_overrides(base, overrides)?,
+        })
+    }
+
+    /// A copy with some fields changed (validated like the constructor).
+    #[pyo3(signature = (**overrides))]
+    fn replace(&self, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Ok(Self {
+            inner: apply_overrides(self.inner.clone(), overrides)?,
+        })
+    }
+
+    #[classattr]
+    #[allow(non_snake_case)]
+    fn PRESETS() -> Vec<&'static str> {
+        core::LgmdParams::PRESETS.to_vec()
+    }
+
+    #[getter]
+    fn preset_name(&self) -> &str {
+        &self.inner.preset
+    }
+    #[getter]
+    fn kernel<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let k = self.inner.kernel_size;
+        let rows: Vec<Vec<f32>> = self.inner.kernel.chunks(k).map(<[f32]>::to_vec).collect();
+        Ok(PyArray2::from_vec2(py, &rows)?)
+    }
+    #[getter]
+    fn w_i(&self) -> f32 {
+        self.inner.w_i
+    }
+    #[getter]
+    fn threshold(&self) -> f32 {
+        self.inner.threshold
+    }
+    #[getter]
+    fn persistence(&self) -> Vec<f32> {
+        self.inner.persistence.clone()
+    }
+    #[getter]
+    fn grouping(&self) -> bool {
+        self.inner.grouping
+    }
+    #[getter]
+    fn delta_c(&self) -> f32 {
+        self.inner.delta_c
+    }
+    #[getter]
+    fn c_w(&self) -> f32 {
+        self.inner.c_w
+    }
+    #[getter]
+    fn c_de(&self) -> f32 {
+        self.inner.c_de
+    }
+    #[getter]
+    fn t_de(&self) -> f32 {
+        self.inner.t_de
+    }
+    #[getter]
+    fn ffi_threshold(&self) -> Option<f32> {
+        self.inner.ffi_threshold
+    }
+    #[getter]
+    fn spike_threshold(&self) -> Option<f32> {
+        self.inner.spike_threshold
+    }
+    #[getter]
+    fn n_ts(&self) -> u32 {
+        self.inner.n_ts
+    }
+
+    /// All fields as a plain dict (kernel as nested lists), e.g. for JSON reports.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let p = &self.inner;
+        let d = PyDict::new(py);
+        d.set_item("preset", &p.preset)?;
+        let k = p.kernel_size;
+        let rows: Vec<Vec<f32>> = p.kernel.chunks(k).map(<[f32]>::to_vec).collect();
+        d.set_item("kernel", rows)?;
+        d.set_item("w_i", p.w_i)?;
+        d.set_item("threshold", p.threshold)?;
+        d.set_item("persistence", p.persistence.clone())?;
+        d.set_item("grouping", p.grouping)?;
+        d.set_item("delta_c", p.delta_c)?;
+        d.set_item("c_w", p.c_w)?;
+        d.set_item("c_de", p.c_de)?;
+        d.set_item("t_de", p.t_de)?;
+        d.set_item("ffi_threshold", p.ffi_threshold)?;
+        d.set_item("spike_threshold", p.spike_threshold)?;
+        d.set_item("n_ts", p.n_ts)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        let p = &self.inner;
+        format!(
+            "LgmdParams(preset={:?}, kernel={k}x{k}, w_i={}, threshold={}, persistence={:?}, grouping={}, ffi_threshold={:?}, spike_threshold={:?}, n_ts={})",
+            p.preset,
+            p.w_i,
+            p.threshold,
+            p.persistence,
+            p.grouping,
+            p.ffi_threshold,
+            p.spike_threshold,
+            p.n_ts,
+            k = p.kernel_size
+        )
+    }
+}
+
+fn params_or_default(params: Option<&PyLgmdParams>) -> core::LgmdParams {
+    params.map_or_else(core::LgmdParams::cizek2017, |p| p.inner.clone())
+}
+
+fn check_frame_shape(shape: &[usize], height: usize, width: usize) -> PyResult<()> {
+    if shape != [height, width] {
+        return Err(PyValueError::new_err(format!(
+            "frame: expected shape ({height}, {width}) as given to the constructor, got {shape:?}"
+        )));
+    }
+    Ok(())
+}
+
+fn layers_dict<'py>(py: Python<'py>, det: &core::Lgmd) -> PyResult<Bound<'py, PyDict>> {
+    let layers = det.layers();
+    let (h, w) = (det.height(), det.width());
+    let d = PyDict::new(py);
+    let as_image = |v: Vec<f32>| v.into_pyarray(py).reshape([h, w]);
+    d.set_item("P", as_image(layers.p)?)?;
+    d.set_item("I", as_image(layers.i)?)?;
+    d.set_item("S", as_image(layers.s)?)?;
+    if let Some(g) = layers.g {
+        d.set_item("G", as_image(g)?)?;
+    }
+    Ok(d)
+}
+
+/// One LGMD looming detector (seed 000 eqs. 1–8).
+#[pyclass(name = "Lgmd", module = "bioavoid._core")]
+pub struct PyLgmd {
+    inner: core::Lgmd,
+}
+
+#[pymethods]
+impl PyLgmd {
+    #[new]
+    #[pyo3(signature = (height, width, params = None))]
+    fn new(height: i64, width: i64, params: Option<&PyLgmdParams>) -> PyResult<Self> {
+        let (h, w) = (positive_size("height", height)?, positive_size("width", width)?);
+        let inner = core::Lgmd::new(h, w, params_or_default(params)).map_err(value_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Feed one (H, W) uint8 or float32 frame (grey levels); returns u_f.
+    fn step(&mut self, py: Python<'_>, frame: &Bound<'_, PyAny>) -> PyResult<f64> {
+        let arg = borrow_frames("frame", frame, 2)?;
+        let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
+        check_frame_shape(&shape, self.inner.height(), self.inner.width())?;
+        let (h, w) = (shape[0], shape[1]);
+        let det = &mut self.inner;
+        py.detach(|| match &pixels {
+            Pixels::U8(p) => det.step(core::FrameRef::new(p, h, w)?),
+            Pixels::F32(p) => det.step(core::FrameRef::new(p, h, w)?),
+        })
+        .map_err(value_error)
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// Last P, I, S (and G with grouping) as float32 (H, W) arrays.
+    fn layers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        layers_dict(py, &self.inner)
+    }
+
+    #[getter]
+    fn excitation(&self) -> f64 {
+        self.inner.excitation()
+    }
+    #[getter]
+    fn output(&self) -> f64 {
+        self.inner.output()
+    }
+    #[getter]
+    fn ffi(&self) -> f64 {
+        self.inner.ffi()
+    }
+    #[getter]
+    fn spike(&self) -> bool {
+        self.inner.spike()
+    }
+    #[getter]
+    fn collision(&self) -> bool {
+        self.inner.collision()
+    }
+    #[getter]
+    fn frames_seen(&self) -> u64 {
+        self.inner.frames_seen()
+    }
+    #[getter]
+    fn height(&self) -> usize {
+        self.inner.height()
+    }
+    #[getter]
+    fn width(&self) -> usize {
+        self.inner.width()
+    }
+    #[getter]
+    fn params(&self) -> PyLgmdParams {
+        PyLgmdParams {
+            inner: self.inner.params().clone(),
+        }
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Lgmd(height={}, width={}, preset={:?})",
+            self.inner.height(),
+            self.inner.width(),
+            self.inner.params().preset
+        )
+    }
+}
+
+/// Two LGMDs on the left and right parts of one frame, overlapping by `overlap`
+/// (fraction of the frame width).
+#[pyclass(name = "BinocularLgmd", module = "bioavoid._core")]
+pub struct PyBinocularLgmd {
+    inner: core::BinocularLgmd,
+}
+
+#[pymethods]
+impl PyBinocularLgmd {
+    #[new]
+    #[pyo3(signature = (height, width, params = None, overlap = 0.10))]
+    fn new(height: i64, width: i64, params: Option<&PyLgmdParams>, overlap: f64) -> PyResult<Self> {
+        let (h, w) = (positive_size("height", height)?, positive_size("width", width)?);
+        let inner =
+            core::BinocularLgmd::new(h, w, params_or_default(params), overlap).map_err(value_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Feed one (H, W) frame; returns (u_left, u_right).
+    fn step(&mut self, py: Python<'_>, frame: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
+        let arg = borrow_frames("frame", frame, 2)?;
+        let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
+        check_frame_shape(&shape, self.inner.height(), self.inner.width())?;
+        let (h, w) = (shape[0], shape[1]);
+        let det = &mut self.inner;
+        py.detach(|| match &pixels {
+            Pixels::U8(p) => det.step(core::FrameRef::new(p, h, w)?),
+            Pixels::F32(p) => det.step(core::FrameRef::new(p, h, w)?),
+        })
+        .map_err(value_error)
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// (left, right) layer dicts, each like `Lgmd.layers()`.
+    fn layers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let l = layers_dict(py, self.inner.left())?;
+        let r = layers_dict(py, self.inner.right())?;
+        PyTuple::new(py, [l, r])
+    }
+
+    /// (U_left, U_right) of the last step.
+    #[getter]
+    fn excitation(&self) -> (f64, f64) {
+        (self.inner.left().excitation(), self.inner.right().excitation())
+    }
+    /// (u_left, u_right) of the last step.
+    #[getter]
+    fn output(&self) -> (f64, f64) {
+        (self.inner.left().output(), self.inner.right().output())
+    }
+    /// Columns in each half: round(width·(1 + overlap)/2).
+    #[getter]
+    fn half_width(&self) -> usize {
+        self.inner.half_width()
+    }
+    #[getter]
+    fn overlap(&self) -> f64 {
+        self.inner.overlap()
+    }
+    #[getter]
+    fn height(&self) -> usize {
+        self.inner.height()
+    }
+    #[getter]
+    fn width(&self) -> usize {
+        self.inner.width()
+    }
+    #[getter]
+    fn params(&self) -> PyLgmdParams {
+        PyLgmdParams {
+            inner: self.inner.left().params().clone(),
+        }
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "BinocularLgmd(height={}, width={}, overlap={}, half_width={}, preset={:?})",
+            self.inner.height(),
+            self.inner.width(),
+            self.inner.overlap(),
+            self.inner.half_width(),
+            self.inner.left().params().preset
+        )
+    }
+}
+
+/// N independent LGMDs stepped on an (N, H, W) stack in one call, in parallel.
+#[pyclass(name = "LgmdBatch", module = "bioavoid._core")]
+pub struct PyLgmdBatch {
+    inner: core::LgmdBatch,
+}
+
+#[pymethods]
+impl PyLgmdBatch {
+    #[new]
+    #[pyo3(signature = (n, height, width, params = None))]
+    fn new(n: i64, height: i64, width: i64, params: Option<&PyLgmdParams>) -> PyResult<Self> {
+        let n = positive_size("n", n)?;
+        let (h, w) = (positive_size("height", height)?, positive_size("width", width)?);
+        let inner = core::LgmdBatch::new(n, h, w, params_or_default(params)).map_err(value_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Feed an (N, H, W) uint8 or float32 stack; returns the N outputs u_f.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        frames: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let arg = borrow_frames("frames", frames, 3)?;
+        let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
+        let expected = [self.inner.len(), self.inner.height(), self.inner.width()];
+        if shape != expected {
+            return Err(PyValueError::new_err(format!(
+                "frames: expected shape {expected:?} as given to the constructor, got {shape:?}"
+            )));
+        }
+        let mut out = vec![0.0f64; self.inner.len()];
+        let batch = &mut self.inner;
+        py.detach(|| match &pixels {
+            Pixels::U8(p) => batch.step(p, &mut out),
+            Pixels::F32(p) => batch.step(p, &mut out),
+        })
+        .map_err(value_error)?;
+        Ok(out.into_pyarray(py))
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// U_f of each detector's last step.
+    #[getter]
+    fn excitation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let e: Vec<f64> = self.inner.detectors().iter().map(|d| d.excitation()).collect();
+        e.into_pyarray(py)
+    }
+    #[getter]
+    fn height(&self) -> usize {
+        self.inner.height()
+    }
+    #[getter]
+    fn width(&self) -> usize {
+        self.inner.width()
+    }
+    fn __len__(&self) -> usize {
+        self.inner.len()
+    }
+    #[getter]
+    fn params(&self) -> PyLgmdParams {
+        PyLgmdParams {
+            inner: self.inner.detectors()[0].params().clone(),
+        }
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "LgmdBatch(n={}, height={}, width={})",
+            self.inner.len(),
+            self.inner.height(),
+            self.inner.width()
+        )
+    }
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyLgmdParams>()?;
+    m.add_class::<PyLgmd>()?;
+    m.add_class::<PyBinocularLgmd>()?;
+    m.add_class::<PyLgmdBatch>()?;
+    Ok(())
+}

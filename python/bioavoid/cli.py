@@ -1,0 +1,46 @@
+"""The ``bioavoid`` command line. Each command group lives in ``bioavoid.commands.<name>``
+and adds itself through ``register(subparsers)``; this module only collects them."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from bioavoid import __version__
+
+#: Modules under bioavoid.commands that add subcommands (one per command group).
+COMMAND_MODULES = ["lgmd"]
+
+
+class CliError(Exception):
+    """An error worth one line on stderr and a non-zero exit, without a traceback."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="bioavoid",
+        description="Bio-inspired visual obstacle avoidance: LGMD, CPGs, LSTM controllers.",
+    )
+    parser.add_argument("--version", action="version", version=f"bioavoid {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for name in COMMAND_MODULES:
+        importlib.import_module(f"bioavoid.commands.{name}").register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    args = parser.parse_args(args_list)
+    try:
+        return int(args.func(args) or 0)
+    except CliError as exc:
+        print(f"bioavoid: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

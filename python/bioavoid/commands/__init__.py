@@ -1,0 +1,1 @@
+"""Subcommands of the ``bioavoid`` CLI, one module per command group."""

@@ -1,0 +1,110 @@
+"""LGMD helpers that are not hot loops: colour conversion, resizing, presets.
+
+The detectors themselves (:class:`~bioavoid.Lgmd`, :class:`~bioavoid.BinocularLgmd`,
+:class:`~bioavoid.LgmdBatch`) live in the Rust core; this module prepares frames
+for them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+import numpy.typing as npt
+
+from bioavoid._core import BinocularLgmd, Lgmd, LgmdParams
+
+__all__ = [
+    "PRESETS",
+    "PresetInfo",
+    "make_detector",
+    "prepare_frame",
+    "to_gray",
+]
+
+
+@dataclass(frozen=True)
+class PresetInfo:
+    """Where a preset comes from and the frames it was published with."""
+
+    name: str
+    height: int
+    width: int
+    overlap: float
+    source: str
+
+
+#: Resolution and binocular overlap each preset was published with.
+#: seed 000 §4: 176×144, halves overlapping in 10 % of the image.
+#: seed 001 §II.B–C: a 360×42 panorama cut to 180° (180 columns), two 100-column
+#: halves sharing 20° (20/180 of the width).
+#: Yue & Rind (2006) does not fix one camera; 176×144 (QCIF) is used so the preset
+#: runs on the same frames as seed 000.
+PRESETS: dict[str, PresetInfo] = {
+    "cizek2017": PresetInfo("cizek2017", 144, 176, 0.10, "seed 000 §3.2, §4"),
+    "yue_rind_binocular": PresetInfo(
+        "yue_rind_binocular", 42, 180, 20.0 / 180.0, "seed 001 §II.A–C"
+    ),
+    "yue_rind2006": PresetInfo("yue_rind2006", 144, 176, 0.10, "Yue & Rind, IEEE TNN 2006"),
+}
+
+
+def to_gray(frame: npt.NDArray[np.generic]) -> npt.NDArray[np.uint8] | npt.NDArray[np.float32]:
+    """Convert a BGR/BGRA (OpenCV order) or grey frame to a 2-D grey frame.
+
+    uint8 stays uint8; float frames become float32 in the same units. The
+    luminance weights are OpenCV's (ITU-R BT.601), as in ``cv2.COLOR_BGR2GRAY``.
+    """
+    arr = np.asarray(frame)
+    if arr.dtype == np.uint8:
+        pass
+    elif arr.dtype in (np.float32, np.float64):
+        arr = arr.astype(np.float32, copy=False)
+    else:
+        raise TypeError(f"frame: expected dtype uint8, float32 or float64, got {arr.dtype}")
+    if arr.size == 0:
+        raise ValueError(f"frame: must not be empty, got shape {arr.shape}")
+    if arr.ndim == 2:
+        return arr
+    if arr.ndim == 3 and arr.shape[2] == 1:
+        return np.ascontiguousarray(arr[:, :, 0])
+    if arr.ndim == 3 and arr.shape[2] == 3:
+        return cv2.cvtColor(arr, cv2.COLOR_BGR2GRAY)
+    if arr.ndim == 3 and arr.shape[2] == 4:
+        return cv2.cvtColor(arr, cv2.COLOR_BGRA2GRAY)
+    raise ValueError(
+        f"frame: expected (H, W), (H, W, 1), (H, W, 3) or (H, W, 4), got shape {arr.shape}"
+    )
+
+
+def prepare_frame(
+    frame: npt.NDArray[np.generic], height: int, width: int
+) -> npt.NDArray[np.uint8] | npt.NDArray[np.float32]:
+    """Grey-convert and resize a frame to (height, width) with area averaging
+    (``cv2.INTER_AREA``, the subsampling a camera driver would do)."""
+    gray = to_gray(frame)
+    if gray.shape != (height, width):
+        gray = cv2.resize(gray, (width, height), interpolation=cv2.INTER_AREA)
+    return gray
+
+
+def make_detector(
+    preset: str = "cizek2017",
+    *,
+    binocular: bool = False,
+    height: int | None = None,
+    width: int | None = None,
+    overlap: float | None = None,
+    **overrides: object,
+) -> Lgmd | BinocularLgmd:
+    """A detector with a preset's parameters and published resolution (or the given one)."""
+    if preset not in PRESETS:
+        raise ValueError(f"preset: unknown {preset!r}; expected one of {sorted(PRESETS)}")
+    info = PRESETS[preset]
+    params = LgmdParams.preset(preset, **overrides)
+    h = info.height if height is None else height
+    w = info.width if width is None else width
+    if binocular:
+        return BinocularLgmd(h, w, params, info.overlap if overlap is None else overlap)
+    return Lgmd(h, w, params)
