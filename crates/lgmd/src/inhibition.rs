@@ -1,185 +1,375 @@
-//! Row kernels of the pipeline: photoreceptor, lateral inhibition, summation.
+//! Row kernels of the pipeline: lateral inhibition and summation, fused.
 //!
-//! All of them work on one image row at a time so that the layers are fused:
-//! a frame is read once, P_f is written once, and I_f / S_f never exist as whole
-//! images in the hot path. Every loop is written over plain slices in a shape
-//! LLVM vectorises; the caller compiles them twice (SSE2 baseline and AVX2,
-//! chosen at run time). No fused multiply-add is used, so both builds give the
-//! same bits.
+//! The layers are fused per image row: for each block of [`BLOCK`] pixels the
+//! inhibition I_f is accumulated in registers from the previous P and used at
+//! once for S_f and the LGMD sum, so I_f and S_f never exist as images in the
+//! hot path. Kernel taps with the same weight are summed before one multiply,
+//! and for a mirror-symmetric kernel rows ±di are added first, so seed 000's
+//! 5×5 kernel (24 taps, 3 distinct weights) costs 3 multiplies per pixel.
+//!
+//! The block kernels are generic over [`Lanes`] (AVX2 chosen at run time, SSE2,
+//! or plain arrays); no fused multiply-add is used, so all give the same bits.
 
 use crate::params::LgmdParams;
+use crate::simd::Lanes;
 
-/// Lanes of the explicit reductions. Fixed (not the SIMD width) so that sums
-/// are bit-identical whichever instruction set runs them.
-const LANES: usize = 16;
+/// Pixels per block (one AVX2 register of f32, two SSE2 registers).
+pub(crate) const BLOCK: usize = 8;
+
+/// Round a width up to whole blocks.
+pub(crate) fn block_width(width: usize) -> usize {
+    width.div_ceil(BLOCK) * BLOCK
+}
+
+/// Taps sharing one weight: `pairs` add two samples of a source row (columns
+/// x + a and x + b), `singles` one (column x + a). Ranges index the plan's flat
+/// tap lists.
+#[derive(Clone, Debug)]
+pub(crate) struct WeightGroup {
+    weight: f32,
+    pairs: (usize, usize),
+    singles: (usize, usize),
+}
+
+/// Most taps a kernel can have (9×9 without its centre).
+pub(crate) const MAX_TAPS: usize = crate::params::MAX_KERNEL_SIZE * crate::params::MAX_KERNEL_SIZE;
 
 /// How the inhibition convolution (seed 000 eq. 2) is evaluated.
 #[derive(Clone, Debug)]
-pub(crate) enum InhibitionPlan {
-    /// Kernel with w(i, j) = w(i, −j) = w(−i, j): rows ±di are added first, then
-    /// columns ±k, so each distinct (di, k) weight costs one multiply.
-    /// `rows[d] = (di, [(k, w), ...])` with non-zero weights only.
-    Mirror { rows: Vec<(usize, Vec<(usize, f32)>)> },
-    /// Any other kernel: one multiply-add per non-zero tap (di, dj, w).
-    General { taps: Vec<(isize, isize, f32)> },
+pub(crate) struct InhibitionPlan {
+    /// Mirror plan: source 0 is P_{f−1} row y, source d (1..=n) is the vertical pair
+    /// sum of rows y − d and y + d. General plan: source r is row y − n + r.
+    mirror: bool,
+    groups: Vec<WeightGroup>,
+    /// (source, column a, column b), grouped by weight.
+    pairs: Vec<(usize, usize, usize)>,
+    /// (source, column a), grouped by weight.
+    singles: Vec<(usize, usize)>,
+}
+
+/// Raw pointers to the samples each tap reads for one output row, offset so that
+/// block x reads `ptr.add(x)`. Rebuilt per row on the stack (no allocation).
+pub(crate) struct RowTaps {
+    pairs: [(*const f32, *const f32); MAX_TAPS],
+    singles: [*const f32; MAX_TAPS],
+}
+
+impl RowTaps {
+    pub(crate) fn new() -> Self {
+        Self {
+            pairs: [(std::ptr::null(), std::ptr::null()); MAX_TAPS],
+            singles: [std::ptr::null(); MAX_TAPS],
+        }
+    }
+
+    /// Point every tap at its source row (each ≥ x + 2n + BLOCK long for every
+    /// block x the caller visits).
+    #[inline(always)]
+    pub(crate) fn bind(&mut self, plan: &InhibitionPlan, sources: &[&[f32]]) {
+        for (slot, &(s, a, b)) in self.pairs.iter_mut().zip(&plan.pairs) {
+            let row = sources[s];
+            *slot = (row[a..].as_ptr(), row[b..].as_ptr());
+        }
+        for (slot, &(s, a)) in self.singles.iter_mut().zip(&plan.singles) {
+            *slot = sources[s][a..].as_ptr();
+        }
+    }
 }
 
 impl InhibitionPlan {
     pub(crate) fn new(params: &LgmdParams) -> Self {
         let k = params.kernel_size;
         let n = params.radius();
-        let w = |di: isize, dj: isize| {
-            params.kernel[(n as isize + di) as usize * k + (n as isize + dj) as usize]
+        let w = |di: usize, dj: usize| params.kernel[di * k + dj];
+        let mut weights: Vec<f32> = Vec::new();
+        let mut group_of = |weight: f32| -> usize {
+            if let Some(i) = weights.iter().position(|w| *w == weight) {
+                return i;
+            }
+            weights.push(weight);
+            weights.len() - 1
         };
-        if params.kernel_is_mirror_symmetric() {
-            let rows = (0..=n)
-                .map(|di| {
-                    let terms = (0..=n)
-                        .map(|kk| (kk, w(di as isize, kk as isize)))
-                        .filter(|(_, weight)| *weight != 0.0)
-                        .collect::<Vec<_>>();
-                    (di, terms)
-                })
-                .filter(|(_, terms)| !terms.is_empty())
-                .collect();
-            Self::Mirror { rows }
-        } else {
-            let n = n as isize;
-            let mut taps = Vec::new();
-            for di in -n..=n {
-                for dj in -n..=n {
-                    let weight = w(di, dj);
-                    if weight != 0.0 {
-                        taps.push((di, dj, weight));
+        let mut pairs: Vec<(usize, (usize, usize, usize))> = Vec::new();
+        let mut singles: Vec<(usize, (usize, usize))> = Vec::new();
+        let mirror = params.kernel_is_mirror_symmetric();
+        if mirror {
+            // Kernel row n + d, columns n ± c: source d (row pair sum), offsets n ∓ c.
+            for d in 0..=n {
+                for c in 0..=n {
+                    let weight = w(n + d, n + c);
+                    if weight == 0.0 {
+                        continue;
+                    }
+                    let g = group_of(weight);
+                    if c == 0 {
+                        singles.push((g, (d, n)));
+                    } else {
+                        pairs.push((g, (d, n - c, n + c)));
                     }
                 }
             }
-            Self::General { taps }
+        } else {
+            for r in 0..k {
+                for c in 0..k {
+                    let weight = w(r, c);
+                    if weight != 0.0 {
+                        let g = group_of(weight);
+                        singles.push((g, (r, c)));
+                    }
+                }
+            }
+        }
+        // Stable sorts keep the tap order within a group (and so the rounding) fixed.
+        pairs.sort_by_key(|(g, _)| *g);
+        singles.sort_by_key(|(g, _)| *g);
+        let groups = weights
+            .iter()
+            .enumerate()
+            .map(|(g, &weight)| {
+                let p0 = pairs
+                    .iter()
+                    .position(|(pg, _)| *pg == g)
+                    .unwrap_or(pairs.len());
+                let p1 = p0 + pairs[p0..].iter().take_while(|(pg, _)| *pg == g).count();
+                let s0 = singles
+                    .iter()
+                    .position(|(sg, _)| *sg == g)
+                    .unwrap_or(singles.len());
+                let s1 = s0 + singles[s0..].iter().take_while(|(sg, _)| *sg == g).count();
+                WeightGroup {
+                    weight,
+                    pairs: (p0, p1),
+                    singles: (s0, s1),
+                }
+            })
+            .collect();
+        Self {
+            mirror,
+            groups,
+            pairs: pairs.into_iter().map(|(_, t)| t).collect(),
+            singles: singles.into_iter().map(|(_, t)| t).collect(),
+        }
+    }
+
+    /// Number of source rows a block reads (`n + 1` mirror, `2n + 1` general).
+    pub(crate) fn sources(&self, n: usize) -> usize {
+        if self.mirror {
+            n + 1
+        } else {
+            2 * n + 1
+        }
+    }
+
+    /// Fill `vsum` (n rows of `pw`) with the vertical pair sums the mirror plan
+    /// reads for output row y, and return the source rows. `p_prev` is zero-padded
+    /// by n on every side with row pitch `pw`.
+    #[inline(always)]
+    // Index loops: LLVM vectorises them where a three-way zip stays scalar.
+    #[allow(clippy::needless_range_loop)]
+    pub(crate) fn prepare_sources<'a>(
+        &self,
+        p_prev: &'a [f32],
+        pw: usize,
+        n: usize,
+        y: usize,
+        vsum: &'a mut [f32],
+        out: &mut [&'a [f32]; crate::params::MAX_KERNEL_SIZE],
+    ) {
+        let row = |r: usize| &p_prev[r * pw..(r + 1) * pw];
+        if self.mirror {
+            out[0] = row(y + n);
+            let mut rest: &'a mut [f32] = vsum;
+            for d in 1..=n {
+                let (this, tail) = rest.split_at_mut(pw);
+                let (above, below) = (row(y + n - d), row(y + n + d));
+                for c in 0..pw {
+                    this[c] = above[c] + below[c];
+                }
+                out[d] = this;
+                rest = tail;
+            }
+        } else {
+            for (r, slot) in out.iter_mut().enumerate().take(2 * n + 1) {
+                *slot = row(y + r);
+            }
         }
     }
 }
 
-/// I_f for output row `y` (seed 000 eq. 2): `out[x] = Σ w(di, dj)·P_{f−1}(y+di, x+dj)`
-/// with zero padding. `p_prev` is zero-padded by `n` on every side, row pitch `pw`.
-/// `scratch` holds `pw` values.
+/// I_f for the four blocks starting at column x (seed 000 eq. 2): the walk over
+/// the taps is shared by 4·BLOCK pixels. Written out by hand so that the eight
+/// accumulators stay in registers.
+///
+/// # Safety
+/// `taps` must be bound to rows holding ≥ x + 2n + 4·BLOCK values, and `L` must
+/// be supported by the CPU.
+#[inline(always)]
+pub(crate) unsafe fn inhibition_blocks4<L: Lanes>(
+    plan: &InhibitionPlan,
+    taps: &RowTaps,
+    x: usize,
+) -> [L; 4] {
+    let zero = L::splat(0.0);
+    let (mut i0, mut i1, mut i2, mut i3) = (zero, zero, zero, zero);
+    let (o1, o2, o3) = (x + BLOCK, x + 2 * BLOCK, x + 3 * BLOCK);
+    for g in &plan.groups {
+        let (mut a0, mut a1, mut a2, mut a3) = (zero, zero, zero, zero);
+        for &(pa, pb) in taps.pairs.get_unchecked(g.pairs.0..g.pairs.1) {
+            a0 = a0.add(L::load(pa.add(x)).add(L::load(pb.add(x))));
+            a1 = a1.add(L::load(pa.add(o1)).add(L::load(pb.add(o1))));
+            a2 = a2.add(L::load(pa.add(o2)).add(L::load(pb.add(o2))));
+            a3 = a3.add(L::load(pa.add(o3)).add(L::load(pb.add(o3))));
+        }
+        for &pa in taps.singles.get_unchecked(g.singles.0..g.singles.1) {
+            a0 = a0.add(L::load(pa.add(x)));
+            a1 = a1.add(L::load(pa.add(o1)));
+            a2 = a2.add(L::load(pa.add(o2)));
+            a3 = a3.add(L::load(pa.add(o3)));
+        }
+        let w = L::splat(g.weight);
+        i0 = i0.add(w.mul(a0));
+        i1 = i1.add(w.mul(a1));
+        i2 = i2.add(w.mul(a2));
+        i3 = i3.add(w.mul(a3));
+    }
+    [i0, i1, i2, i3]
+}
+
+/// I_f for the BLOCK pixels starting at column x; same order of operations per
+/// lane as [`inhibition_blocks4`], so both give the same bits.
+///
+/// # Safety
+/// As for [`inhibition_blocks4`] with one block.
+#[inline(always)]
+pub(crate) unsafe fn inhibition_block<L: Lanes>(
+    plan: &InhibitionPlan,
+    taps: &RowTaps,
+    x: usize,
+) -> L {
+    let zero = L::splat(0.0);
+    let mut inh = zero;
+    for g in &plan.groups {
+        let mut acc = zero;
+        for &(pa, pb) in taps.pairs.get_unchecked(g.pairs.0..g.pairs.1) {
+            acc = acc.add(L::load(pa.add(x)).add(L::load(pb.add(x))));
+        }
+        for &pa in taps.singles.get_unchecked(g.singles.0..g.singles.1) {
+            acc = acc.add(L::load(pa.add(x)));
+        }
+        inh = inh.add(L::splat(g.weight).mul(acc));
+    }
+    inh
+}
+
+/// S'_f for one block: S_f = |P_f| − |I_f|·W_I (seed 000 eqs. 4–5), kept where
+/// S_f ≥ T_r (eq. 6), else 0.
+#[inline(always)]
+pub(crate) unsafe fn summation_block<L: Lanes>(p: L, inh: L, w_i: L, t_r: L) -> L {
+    p.abs().sub(inh.abs().mul(w_i)).keep_ge(t_r)
+}
+
+/// The lanes of `v` as an array.
+#[inline(always)]
+pub(crate) unsafe fn to_array<L: Lanes>(v: L) -> [f32; BLOCK] {
+    let mut out = [0.0f32; BLOCK];
+    v.store(out.as_mut_ptr());
+    out
+}
+
+/// Blocks handled together in the main loop of [`fused_row`].
+const UNROLL: usize = 4;
+
+/// Σ S'_f over one row (eq. 7; S' ≥ 0 since T_r ≥ 0). `p_row` is the padded
+/// P_f row starting at image column 0 (it extends ≥ block_width(width)).
+/// Blocks past `width` read zero P and give S' = 0. When `s_out` is given, S'_f
+/// is stored there (the grouping layer needs it).
+///
+/// # Safety
+/// As for [`inhibition_blocks4`]; `p_row` must hold block_width(width) values.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn inhibition_row(
+pub(crate) unsafe fn fused_row<L: Lanes>(
     plan: &InhibitionPlan,
-    p_prev: &[f32],
-    pw: usize,
-    n: usize,
-    y: usize,
-    width: usize,
-    out: &mut [f32],
-    scratch: &mut [f32],
-) {
-    let out = &mut out[..width];
-    out.fill(0.0);
-    let padded_row = |r: usize| &p_prev[r * pw..(r + 1) * pw];
-    match plan {
-        InhibitionPlan::Mirror { rows } => {
-            for (di, terms) in rows {
-                let v: &[f32] = if *di == 0 {
-                    padded_row(y + n)
-                } else {
-                    let (above, below) = (padded_row(y + n - di), padded_row(y + n + di));
-                    for ((s, a), b) in scratch.iter_mut().zip(above).zip(below) {
-                        *s = a + b;
-                    }
-                    &scratch[..pw]
-                };
-                for &(k, w) in terms {
-                    if k == 0 {
-                        for (o, c) in out.iter_mut().zip(&v[n..n + width]) {
-                            *o += w * c;
-                        }
-                    } else {
-                        let left = &v[n - k..n - k + width];
-                        let right = &v[n + k..n + k + width];
-                        for ((o, l), r) in out.iter_mut().zip(left).zip(right) {
-                            *o += w * (l + r);
-                        }
-                    }
-                }
-            }
-        }
-        InhibitionPlan::General { taps } => {
-            for &(di, dj, w) in taps {
-                let r = (y + n).wrapping_add_signed(di);
-                let c0 = n.wrapping_add_signed(dj);
-                let src = &padded_row(r)[c0..c0 + width];
-                for (o, s) in out.iter_mut().zip(src) {
-                    *o += w * s;
-                }
-            }
-        }
-    }
-}
-
-/// S_f = |P_f| − |I_f|·W_I (seed 000 eqs. 4–5) and S'_f = S_f if S_f ≥ T_r else 0
-/// (eq. 6); returns Σ S'_f over the row (eq. 7; S' ≥ 0 since T_r ≥ 0). When
-/// `s_out` is given, S'_f is stored there (the grouping layer needs it).
-#[inline(always)]
-pub(crate) fn summation_row(
+    taps: &RowTaps,
     p_row: &[f32],
-    inh_row: &[f32],
+    width: usize,
     w_i: f32,
     t_r: f32,
     s_out: Option<&mut [f32]>,
 ) -> f32 {
-    let width = p_row.len();
-    let inh_row = &inh_row[..width];
-    let pass = |p: f32, i: f32| {
-        let s = p.abs() - i.abs() * w_i;
-        if s >= t_r {
-            s
-        } else {
-            0.0
-        }
-    };
     match s_out {
-        None => {
-            let mut acc = [0.0f32; LANES];
-            let pc = p_row.chunks_exact(LANES);
-            let ic = inh_row.chunks_exact(LANES);
-            let (p_tail, i_tail) = (pc.remainder(), ic.remainder());
-            for (p, i) in pc.zip(ic) {
-                for l in 0..LANES {
-                    acc[l] += pass(p[l], i[l]);
-                }
-            }
-            let mut tail = 0.0f32;
-            for (p, i) in p_tail.iter().zip(i_tail) {
-                tail += pass(*p, *i);
-            }
-            acc.iter().sum::<f32>() + tail
-        }
-        Some(s_out) => {
-            let s_out = &mut s_out[..width];
-            for ((s, p), i) in s_out.iter_mut().zip(p_row).zip(inh_row) {
-                *s = pass(*p, *i);
-            }
-            lane_sum(s_out)
-        }
+        None => fused_row_impl::<L, false>(plan, taps, p_row, width, w_i, t_r, &mut []),
+        Some(out) => fused_row_impl::<L, true>(plan, taps, p_row, width, w_i, t_r, out),
     }
 }
 
-/// Raw S_f = |P_f| − |I_f|·W_I, unthresholded (for `layers()`).
-pub(crate) fn raw_summation_row(p_row: &[f32], inh_row: &[f32], w_i: f32, s_out: &mut [f32]) {
-    for ((s, p), i) in s_out.iter_mut().zip(p_row).zip(inh_row) {
-        *s = p.abs() - i.abs() * w_i;
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn fused_row_impl<L: Lanes, const STORE: bool>(
+    plan: &InhibitionPlan,
+    taps: &RowTaps,
+    p_row: &[f32],
+    width: usize,
+    w_i: f32,
+    t_r: f32,
+    s_out: &mut [f32],
+) -> f32 {
+    let bw = block_width(width);
+    debug_assert!(p_row.len() >= bw);
+    debug_assert!(!STORE || s_out.len() >= width);
+    let (wi, tr) = (L::splat(w_i), L::splat(t_r));
+    let store = |x: usize, s: L, out: &mut [f32]| {
+        if STORE {
+            if x + BLOCK <= width {
+                s.store(out.as_mut_ptr().add(x));
+            } else {
+                out[x..width].copy_from_slice(&to_array(s)[..width - x]);
+            }
+        }
+    };
+    // One running total per block position keeps the summation order fixed.
+    let zero = L::splat(0.0);
+    let (mut t0, mut t1, mut t2, mut t3) = (zero, zero, zero, zero);
+    let mut x = 0;
+    while x + UNROLL * BLOCK <= bw {
+        let [i0, i1, i2, i3] = inhibition_blocks4::<L>(plan, taps, x);
+        let p = p_row.as_ptr().add(x);
+        let s0 = summation_block(L::load(p), i0, wi, tr);
+        let s1 = summation_block(L::load(p.add(BLOCK)), i1, wi, tr);
+        let s2 = summation_block(L::load(p.add(2 * BLOCK)), i2, wi, tr);
+        let s3 = summation_block(L::load(p.add(3 * BLOCK)), i3, wi, tr);
+        t0 = t0.add(s0);
+        t1 = t1.add(s1);
+        t2 = t2.add(s2);
+        t3 = t3.add(s3);
+        store(x, s0, s_out);
+        store(x + BLOCK, s1, s_out);
+        store(x + 2 * BLOCK, s2, s_out);
+        store(x + 3 * BLOCK, s3, s_out);
+        x += UNROLL * BLOCK;
     }
+    while x < bw {
+        let i = inhibition_block::<L>(plan, taps, x);
+        let s = summation_block(L::load(p_row.as_ptr().add(x)), i, wi, tr);
+        t0 = t0.add(s);
+        store(x, s, s_out);
+        x += BLOCK;
+    }
+    let mut sum = 0.0f32;
+    for t in [t0, t1, t2, t3] {
+        sum += to_array(t).iter().sum::<f32>();
+    }
+    sum
 }
 
 /// Σ|x| in a fixed lane order.
 #[inline(always)]
 pub(crate) fn lane_abs_sum(x: &[f32]) -> f32 {
-    let mut acc = [0.0f32; LANES];
-    let chunks = x.chunks_exact(LANES);
+    let mut acc = [0.0f32; BLOCK];
+    let chunks = x.chunks_exact(BLOCK);
     let tail: f32 = chunks.remainder().iter().map(|v| v.abs()).sum();
     for c in chunks {
-        for l in 0..LANES {
+        for l in 0..BLOCK {
             acc[l] += c[l].abs();
         }
     }
@@ -189,11 +379,11 @@ pub(crate) fn lane_abs_sum(x: &[f32]) -> f32 {
 /// Σx in a fixed lane order.
 #[inline(always)]
 pub(crate) fn lane_sum(x: &[f32]) -> f32 {
-    let mut acc = [0.0f32; LANES];
-    let chunks = x.chunks_exact(LANES);
+    let mut acc = [0.0f32; BLOCK];
+    let chunks = x.chunks_exact(BLOCK);
     let tail: f32 = chunks.remainder().iter().sum();
     for c in chunks {
-        for l in 0..LANES {
+        for l in 0..BLOCK {
             acc[l] += c[l];
         }
     }

@@ -20,6 +20,7 @@ mod frame;
 mod inhibition;
 mod params;
 mod pipeline;
+mod simd;
 
 pub use batch::LgmdBatch;
 pub use binocular::{half_width, BinocularLgmd};

@@ -4,9 +4,15 @@
 use crate::error::LgmdError;
 use crate::frame::{FrameRef, Pixel};
 use crate::inhibition::{
-    inhibition_row, lane_abs_sum, lane_sum, raw_summation_row, summation_row, InhibitionPlan,
+    block_width, fused_row, inhibition_block, lane_abs_sum, lane_sum, summation_block, to_array,
+    InhibitionPlan, RowTaps, BLOCK,
 };
-use crate::params::LgmdParams;
+use crate::params::{LgmdParams, MAX_KERNEL_SIZE};
+use crate::simd::Lanes;
+#[cfg(not(target_arch = "x86_64"))]
+use crate::simd::Scalar as Portable;
+#[cfg(target_arch = "x86_64")]
+use crate::simd::{Avx2, Sse2 as Portable};
 
 /// The layers of the last step, full frames, row-major (height × width).
 #[derive(Clone, Debug, PartialEq)]
@@ -34,7 +40,7 @@ pub struct Lgmd {
     width: usize,
     /// Kernel radius n; the P buffers are padded by n on every side.
     n: usize,
-    /// Padded row pitch, width + 2n.
+    /// Padded row pitch: width rounded up to whole blocks, + 2n.
     pw: usize,
     prev_frame: Vec<f32>,
     /// history[0] = P_f, history[1] = P_{f−1}, ... (padded, zero borders).
@@ -43,8 +49,8 @@ pub struct Lgmd {
     s_buf: Vec<f32>,
     /// Ce_f, stored only when grouping is on.
     ce_buf: Vec<f32>,
-    inh_row: Vec<f32>,
-    scratch: Vec<f32>,
+    /// Vertical pair sums of P_{f−1} rows for the current output row (n rows).
+    vsum: Vec<f32>,
     frames_seen: u64,
     /// Σ|P_f| of the last step, so that the next step's FFI needs no extra pass.
     last_abs_p_sum: f64,
@@ -68,7 +74,7 @@ impl Lgmd {
             return Err(LgmdError::param("width", "must be ≥ 1".into()));
         }
         let n = params.radius();
-        let pw = width + 2 * n;
+        let pw = block_width(width) + 2 * n;
         let padded = (height + 2 * n) * pw;
         let history_len = 1 + params.persistence.len().max(1);
         let grid = if params.grouping { height * width } else { 0 };
@@ -82,8 +88,7 @@ impl Lgmd {
             history: vec![vec![0.0; padded]; history_len],
             s_buf: vec![0.0; grid],
             ce_buf: vec![0.0; grid],
-            inh_row: vec![0.0; width],
-            scratch: vec![0.0; pw],
+            vsum: vec![0.0; n * pw],
             frames_seen: 0,
             last_abs_p_sum: 0.0,
             excitation: 0.0,
@@ -189,17 +194,22 @@ impl Lgmd {
             // SAFETY: use_avx2 is only true when the CPU reported AVX2 at run time.
             return unsafe { self.step_avx2(frame) };
         }
-        self.step_impl(frame)
+        // SAFETY: the portable lanes are SSE2 (baseline on x86-64) or plain arrays.
+        unsafe { self.step_impl::<T, Portable>(frame) }
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     unsafe fn step_avx2<T: Pixel>(&mut self, frame: FrameRef<'_, T>) -> f64 {
-        self.step_impl(frame)
+        self.step_impl::<T, Avx2>(frame)
     }
 
+    /// # Safety
+    /// `L` must be supported by the running CPU.
     #[inline(always)]
-    fn step_impl<T: Pixel>(&mut self, frame: FrameRef<'_, T>) -> f64 {
+    // Index loops: LLVM vectorises them where a three-way zip stays scalar.
+    #[allow(clippy::needless_range_loop)]
+    unsafe fn step_impl<T: Pixel, L: Lanes>(&mut self, frame: FrameRef<'_, T>) -> f64 {
         let (h, w, n, pw) = (self.height, self.width, self.n, self.pw);
         if self.frames_seen == 0 {
             for y in 0..h {
@@ -222,20 +232,26 @@ impl Lgmd {
         let suppressed = self.params.ffi_threshold.is_some_and(|t| ffi >= t as f64);
         let grouping = self.params.grouping;
         let (w_i, t_r) = (self.params.w_i, self.params.threshold);
-        let (current, older) = self.history.split_first_mut().expect("history has ≥ 2 buffers");
+        let (current, older) = self
+            .history
+            .split_first_mut()
+            .expect("history has ≥ 2 buffers");
         let p_prev: &[f32] = &older[0];
         let persistence = &self.params.persistence;
         let mut abs_p_sum = 0.0f64;
         let mut s_sum = 0.0f64;
+        let mut taps = RowTaps::new();
         for y in 0..h {
             // Photoreceptor row: P_f = L_f − L_{f−1} + Σ p_i·P_{f−i} (eq. 1).
             let row_start = (y + n) * pw + n;
             let p_row = &mut current[row_start..row_start + w];
             let prev = &mut self.prev_frame[y * w..(y + 1) * w];
-            for ((p, l_prev), l) in p_row.iter_mut().zip(prev.iter_mut()).zip(frame.row(y)) {
-                let l = l.to_f32();
-                *p = l - *l_prev;
-                *l_prev = l;
+            let src = frame.row(y);
+            let (p_row, prev, src) = (&mut p_row[..w], &mut prev[..w], &src[..w]);
+            for x in 0..w {
+                let l = src[x].to_f32();
+                p_row[x] = l - prev[x];
+                prev[x] = l;
             }
             for (coef, past) in persistence.iter().zip(older.iter()) {
                 for (p, q) in p_row.iter_mut().zip(&past[row_start..row_start + w]) {
@@ -246,18 +262,13 @@ impl Lgmd {
             if suppressed {
                 continue;
             }
-            inhibition_row(
-                &self.plan,
-                p_prev,
-                pw,
-                n,
-                y,
-                w,
-                &mut self.inh_row,
-                &mut self.scratch,
-            );
+            let mut sources: [&[f32]; MAX_KERNEL_SIZE] = [&[]; MAX_KERNEL_SIZE];
+            self.plan
+                .prepare_sources(p_prev, pw, n, y, &mut self.vsum, &mut sources);
             let s_out = grouping.then(|| &mut self.s_buf[y * w..(y + 1) * w]);
-            s_sum += summation_row(p_row, &self.inh_row, w_i, t_r, s_out) as f64;
+            let p_row = &current[row_start..(y + n + 1) * pw];
+            taps.bind(&self.plan, &sources[..self.plan.sources(n)]);
+            s_sum += fused_row::<L>(&self.plan, &taps, p_row, w, w_i, t_r, s_out) as f64;
         }
         self.last_abs_p_sum = abs_p_sum;
         let excitation = if suppressed {
@@ -318,23 +329,36 @@ impl Lgmd {
         let mut i = vec![0.0f32; h * w];
         let mut s = vec![0.0f32; h * w];
         let mut s_thr = vec![0.0f32; h * w];
-        let mut scratch = vec![0.0f32; pw];
+        let mut vsum = vec![0.0f32; n * pw];
         if self.frames_seen >= 2 {
             let (current, prev) = (&self.history[0], &self.history[1]);
+            let (w_i, t_r) = (self.params.w_i, self.params.threshold);
             for y in 0..h {
                 let row_start = (y + n) * pw + n;
-                let p_row = &current[row_start..row_start + w];
-                p[y * w..(y + 1) * w].copy_from_slice(p_row);
-                let i_row = &mut i[y * w..(y + 1) * w];
-                inhibition_row(&self.plan, prev, pw, n, y, w, i_row, &mut scratch);
-                raw_summation_row(p_row, i_row, self.params.w_i, &mut s[y * w..(y + 1) * w]);
-                summation_row(
-                    p_row,
-                    i_row,
-                    self.params.w_i,
-                    self.params.threshold,
-                    Some(&mut s_thr[y * w..(y + 1) * w]),
-                );
+                let p_row = &current[row_start..(y + n + 1) * pw];
+                let mut sources: [&[f32]; MAX_KERNEL_SIZE] = [&[]; MAX_KERNEL_SIZE];
+                self.plan
+                    .prepare_sources(prev, pw, n, y, &mut vsum, &mut sources);
+                let mut taps = RowTaps::new();
+                taps.bind(&self.plan, &sources[..self.plan.sources(n)]);
+                for x in (0..w).step_by(BLOCK) {
+                    let m = BLOCK.min(w - x);
+                    // SAFETY: padded rows (see fused_row); Portable lanes run anywhere.
+                    let (inh, pb, thr) = unsafe {
+                        let inh = inhibition_block::<Portable>(&self.plan, &taps, x);
+                        let pv = Portable::load(p_row.as_ptr().add(x));
+                        let thr =
+                            summation_block(pv, inh, Portable::splat(w_i), Portable::splat(t_r));
+                        (to_array(inh), to_array(pv), to_array(thr))
+                    };
+                    let o = y * w + x;
+                    p[o..o + m].copy_from_slice(&pb[..m]);
+                    i[o..o + m].copy_from_slice(&inh[..m]);
+                    s_thr[o..o + m].copy_from_slice(&thr[..m]);
+                    for l in 0..m {
+                        s[o + l] = pb[l].abs() - inh[l].abs() * w_i;
+                    }
+                }
             }
         }
         let g = self.params.grouping.then(|| {
@@ -360,6 +384,7 @@ impl Lgmd {
 }
 
 /// out = 3×3 mean of `src` with zero padding (Ce of the grouping layer, w_e = 1/9).
+#[allow(clippy::needless_range_loop)]
 fn box_mean_3x3(src: &[f32], h: usize, w: usize, out: &mut [f32]) {
     let ninth = 1.0f32 / 9.0;
     for y in 0..h {

@@ -1,0 +1,160 @@
+//! Eight f32 lanes with three implementations: AVX2 (picked at run time),
+//! SSE2 (the x86-64 baseline) and plain arrays elsewhere. Every operation is a
+//! single IEEE add, sub, mul, and/andnot or compare per lane, never a fused
+//! multiply-add, so all three give the same bits.
+//!
+//! The methods are `unsafe`: loads and stores take raw pointers (the callers
+//! guarantee 8 readable/writable floats), and the AVX2 methods may only run on
+//! CPUs that report AVX2 — they are only reached through
+//! `Lgmd::step_avx2`, which is only called after `is_x86_feature_detected!`.
+
+pub(crate) trait Lanes: Copy {
+    unsafe fn splat(v: f32) -> Self;
+    unsafe fn load(ptr: *const f32) -> Self;
+    unsafe fn store(self, ptr: *mut f32);
+    unsafe fn add(self, o: Self) -> Self;
+    unsafe fn sub(self, o: Self) -> Self;
+    unsafe fn mul(self, o: Self) -> Self;
+    unsafe fn abs(self) -> Self;
+    /// self where self ≥ t, else 0.
+    unsafe fn keep_ge(self, t: Self) -> Self;
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use x86::{Avx2, Sse2};
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::Lanes;
+    use std::arch::x86_64::*;
+
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx2(__m256);
+
+    impl Lanes for Avx2 {
+        #[inline(always)]
+        unsafe fn splat(v: f32) -> Self {
+            Self(_mm256_set1_ps(v))
+        }
+        #[inline(always)]
+        unsafe fn load(ptr: *const f32) -> Self {
+            Self(_mm256_loadu_ps(ptr))
+        }
+        #[inline(always)]
+        unsafe fn store(self, ptr: *mut f32) {
+            _mm256_storeu_ps(ptr, self.0)
+        }
+        #[inline(always)]
+        unsafe fn add(self, o: Self) -> Self {
+            Self(_mm256_add_ps(self.0, o.0))
+        }
+        #[inline(always)]
+        unsafe fn sub(self, o: Self) -> Self {
+            Self(_mm256_sub_ps(self.0, o.0))
+        }
+        #[inline(always)]
+        unsafe fn mul(self, o: Self) -> Self {
+            Self(_mm256_mul_ps(self.0, o.0))
+        }
+        #[inline(always)]
+        unsafe fn abs(self) -> Self {
+            Self(_mm256_andnot_ps(_mm256_set1_ps(-0.0), self.0))
+        }
+        #[inline(always)]
+        unsafe fn keep_ge(self, t: Self) -> Self {
+            Self(_mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GE_OQ>(self.0, t.0),
+                self.0,
+            ))
+        }
+    }
+
+    #[derive(Clone, Copy)]
+    pub(crate) struct Sse2(__m128, __m128);
+
+    impl Lanes for Sse2 {
+        #[inline(always)]
+        unsafe fn splat(v: f32) -> Self {
+            Self(_mm_set1_ps(v), _mm_set1_ps(v))
+        }
+        #[inline(always)]
+        unsafe fn load(ptr: *const f32) -> Self {
+            Self(_mm_loadu_ps(ptr), _mm_loadu_ps(ptr.add(4)))
+        }
+        #[inline(always)]
+        unsafe fn store(self, ptr: *mut f32) {
+            _mm_storeu_ps(ptr, self.0);
+            _mm_storeu_ps(ptr.add(4), self.1);
+        }
+        #[inline(always)]
+        unsafe fn add(self, o: Self) -> Self {
+            Self(_mm_add_ps(self.0, o.0), _mm_add_ps(self.1, o.1))
+        }
+        #[inline(always)]
+        unsafe fn sub(self, o: Self) -> Self {
+            Self(_mm_sub_ps(self.0, o.0), _mm_sub_ps(self.1, o.1))
+        }
+        #[inline(always)]
+        unsafe fn mul(self, o: Self) -> Self {
+            Self(_mm_mul_ps(self.0, o.0), _mm_mul_ps(self.1, o.1))
+        }
+        #[inline(always)]
+        unsafe fn abs(self) -> Self {
+            let m = _mm_set1_ps(-0.0);
+            Self(_mm_andnot_ps(m, self.0), _mm_andnot_ps(m, self.1))
+        }
+        #[inline(always)]
+        unsafe fn keep_ge(self, t: Self) -> Self {
+            Self(
+                _mm_and_ps(_mm_cmpge_ps(self.0, t.0), self.0),
+                _mm_and_ps(_mm_cmpge_ps(self.1, t.1), self.1),
+            )
+        }
+    }
+}
+
+/// Plain arrays, for targets without the x86 paths.
+#[allow(dead_code)]
+#[derive(Clone, Copy)]
+pub(crate) struct Scalar([f32; 8]);
+
+impl Lanes for Scalar {
+    #[inline(always)]
+    unsafe fn splat(v: f32) -> Self {
+        Self([v; 8])
+    }
+    #[inline(always)]
+    unsafe fn load(ptr: *const f32) -> Self {
+        Self(std::ptr::read_unaligned(ptr as *const [f32; 8]))
+    }
+    #[inline(always)]
+    unsafe fn store(self, ptr: *mut f32) {
+        std::ptr::write_unaligned(ptr as *mut [f32; 8], self.0)
+    }
+    #[inline(always)]
+    unsafe fn add(self, o: Self) -> Self {
+        Self(std::array::from_fn(|l| self.0[l] + o.0[l]))
+    }
+    #[inline(always)]
+    unsafe fn sub(self, o: Self) -> Self {
+        Self(std::array::from_fn(|l| self.0[l] - o.0[l]))
+    }
+    #[inline(always)]
+    unsafe fn mul(self, o: Self) -> Self {
+        Self(std::array::from_fn(|l| self.0[l] * o.0[l]))
+    }
+    #[inline(always)]
+    unsafe fn abs(self) -> Self {
+        Self(self.0.map(f32::abs))
+    }
+    #[inline(always)]
+    unsafe fn keep_ge(self, t: Self) -> Self {
+        Self(std::array::from_fn(|l| {
+            if self.0[l] >= t.0[l] {
+                self.0[l]
+            } else {
+                0.0
+            }
+        }))
+    }
+}
