@@ -1,13 +1,13 @@
 """Type stubs of the compiled core (crates/py). Kept honest by ``mypy.stubtest``."""
 
-from typing import Any, ClassVar, final
+from typing import Any, ClassVar, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
 
 __version__: str
 
-Frame = npt.NDArray[np.uint8] | npt.NDArray[np.float32]
+_Frame: TypeAlias = npt.NDArray[np.uint8] | npt.NDArray[np.float32]
 
 @final
 class LgmdParams:
@@ -61,9 +61,10 @@ class LgmdParams:
     def spike_threshold(self) -> float | None: ...
     @property
     def n_ts(self) -> int: ...
-    def __eq__(self, other: object) -> bool: ...
-    def __ne__(self, other: object) -> bool: ...
+    def __eq__(self, value: object, /) -> bool: ...
+    def __ne__(self, value: object, /) -> bool: ...
 
+@final
 class Lgmd:
     """One LGMD looming detector (seed 000 eqs. 1–8; Yue & Rind 2006 with its preset).
 
@@ -73,7 +74,7 @@ class Lgmd:
     """
 
     def __new__(cls, height: int, width: int, params: LgmdParams | None = None) -> Lgmd: ...
-    def step(self, frame: Frame) -> float: ...
+    def step(self, frame: _Frame) -> float: ...
     def reset(self) -> None: ...
     def layers(self) -> dict[str, npt.NDArray[np.float32]]:
         """Last ``P``, ``I``, ``S`` (before T_r) and, with grouping, ``G`` as (H, W) arrays."""
@@ -98,6 +99,7 @@ class Lgmd:
     @property
     def params(self) -> LgmdParams: ...
 
+@final
 class BinocularLgmd:
     """Two LGMDs on the left columns ``[0, hw)`` and right columns ``[W − hw, W)`` of
     one frame, hw = round(W·(1 + overlap)/2) (seed 000 §4: overlap 0.10)."""
@@ -105,7 +107,7 @@ class BinocularLgmd:
     def __new__(
         cls, height: int, width: int, params: LgmdParams | None = None, overlap: float = 0.10
     ) -> BinocularLgmd: ...
-    def step(self, frame: Frame) -> tuple[float, float]: ...
+    def step(self, frame: _Frame) -> tuple[float, float]: ...
     def reset(self) -> None: ...
     def layers(
         self,
@@ -125,6 +127,7 @@ class BinocularLgmd:
     @property
     def params(self) -> LgmdParams: ...
 
+@final
 class LgmdBatch:
     """N independent LGMDs stepped on an (N, H, W) stack in one call, parallel over cores."""
 

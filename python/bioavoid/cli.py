@@ -9,13 +9,12 @@ import sys
 from collections.abc import Sequence
 
 from bioavoid import __version__
+from bioavoid.commands import CliError
+
+__all__ = ["CliError", "build_parser", "main"]
 
 #: Modules under bioavoid.commands that add subcommands (one per command group).
 COMMAND_MODULES = ["lgmd"]
-
-
-class CliError(Exception):
-    """An error worth one line on stderr and a non-zero exit, without a traceback."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -33,6 +32,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
+    # `lgmd stimuli` shares its first word with `lgmd VIDEO`; route it to its parser.
+    if args_list[:2] == ["lgmd", "stimuli"]:
+        args_list = ["lgmd-stimuli", *args_list[2:]]
     parser = build_parser()
     args = parser.parse_args(args_list)
     try:
