@@ -384,26 +384,33 @@ impl Lgmd {
 }
 
 /// out = 3×3 mean of `src` with zero padding (Ce of the grouping layer, w_e = 1/9).
+/// Separable: vertical 3-sums into `out`, then horizontal 3-sums in place.
 #[allow(clippy::needless_range_loop)]
 fn box_mean_3x3(src: &[f32], h: usize, w: usize, out: &mut [f32]) {
-    let ninth = 1.0f32 / 9.0;
     for y in 0..h {
-        let out_row = &mut out[y * w..(y + 1) * w];
-        out_row.fill(0.0);
-        for r in y.saturating_sub(1)..(y + 2).min(h) {
-            let src_row = &src[r * w..(r + 1) * w];
+        let row = &mut out[y * w..(y + 1) * w];
+        row.copy_from_slice(&src[y * w..(y + 1) * w]);
+        if y > 0 {
+            let above = &src[(y - 1) * w..y * w];
             for x in 0..w {
-                let lo = x.saturating_sub(1);
-                let hi = (x + 2).min(w);
-                let mut acc = 0.0f32;
-                for v in &src_row[lo..hi] {
-                    acc += v;
-                }
-                out_row[x] += acc;
+                row[x] += above[x];
             }
         }
-        for v in out_row.iter_mut() {
-            *v *= ninth;
+        if y + 1 < h {
+            let below = &src[(y + 1) * w..(y + 2) * w];
+            for x in 0..w {
+                row[x] += below[x];
+            }
+        }
+        // Horizontal pass: left neighbour of x is the previous column's value
+        // before it was overwritten, kept in `left`.
+        let ninth = 1.0f32 / 9.0;
+        let mut left = 0.0f32;
+        for x in 0..w {
+            let centre = row[x];
+            let right = if x + 1 < w { row[x + 1] } else { 0.0 };
+            row[x] = (left + centre + right) * ninth;
+            left = centre;
         }
     }
 }

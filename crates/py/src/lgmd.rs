@@ -324,7 +324,8 @@ fn layers_dict<'py>(py: Python<'py>, det: &core::Lgmd) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
-/// One LGMD looming detector (seed 000 eqs. 1–8).
+/// One LGMD looming detector: seed 000 eqs. (1)–(8), or the Yue & Rind (2006)
+/// model with persistence, grouping, FFI and spikes when its preset asks for them.
 #[pyclass(name = "Lgmd", module = "bioavoid._core")]
 pub struct PyLgmd {
     inner: core::Lgmd,
@@ -343,7 +344,8 @@ impl PyLgmd {
         Ok(Self { inner })
     }
 
-    /// Feed one (H, W) uint8 or float32 frame (grey levels); returns u_f.
+    /// Feed one (H, W) uint8 or float32 frame (grey levels); returns
+    /// u_f = 1/(1 + exp(−U_f/n_cell)) (seed 000 eq. 8). The first frame returns 0.5.
     fn step(&mut self, py: Python<'_>, frame: &Bound<'_, PyAny>) -> PyResult<f64> {
         let arg = borrow_frames("frame", frame, 2)?;
         let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
@@ -435,7 +437,7 @@ impl PyBinocularLgmd {
         Ok(Self { inner })
     }
 
-    /// Feed one (H, W) frame; returns (u_left, u_right).
+    /// Feed one (H, W) frame; returns (u_left, u_right), each seed 000 eq. (8) on its half.
     fn step(&mut self, py: Python<'_>, frame: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
         let arg = borrow_frames("frame", frame, 2)?;
         let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
