@@ -89,6 +89,10 @@ def test_layers_match_the_reference() -> None:
         for name in ("P", "I", "S"):
             np.testing.assert_allclose(layers[name], slow.layers[name], rtol=1e-5, atol=1e-3)
         assert ("G" in layers) == params.grouping
+        if params.grouping:
+            np.testing.assert_allclose(layers["G"], slow.layers["G"], rtol=1e-4, atol=1e-2)
+            assert fast.excitation > 0
+            assert layers["G"].sum() == pytest.approx(fast.excitation, rel=1e-4)
 
 
 def test_first_frame_is_one_half_and_static_scene_stays_quiet() -> None:

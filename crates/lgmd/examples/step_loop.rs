@@ -20,7 +20,12 @@ fn main() {
             *v = (state >> 56) as u8;
         }
     }
-    let mut lgmd = Lgmd::new(h, w, LgmdParams::preset(preset).expect("preset")).unwrap();
+    let mut params = LgmdParams::preset(preset).expect("preset");
+    // Optional 5th argument "photoreceptor": FFI always on, so only P is computed.
+    if args.get(5).map(String::as_str) == Some("photoreceptor") {
+        params.ffi_threshold = Some(0.0);
+    }
+    let mut lgmd = Lgmd::new(h, w, params).unwrap();
     let mut total = 0.0;
     for k in 0..steps {
         total += lgmd
