@@ -127,6 +127,9 @@ def test_non_finite_frame_is_rejected_and_state_kept() -> None:
     bad[3, 4] = np.inf
     with pytest.raises(ValueError, match="non-finite"):
         lgmd.step(bad)
+    bad[3, 4] = 3e38  # finite, but would overflow the float32 sums
+    with pytest.raises(ValueError, match="beyond"):
+        lgmd.step(bad)
     assert lgmd.frames_seen == 1
 
 

@@ -2,6 +2,10 @@
 
 use crate::error::LgmdError;
 
+/// Largest |grey level| a float frame may hold. Frames are grey levels (0–255 for
+/// 8-bit sources); the bound keeps every float32 sum of the pipeline finite.
+pub const MAX_ABS_PIXEL: f32 = 1.0e6;
+
 /// A pixel type the pipeline accepts. Values are grey levels (0–255 for `u8`;
 /// `f32` frames are taken in the same units, never rescaled).
 pub trait Pixel: Copy + Send + Sync + 'static {
@@ -107,26 +111,37 @@ impl<'a, T: Pixel> FrameRef<'a, T> {
         }
     }
 
-    /// Fail if any pixel is NaN or infinite (only checked for float pixels).
+    /// Fail if any pixel is NaN, infinite or beyond ±[`MAX_ABS_PIXEL`] (only
+    /// checked for float pixels).
+    #[allow(clippy::eq_op)] // x − x is the NaN/inf probe
     pub fn check_finite(&self, name: &'static str) -> Result<(), LgmdError> {
         if !T::CAN_BE_NONFINITE {
             return Ok(());
         }
         for y in 0..self.height {
-            // x − x is NaN exactly for NaN and ±inf; summing keeps the loop branch-free.
-            let probe: f32 = self
-                .row(y)
-                .iter()
-                .fold(0.0f32, |acc, v| acc + (v.to_f32() - v.to_f32()));
-            if probe.is_nan() {
+            // max|x| is NaN-blind, so NaN is caught by x − x (NaN for NaN and ±inf).
+            let (probe, max_abs) = self.row(y).iter().fold((0.0f32, 0.0f32), |(acc, m), v| {
+                let v = v.to_f32();
+                (acc + (v - v), m.max(v.abs()))
+            });
+            if probe.is_nan() || max_abs > MAX_ABS_PIXEL {
                 let x = self
                     .row(y)
                     .iter()
-                    .position(|v| !v.to_f32().is_finite())
+                    .position(|v| {
+                        let v = v.to_f32();
+                        !v.is_finite() || v.abs() > MAX_ABS_PIXEL
+                    })
                     .unwrap_or(0);
+                let value = self.row(y)[x].to_f32();
+                let what = if value.is_finite() {
+                    format!("the value {value} (beyond ±{MAX_ABS_PIXEL:e} grey levels)")
+                } else {
+                    format!("a non-finite value ({value})")
+                };
                 return Err(LgmdError::input(
                     name,
-                    format!("contains a non-finite value at row {y}, column {x}"),
+                    format!("contains {what} at row {y}, column {x}"),
                 ));
             }
         }

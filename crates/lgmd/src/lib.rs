@@ -25,7 +25,7 @@ mod simd;
 pub use batch::LgmdBatch;
 pub use binocular::{half_width, BinocularLgmd};
 pub use error::LgmdError;
-pub use frame::{FrameRef, Pixel};
+pub use frame::{FrameRef, Pixel, MAX_ABS_PIXEL};
 pub use params::{LgmdParams, MAX_KERNEL_SIZE, MAX_PERSISTENCE};
 pub use pipeline::{Layers, Lgmd};
 
