@@ -1,0 +1,299 @@
+"""Cluttered lab arenas for the hexapod, built with ``mujoco.MjSpec`` from a seed.
+
+Like seed 000's laboratory (Fig. 5b): a walled room with tables on thin legs,
+chairs, boxes, a low-textured wooden barrier, and far-background clutter
+(shelves, posters, door frames) so distant edges reach the LGMD as they did on
+the real robot. Textures, colours and lights vary with the seed.
+
+Training and evaluation layouts come from disjoint seed ranges: ``family="train"``
+maps seed k to layout k, ``family="eval"`` to layout EVAL_OFFSET + k, so no
+evaluation layout is ever one used to collect training data.
+
+Status: groundwork for the seed 000 closed-loop issue (the robot stands and the
+camera renders; walking arrives with the gait integration).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from bioavoid.stimuli import pink_noise
+
+__all__ = ["EVAL_OFFSET", "Arena", "Obstacle", "build_arena", "hexapod_xml_path"]
+
+#: Layout seeds of the evaluation family start here; training seeds stay below it.
+EVAL_OFFSET = 1_000_000
+#: Collision bits: robot geoms are contype 2 / conaffinity 1, the world the reverse,
+#: so the robot touches the world but never itself.
+WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
+#: Radius around the start kept free of obstacles (m).
+START_CLEARANCE = 0.6
+
+
+def hexapod_xml_path() -> Path:
+    """The robot's MJCF, shipped inside the package."""
+    return Path(str(resources.files("bioavoid") / "sims" / "hexapod" / "hexapod.xml"))
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A footprint in the plane (for the expert, maps and nearest-distance)."""
+
+    kind: str
+    x: float
+    y: float
+    radius: float  # bounding circle of the footprint (m)
+    geoms: tuple[str, ...]
+
+
+@dataclass
+class Arena:
+    spec: mujoco.MjSpec
+    seed: int
+    family: str
+    half_size: tuple[float, float]
+    obstacles: list[Obstacle] = field(default_factory=list)
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)  # x, y, yaw
+
+    def compile(self) -> mujoco.MjModel:
+        return self.spec.compile()
+
+
+#: Indoor palettes (RGB in [0, 1]) the materials are drawn from, jittered per seed.
+PALETTES = {
+    "floor": [(0.55, 0.55, 0.55), (0.62, 0.56, 0.48), (0.40, 0.42, 0.45), (0.70, 0.68, 0.62)],
+    "wall": [(0.85, 0.84, 0.80), (0.78, 0.80, 0.82), (0.88, 0.85, 0.76), (0.70, 0.74, 0.72)],
+    "wood": [(0.55, 0.38, 0.22), (0.66, 0.50, 0.32), (0.45, 0.30, 0.18), (0.75, 0.62, 0.45)],
+    "object": [
+        (0.60, 0.47, 0.30),
+        (0.20, 0.25, 0.45),
+        (0.50, 0.10, 0.10),
+        (0.30, 0.30, 0.30),
+        (0.85, 0.85, 0.85),
+        (0.15, 0.35, 0.20),
+    ],
+}
+
+
+def _texture(
+    spec: mujoco.MjSpec, name: str, rng: np.random.Generator, kind: str, palette: str = "object"
+) -> str:
+    """A named material: 'photo' (1/f noise, photo-like statistics), 'checker',
+    'flat' (low texture, like the wooden barrier) or 'gradient'."""
+    tex = spec.add_texture()
+    tex.name = f"{name}_tex"
+    tex.type = mujoco.mjtTexture.mjTEXTURE_2D
+    choices = PALETTES[palette]
+    base = np.clip(
+        np.array(choices[int(rng.integers(len(choices)))]) + rng.normal(0, 0.04, 3), 0, 1
+    )
+    other = np.clip(base * rng.uniform(0.6, 0.9), 0, 1)
+    if kind == "photo":
+        size = 64
+        noise = pink_noise(size, size, int(rng.integers(2**31)))
+        img = (noise[..., None] * base + (1 - noise[..., None]) * other) * 255
+        tex.width, tex.height, tex.nchannel = size, size, 3
+        tex.data = np.clip(img, 0, 255).astype(np.uint8).tobytes()
+    else:
+        tex.builtin = {
+            "checker": mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+            "flat": mujoco.mjtBuiltin.mjBUILTIN_FLAT,
+            "gradient": mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+        }[kind]
+        tex.width = tex.height = 32
+        tex.rgb1, tex.rgb2 = base.tolist(), other.tolist()
+    mat = spec.add_material()
+    mat.name = name
+    mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
+    mat.texrepeat = [2.0, 2.0] if kind != "flat" else [1.0, 1.0]
+    mat.texuniform = kind == "checker"
+    return name
+
+
+def _box(body, name: str, pos, half, material: str, *, collide: bool = True, yaw: float = 0.0):
+    g = body.add_geom()
+    g.name = name
+    g.type = mujoco.mjtGeom.mjGEOM_BOX
+    g.pos = list(pos)
+    g.size = list(half)
+    g.quat = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+    g.material = material
+    g.contype, g.conaffinity = (WORLD_CONTYPE, WORLD_CONAFFINITY) if collide else (0, 0)
+    return g
+
+
+def _cylinder(body, name: str, pos, radius: float, half_height: float, material: str):
+    g = body.add_geom()
+    g.name = name
+    g.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+    g.pos = list(pos)
+    g.size = [radius, half_height, 0.0]
+    g.material = material
+    g.contype, g.conaffinity = WORLD_CONTYPE, WORLD_CONAFFINITY
+    return g
+
+
+def build_arena(seed: int, family: str = "train") -> Arena:
+    """A room with furniture and background clutter, deterministic in (seed, family)."""
+    if family not in ("train", "eval"):
+        raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
+    if not 0 <= seed < EVAL_OFFSET:
+        raise ValueError(f"seed: expected 0 ≤ seed < {EVAL_OFFSET}, got {seed}")
+    layout = seed if family == "train" else EVAL_OFFSET + seed
+    rng = np.random.default_rng(layout)
+    spec = mujoco.MjSpec.from_file(str(hexapod_xml_path()))
+    spec.modelname = f"hexapod_arena_{family}_{seed}"
+    world = spec.worldbody
+    hx, hy = rng.uniform(2.5, 3.5), rng.uniform(2.5, 3.5)
+    arena = Arena(spec, seed, family, (hx, hy))
+
+    floor = world.add_geom()
+    floor.name = "floor"
+    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+    floor.size = [hx + 0.5, hy + 0.5, 0.1]
+    floor.material = _texture(
+        spec, "floor_mat", rng, str(rng.choice(["checker", "photo"])), "floor"
+    )
+    floor.contype, floor.conaffinity = WORLD_CONTYPE, WORLD_CONAFFINITY
+
+    # Each light costs ~4 ms per frame in software rendering: one or two.
+    for k in range(int(rng.integers(1, 3))):
+        light = world.add_light()
+        light.name = f"light{k}"
+        light.pos = [rng.uniform(-hx, hx), rng.uniform(-hy, hy), rng.uniform(2.2, 3.0)]
+        light.dir = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), -1.0]
+        light.diffuse = [float(rng.uniform(0.5, 0.9))] * 3
+        light.castshadow = False
+
+    wall_mat = _texture(
+        spec, "wall_mat", rng, str(rng.choice(["photo", "gradient", "flat"])), "wall"
+    )
+    height = 1.2
+    for name, pos, half in (
+        ("wall_n", (0, hy, height / 2), (hx, 0.05, height / 2)),
+        ("wall_s", (0, -hy, height / 2), (hx, 0.05, height / 2)),
+        ("wall_e", (hx, 0, height / 2), (0.05, hy, height / 2)),
+        ("wall_w", (-hx, 0, height / 2), (0.05, hy, height / 2)),
+    ):
+        _box(world, name, pos, half, wall_mat)
+
+    # Far clutter on the walls: posters, shelves and door frames (edges far away).
+    for k in range(int(rng.integers(4, 9))):
+        side = int(rng.integers(4))
+        along = rng.uniform(-0.8, 0.8)
+        w, h = rng.uniform(0.2, 0.6), rng.uniform(0.2, 0.5)
+        z = rng.uniform(0.3, 1.0)
+        mat = _texture(spec, f"poster{k}_mat", rng, "photo")
+        if side < 2:
+            y = hy - 0.06 if side == 0 else -hy + 0.06
+            _box(world, f"poster{k}", (along * hx, y, z), (w, 0.005, h), mat, collide=False)
+        else:
+            x = hx - 0.06 if side == 2 else -hx + 0.06
+            _box(world, f"poster{k}", (x, along * hy, z), (0.005, w, h), mat, collide=False)
+    shelf_mat = _texture(spec, "shelf_mat", rng, "photo", "wood")
+    for k in range(int(rng.integers(1, 3))):
+        x = rng.uniform(-0.7, 0.7) * hx
+        y = hy - 0.25
+        for level in range(4):
+            _box(
+                world,
+                f"shelf{k}_board{level}",
+                (x, y, 0.05 + 0.3 * level),
+                (0.4, 0.15, 0.01),
+                shelf_mat,
+            )
+        _box(world, f"shelf{k}_side_l", (x - 0.4, y, 0.5), (0.01, 0.15, 0.5), shelf_mat)
+        _box(world, f"shelf{k}_side_r", (x + 0.4, y, 0.5), (0.01, 0.15, 0.5), shelf_mat)
+    door_mat = _texture(spec, "door_mat", rng, "flat", "wood")
+    x = rng.uniform(-0.5, 0.5) * hx
+    for name, pos, half in (
+        ("door_post_l", (x - 0.45, -hy + 0.07, 1.0), (0.04, 0.02, 1.0)),
+        ("door_post_r", (x + 0.45, -hy + 0.07, 1.0), (0.04, 0.02, 1.0)),
+        ("door_lintel", (x, -hy + 0.07, 2.0), (0.49, 0.02, 0.04)),
+    ):
+        _box(world, name, pos, half, door_mat, collide=False)
+
+    # Furniture, away from the start and from each other.
+    placed: list[tuple[float, float, float]] = []
+
+    def spot(radius: float) -> tuple[float, float] | None:
+        for _ in range(200):
+            x = rng.uniform(-hx + radius + 0.2, hx - radius - 0.2)
+            y = rng.uniform(-hy + radius + 0.2, hy - radius - 0.2)
+            if math.hypot(x, y) < START_CLEARANCE + radius:
+                continue
+            if all(math.hypot(x - px, y - py) > radius + pr + 0.35 for px, py, pr in placed):
+                placed.append((x, y, radius))
+                return x, y
+        return None
+
+    wood = _texture(spec, "table_mat", rng, "photo", "wood")
+    for k in range(int(rng.integers(1, 3))):
+        half_x, half_y = rng.uniform(0.35, 0.6), rng.uniform(0.3, 0.4)
+        where = spot(math.hypot(half_x, half_y))
+        if where is None:
+            continue
+        x, y = where
+        names = [f"table{k}_top"]
+        _box(world, names[0], (x, y, 0.73), (half_x, half_y, 0.02), wood)
+        for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
+            leg = f"table{k}_leg{i}"
+            _cylinder(
+                world,
+                leg,
+                (x + sx * (half_x - 0.04), y + sy * (half_y - 0.04), 0.36),
+                0.02,
+                0.36,
+                wood,
+            )
+            names.append(leg)
+        arena.obstacles.append(Obstacle("table", x, y, math.hypot(half_x, half_y), tuple(names)))
+    chair_mat = _texture(spec, "chair_mat", rng, "checker")
+    for k in range(int(rng.integers(1, 4))):
+        where = spot(0.32)
+        if where is None:
+            continue
+        x, y = where
+        names = [f"chair{k}_seat", f"chair{k}_back"]
+        _box(world, names[0], (x, y, 0.45), (0.22, 0.22, 0.02), chair_mat)
+        _box(world, names[1], (x - 0.21, y, 0.7), (0.015, 0.22, 0.23), chair_mat)
+        for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
+            leg = f"chair{k}_leg{i}"
+            _cylinder(world, leg, (x + sx * 0.19, y + sy * 0.19, 0.22), 0.015, 0.22, chair_mat)
+            names.append(leg)
+        arena.obstacles.append(Obstacle("chair", x, y, 0.32, tuple(names)))
+    for k in range(int(rng.integers(2, 6))):
+        half = rng.uniform(0.1, 0.25)
+        where = spot(half * 1.42)
+        if where is None:
+            continue
+        x, y = where
+        mat = _texture(spec, f"box{k}_mat", rng, str(rng.choice(["photo", "checker"])))
+        name = f"box{k}"
+        _box(world, name, (x, y, half), (half, half, half), mat, yaw=float(rng.uniform(0, math.pi)))
+        arena.obstacles.append(Obstacle("box", x, y, half * 1.42, (name,)))
+    where = spot(0.55)
+    if where is not None:
+        x, y = where
+        yaw = float(rng.uniform(0, math.pi))
+        barrier_mat = _texture(
+            spec, "barrier_mat", rng, "flat", "wood"
+        )  # low texture, as in seed 000 §4.2
+        _box(world, "barrier", (x, y, 0.15), (0.5, 0.02, 0.15), barrier_mat, yaw=yaw)
+        arena.obstacles.append(Obstacle("barrier", x, y, 0.5, ("barrier",)))
+
+    spec.visual.headlight.ambient = [float(rng.uniform(0.25, 0.4))] * 3
+    spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
+    overview = world.add_camera()
+    overview.name = "overview"
+    overview.pos = [0.0, -1.2 * hy, 2.8 * max(hx, hy) / 3.0 + 2.0]
+    overview.quat = [math.cos(0.35), math.sin(0.35), 0.0, 0.0]
+    overview.fovy = 60.0
+    arena.start = (0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))
+    return arena
