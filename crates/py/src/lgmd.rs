@@ -301,13 +301,62 @@ fn params_or_default(params: Option<&PyLgmdParams>) -> core::LgmdParams {
     params.map_or_else(core::LgmdParams::cizek2017, |p| p.inner.clone())
 }
 
-fn check_frame_shape(shape: &[usize], height: usize, width: usize) -> PyResult<()> {
+/// A detector that steps on one 2-D frame of either pixel type.
+trait FrameStep: Send {
+    type Output: Send;
+    fn shape(&self) -> (usize, usize);
+    fn step_any<T: core::Pixel>(
+        &mut self,
+        frame: core::FrameRef<'_, T>,
+    ) -> Result<Self::Output, core::LgmdError>;
+}
+
+impl FrameStep for core::Lgmd {
+    type Output = f64;
+    fn shape(&self) -> (usize, usize) {
+        (self.height(), self.width())
+    }
+    fn step_any<T: core::Pixel>(
+        &mut self,
+        f: core::FrameRef<'_, T>,
+    ) -> Result<f64, core::LgmdError> {
+        self.step(f)
+    }
+}
+
+impl FrameStep for core::BinocularLgmd {
+    type Output = (f64, f64);
+    fn shape(&self) -> (usize, usize) {
+        (self.height(), self.width())
+    }
+    fn step_any<T: core::Pixel>(
+        &mut self,
+        f: core::FrameRef<'_, T>,
+    ) -> Result<(f64, f64), core::LgmdError> {
+        self.step(f)
+    }
+}
+
+/// Borrow `frame`, check it against the detector's shape, step without the GIL.
+fn step_frame<D: FrameStep>(
+    py: Python<'_>,
+    det: &mut D,
+    frame: &Bound<'_, PyAny>,
+) -> PyResult<D::Output> {
+    let arg = borrow_frames("frame", frame, 2)?;
+    let (height, width) = det.shape();
+    let shape = arg.shape();
     if shape != [height, width] {
         return Err(PyValueError::new_err(format!(
             "frame: expected shape ({height}, {width}) as given to the constructor, got {shape:?}"
         )));
     }
-    Ok(())
+    let pixels = arg.pixels();
+    py.detach(|| match &pixels {
+        Pixels::U8(p) => det.step_any(core::FrameRef::new(p, height, width)?),
+        Pixels::F32(p) => det.step_any(core::FrameRef::new(p, height, width)?),
+    })
+    .map_err(value_error)
 }
 
 fn layers_dict<'py>(py: Python<'py>, det: &core::Lgmd) -> PyResult<Bound<'py, PyDict>> {
@@ -347,16 +396,7 @@ impl PyLgmd {
     /// Feed one (H, W) uint8 or float32 frame (grey levels); returns
     /// u_f = 1/(1 + exp(−U_f/n_cell)) (seed 000 eq. 8). The first frame returns 0.5.
     fn step(&mut self, py: Python<'_>, frame: &Bound<'_, PyAny>) -> PyResult<f64> {
-        let arg = borrow_frames("frame", frame, 2)?;
-        let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
-        check_frame_shape(&shape, self.inner.height(), self.inner.width())?;
-        let (h, w) = (shape[0], shape[1]);
-        let det = &mut self.inner;
-        py.detach(|| match &pixels {
-            Pixels::U8(p) => det.step(core::FrameRef::new(p, h, w)?),
-            Pixels::F32(p) => det.step(core::FrameRef::new(p, h, w)?),
-        })
-        .map_err(value_error)
+        step_frame(py, &mut self.inner, frame)
     }
 
     fn reset(&mut self) {
@@ -439,16 +479,7 @@ impl PyBinocularLgmd {
 
     /// Feed one (H, W) frame; returns (u_left, u_right), each seed 000 eq. (8) on its half.
     fn step(&mut self, py: Python<'_>, frame: &Bound<'_, PyAny>) -> PyResult<(f64, f64)> {
-        let arg = borrow_frames("frame", frame, 2)?;
-        let (pixels, shape) = (arg.pixels(), arg.shape().to_vec());
-        check_frame_shape(&shape, self.inner.height(), self.inner.width())?;
-        let (h, w) = (shape[0], shape[1]);
-        let det = &mut self.inner;
-        py.detach(|| match &pixels {
-            Pixels::U8(p) => det.step(core::FrameRef::new(p, h, w)?),
-            Pixels::F32(p) => det.step(core::FrameRef::new(p, h, w)?),
-        })
-        .map_err(value_error)
+        step_frame(py, &mut self.inner, frame)
     }
 
     fn reset(&mut self) {
