@@ -85,7 +85,7 @@ class Lgmd:
     def output(self) -> float: ...
     @property
     def ffi(self) -> float:
-        """F_f = Σ|P_{f−1}|/n_cell of the last step."""
+        """F_f = Σ|P_{f−1}|/n_cell of the last step; 0 without an FFI threshold."""
     @property
     def spike(self) -> bool: ...
     @property

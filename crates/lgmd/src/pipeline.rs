@@ -123,7 +123,8 @@ impl Lgmd {
     pub fn output(&self) -> f64 {
         self.output
     }
-    /// F_f = Σ|P_{f−1}|/n_cell of the last step (the FFI cell's value).
+    /// F_f = Σ|P_{f−1}|/n_cell of the last step (the FFI cell's value); 0 when the
+    /// parameters have no FFI threshold (the sum is then not computed).
     pub fn ffi(&self) -> f64 {
         self.ffi
     }
@@ -229,6 +230,7 @@ impl Lgmd {
         self.history.rotate_right(1);
         let n_cell = (h * w) as f64;
         let ffi = self.last_abs_p_sum / n_cell;
+        let uses_ffi = self.params.ffi_threshold.is_some();
         let suppressed = self.params.ffi_threshold.is_some_and(|t| ffi >= t as f64);
         let grouping = self.params.grouping;
         let (w_i, t_r) = (self.params.w_i, self.params.threshold);
@@ -258,7 +260,9 @@ impl Lgmd {
                     *p += coef * q;
                 }
             }
-            abs_p_sum += lane_abs_sum(p_row) as f64;
+            if uses_ffi {
+                abs_p_sum += lane_abs_sum(p_row) as f64;
+            }
             if suppressed {
                 continue;
             }
