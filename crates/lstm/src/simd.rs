@@ -1,0 +1,218 @@
+//! Vectorisable elementary functions and the instruction-set dispatch.
+//!
+//! The gate nonlinearities are the hot spot of an LSTM step (5·H exponentials per
+//! step), and libm's `exp` is a scalar call. [`exp`] below is branch-free
+//! (Cody–Waite range reduction, a degree-12 Taylor polynomial on |r| ≤ ln2/2 and
+//! exponent insertion by integer arithmetic), so LLVM vectorises loops over it.
+//! Relative error ≤ 1e-15 on the clamped range [−708, 708].
+//!
+//! Kernels are written once, generic over [`Arith`], and compiled twice: with
+//! plain `a*b + c` for any x86-64/other CPU and with fused multiply-add inside
+//! `#[target_feature(enable = "avx2,fma")]` wrappers chosen at run time.
+
+/// How `a·b + c` is computed inside a kernel.
+pub(crate) trait Arith: Copy {
+    fn fma(a: f64, b: f64, c: f64) -> f64;
+}
+
+/// Separate multiply and add (baseline instruction sets).
+#[derive(Clone, Copy)]
+pub(crate) struct Plain;
+impl Arith for Plain {
+    #[inline(always)]
+    fn fma(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+/// Fused multiply-add; only used inside functions compiled with the `fma` feature.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy)]
+pub(crate) struct Fused;
+#[cfg(target_arch = "x86_64")]
+impl Arith for Fused {
+    #[inline(always)]
+    fn fma(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+/// The kernel variant in use, detected once when a model is built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// Portable code (SSE2 on x86-64).
+    Generic,
+    /// AVX2 + FMA (x86-64 only, detected at run time).
+    Avx2Fma,
+}
+
+impl Isa {
+    /// The best variant this CPU supports.
+    pub fn detect() -> Self {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+                return Isa::Avx2Fma;
+            }
+        }
+        Isa::Generic
+    }
+
+    /// `self` if this CPU supports it, else [`Isa::Generic`].
+    pub fn or_supported(self) -> Self {
+        match self {
+            Isa::Avx2Fma if Isa::detect() == Isa::Avx2Fma => Isa::Avx2Fma,
+            _ => Isa::Generic,
+        }
+    }
+}
+
+const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52: adding it rounds to an integer
+const LOG2E: f64 = std::f64::consts::LOG2_E;
+const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
+const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const INV_FACT: [f64; 13] = [
+    1.0,
+    1.0,
+    0.5,
+    1.0 / 6.0,
+    1.0 / 24.0,
+    1.0 / 120.0,
+    1.0 / 720.0,
+    1.0 / 5040.0,
+    1.0 / 40320.0,
+    1.0 / 362880.0,
+    1.0 / 3628800.0,
+    1.0 / 39916800.0,
+    1.0 / 479001600.0,
+];
+
+/// e^x for x clamped to [−708, 708] (so the result is always a normal number).
+#[inline(always)]
+pub(crate) fn exp<A: Arith>(x: f64) -> f64 {
+    let x = x.clamp(-708.0, 708.0);
+    let t = A::fma(x, LOG2E, SHIFT);
+    let k = t - SHIFT;
+    let r = A::fma(k, -LN2_HI, x);
+    let r = A::fma(k, -LN2_LO, r);
+    let mut p = INV_FACT[12];
+    p = A::fma(p, r, INV_FACT[11]);
+    p = A::fma(p, r, INV_FACT[10]);
+    p = A::fma(p, r, INV_FACT[9]);
+    p = A::fma(p, r, INV_FACT[8]);
+    p = A::fma(p, r, INV_FACT[7]);
+    p = A::fma(p, r, INV_FACT[6]);
+    p = A::fma(p, r, INV_FACT[5]);
+    p = A::fma(p, r, INV_FACT[4]);
+    p = A::fma(p, r, INV_FACT[3]);
+    p = A::fma(p, r, INV_FACT[2]);
+    p = A::fma(p, r, INV_FACT[1]);
+    p = A::fma(p, r, INV_FACT[0]);
+    let ki = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
+    f64::from_bits((p.to_bits() as i64).wrapping_add(ki << 52) as u64)
+}
+
+/// Logistic sigmoid 1/(1 + e^−x) (seed 000 eq. 10).
+#[inline(always)]
+pub(crate) fn sigmoid<A: Arith>(x: f64) -> f64 {
+    1.0 / (1.0 + exp::<A>(-x))
+}
+
+/// tanh x = 1 − 2/(1 + e^{2x}); absolute error ≤ 2e-15.
+#[inline(always)]
+pub(crate) fn tanh<A: Arith>(x: f64) -> f64 {
+    1.0 - 2.0 / (1.0 + exp::<A>(2.0 * x))
+}
+
+#[inline(always)]
+pub(crate) fn sigmoid_inplace<A: Arith>(v: &mut [f64]) {
+    for x in v {
+        *x = sigmoid::<A>(*x);
+    }
+}
+
+#[inline(always)]
+pub(crate) fn tanh_inplace<A: Arith>(v: &mut [f64]) {
+    for x in v {
+        *x = tanh::<A>(*x);
+    }
+}
+
+/// `y += a·x`.
+#[inline(always)]
+pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, &xi) in y.iter_mut().zip(x) {
+        *yi = A::fma(a, xi, *yi);
+    }
+}
+
+/// Σ a_i·b_i with eight partial sums (vectorises without reassociation flags).
+#[inline(always)]
+pub(crate) fn dot<A: Arith>(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..8 {
+            acc[l] = A::fma(x[l], y[l], acc[l]);
+        }
+    }
+    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (x, y) in ra.iter().zip(rb) {
+        s = A::fma(*x, *y, s);
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exp_matches_libm() {
+        let mut worst = 0.0f64;
+        let mut x = -700.0;
+        while x < 700.0 {
+            let rel = (exp::<Plain>(x) - x.exp()).abs() / x.exp();
+            worst = worst.max(rel);
+            x += 0.0137;
+        }
+        assert!(worst < 1e-15, "worst relative error {worst}");
+        assert_eq!(exp::<Plain>(0.0), 1.0);
+        assert!(exp::<Plain>(-1e6) > 0.0 && exp::<Plain>(1e6).is_finite());
+    }
+
+    #[test]
+    fn sigmoid_and_tanh_match_libm() {
+        for k in -4000..4000 {
+            let x = k as f64 * 0.01;
+            assert!((sigmoid::<Plain>(x) - 1.0 / (1.0 + (-x).exp())).abs() < 1e-15);
+            assert!((tanh::<Plain>(x) - x.tanh()).abs() < 2e-15, "{x}");
+        }
+        assert_eq!(sigmoid::<Plain>(1000.0), 1.0);
+        assert!(sigmoid::<Plain>(-1000.0) >= 0.0);
+        assert_eq!(tanh::<Plain>(400.0), 1.0);
+        assert_eq!(tanh::<Plain>(-400.0), -1.0);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn fused_agrees_with_plain() {
+        if Isa::detect() != Isa::Avx2Fma {
+            return;
+        }
+        for k in -3000..3000 {
+            let x = k as f64 * 0.0371;
+            let (a, b) = (exp::<Plain>(x), exp::<Fused>(x));
+            assert!((a - b).abs() <= 4e-15 * a, "{x}");
+        }
+    }
+
+    #[test]
+    fn dot_handles_remainders() {
+        let a: Vec<f64> = (0..13).map(|i| i as f64).collect();
+        let b: Vec<f64> = (0..13).map(|i| 1.0 + i as f64).collect();
+        let want: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+        assert_eq!(dot::<Plain>(&a, &b), want);
+    }
+}

@@ -1,0 +1,413 @@
+//! Unit tests: a plain scalar LSTM written from the equations, finite-difference
+//! gradients, step/forward/batch agreement and the error paths.
+
+use crate::*;
+
+fn sig(x: f64) -> f64 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+/// Straight from the equations, with libm: returns the outputs (T·O).
+fn reference(m: &Lstm, xs: &[f64], h0: &[f64], c0: &[f64]) -> Vec<f64> {
+    let Shape {
+        input: ni,
+        hidden: n,
+        output: no,
+    } = m.shape();
+    let (wih, whh, bih, bhh, hw, hb) = (
+        m.tensor(0),
+        m.tensor(1),
+        m.tensor(2),
+        m.tensor(3),
+        m.tensor(4),
+        m.tensor(5),
+    );
+    let (mut h, mut c) = (h0.to_vec(), c0.to_vec());
+    let mut out = Vec::new();
+    for x in xs.chunks(ni) {
+        let a: Vec<f64> = (0..4 * n)
+            .map(|r| {
+                bih[r]
+                    + bhh[r]
+                    + (0..ni).map(|k| wih[r * ni + k] * x[k]).sum::<f64>()
+                    + (0..n).map(|j| whh[r * n + j] * h[j]).sum::<f64>()
+            })
+            .collect();
+        for j in 0..n {
+            let (i, f, g, o) = (
+                sig(a[j]),
+                sig(a[n + j]),
+                a[2 * n + j].tanh(),
+                sig(a[3 * n + j]),
+            );
+            c[j] = f * c[j] + i * g;
+            h[j] = o * c[j].tanh();
+        }
+        let z: Vec<f64> = (0..no)
+            .map(|k| hb[k] + (0..n).map(|j| hw[k * n + j] * h[j]).sum::<f64>())
+            .collect();
+        match m.activation() {
+            HeadActivation::Sigmoid => out.extend(z.iter().map(|&v| sig(v))),
+            HeadActivation::Identity => out.extend(z),
+            HeadActivation::Softmax => {
+                let mx = z.iter().copied().fold(f64::MIN, f64::max);
+                let e: Vec<f64> = z.iter().map(|v| (v - mx).exp()).collect();
+                let s: f64 = e.iter().sum();
+                out.extend(e.iter().map(|v| v / s));
+            }
+        }
+    }
+    out
+}
+
+/// Deterministic pseudo-random values in [lo, hi).
+fn values(n: usize, seed: u64, lo: f64, hi: f64) -> Vec<f64> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    (0..n)
+        .map(|_| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            lo + (hi - lo) * ((s >> 11) as f64 / (1u64 << 53) as f64)
+        })
+        .collect()
+}
+
+fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn isas() -> Vec<Isa> {
+    let mut v = vec![Isa::Generic];
+    if Isa::detect() == Isa::Avx2Fma {
+        v.push(Isa::Avx2Fma);
+    }
+    v
+}
+
+#[test]
+fn step_matches_reference_for_every_size_activation_and_isa() {
+    for &(ni, n, no) in &[(2, 16, 1), (3, 5, 2), (1, 1, 1), (4, 33, 3)] {
+        for act in [
+            HeadActivation::Sigmoid,
+            HeadActivation::Identity,
+            HeadActivation::Softmax,
+        ] {
+            for isa in isas() {
+                let mut m = Lstm::new(ni, n, no, act, 7).unwrap();
+                m.set_isa(isa);
+                let xs = values(50 * ni, 3, -2.0, 2.0);
+                let want = reference(&m, &xs, &vec![0.0; n], &vec![0.0; n]);
+                let mut got = Vec::new();
+                for x in xs.chunks(ni) {
+                    got.extend_from_slice(m.step(x).unwrap());
+                }
+                let d = max_abs_diff(&got, &want);
+                assert!(d < 1e-13, "{ni}-{n}-{no} {act:?} {isa:?}: {d}");
+            }
+        }
+    }
+}
+
+#[test]
+fn forward_equals_repeated_step_and_continues_the_state() {
+    let mut a = Lstm::new(2, 16, 1, HeadActivation::Sigmoid, 1).unwrap();
+    let mut b = a.clone();
+    let xs = values(2 * 300, 5, 0.5, 1.0);
+    let mut ys = vec![0.0; 300];
+    a.forward(&xs[..200], &mut ys[..100]).unwrap();
+    a.forward(&xs[200..], &mut ys[100..]).unwrap();
+    let mut stepped = Vec::new();
+    for x in xs.chunks(2) {
+        stepped.push(b.step(x).unwrap()[0]);
+    }
+    assert_eq!(ys, stepped);
+    assert_eq!(a.state(), b.state());
+    a.reset();
+    assert!(a.state().0.iter().chain(a.state().1).all(|&v| v == 0.0));
+}
+
+#[test]
+fn batch_equals_singles_from_given_states() {
+    let m = Lstm::new(3, 8, 2, HeadActivation::Identity, 2).unwrap();
+    let (bsz, t, n) = (5, 40, 8);
+    let xs = values(bsz * t * 3, 9, -1.0, 1.0);
+    let h0 = values(bsz * n, 10, -0.5, 0.5);
+    let c0 = values(bsz * n, 11, -0.5, 0.5);
+    let mut ys = vec![0.0; bsz * t * 2];
+    m.forward_batch(&xs, bsz, Some(&h0), Some(&c0), &mut ys)
+        .unwrap();
+    for b in 0..bsz {
+        let mut single = m.clone();
+        single
+            .set_state(&h0[b * n..(b + 1) * n], &c0[b * n..(b + 1) * n])
+            .unwrap();
+        let mut y = vec![0.0; t * 2];
+        single
+            .forward(&xs[b * t * 3..(b + 1) * t * 3], &mut y)
+            .unwrap();
+        assert_eq!(&ys[b * t * 2..(b + 1) * t * 2], y.as_slice());
+    }
+    // Long batch runs in parallel; still identical to the singles.
+    let (bsz, t) = (3, 700);
+    let xs = values(bsz * t * 3, 12, -1.0, 1.0);
+    let mut ys = vec![0.0; bsz * t * 2];
+    m.forward_batch(&xs, bsz, None, None, &mut ys).unwrap();
+    let mut single = m.clone();
+    let mut y = vec![0.0; t * 2];
+    single.forward(&xs[2 * t * 3..], &mut y).unwrap();
+    assert_eq!(&ys[2 * t * 2..], y.as_slice());
+}
+
+fn seqs_for(m: &Lstm, lens: &[usize], seed: u64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let s = m.shape();
+    let mut xs = Vec::new();
+    let mut ts = Vec::new();
+    for (k, &t) in lens.iter().enumerate() {
+        xs.push(values(t * s.input, seed + k as u64, -1.0, 1.0));
+        let mut tg = values(t * s.output, seed + 100 + k as u64, 0.05, 0.95);
+        if m.activation() == HeadActivation::Softmax {
+            for row in tg.chunks_mut(s.output) {
+                let sum: f64 = row.iter().sum();
+                row.iter_mut().for_each(|v| *v /= sum);
+            }
+        }
+        ts.push(tg);
+    }
+    (xs, ts)
+}
+
+fn as_seqs<'a>(xs: &'a [Vec<f64>], ts: &'a [Vec<f64>]) -> Vec<Sequence<'a>> {
+    xs.iter()
+        .zip(ts)
+        .map(|(x, t)| Sequence {
+            inputs: x,
+            targets: t,
+        })
+        .collect()
+}
+
+#[test]
+fn gradient_matches_central_differences() {
+    let cases = [
+        (HeadActivation::Sigmoid, Loss::Mse, 2, 6, 1),
+        (HeadActivation::Identity, Loss::Mse, 3, 4, 2),
+        (HeadActivation::Softmax, Loss::Mse, 2, 5, 3),
+        (HeadActivation::Softmax, Loss::CrossEntropy, 2, 5, 3),
+    ];
+    for (act, loss, ni, n, no) in cases {
+        for isa in isas() {
+            let mut m = Lstm::new(ni, n, no, act, 4).unwrap();
+            m.set_isa(isa);
+            // Larger weights than the default init so every gate is exercised.
+            let theta: Vec<f64> = m.parameters().iter().map(|v| 3.0 * v).collect();
+            m.set_parameters(&theta).unwrap();
+            let (xs, ts) = seqs_for(&m, &[17, 9, 30], 21);
+            let seqs = as_seqs(&xs, &ts);
+            let mut bptt = Bptt::new();
+            let mut grad = vec![0.0; m.shape().n_params()];
+            let l0 = bptt
+                .loss_and_grad(&m, &seqs, loss, &mut grad, false)
+                .unwrap();
+            assert!((l0 - bptt.loss(&m, &seqs, loss, false).unwrap()).abs() < 1e-14);
+            let eps = 1e-6;
+            let mut worst = 0.0f64;
+            for p in 0..theta.len() {
+                let mut th = theta.clone();
+                th[p] = theta[p] + eps;
+                m.set_parameters(&th).unwrap();
+                let lp = bptt.loss(&m, &seqs, loss, false).unwrap();
+                th[p] = theta[p] - eps;
+                m.set_parameters(&th).unwrap();
+                let lm = bptt.loss(&m, &seqs, loss, false).unwrap();
+                let fd = (lp - lm) / (2.0 * eps);
+                let err = (fd - grad[p]).abs() / (1e-6 + fd.abs().max(grad[p].abs()));
+                worst = worst.max(err.min((fd - grad[p]).abs() * 1e6));
+            }
+            m.set_parameters(&theta).unwrap();
+            assert!(
+                worst < 1e-4,
+                "{act:?} {loss:?} {isa:?}: worst relative error {worst}"
+            );
+        }
+    }
+}
+
+#[test]
+fn parallel_gradient_is_bit_identical_and_workspace_is_reused() {
+    let m = Lstm::new(2, 16, 1, HeadActivation::Sigmoid, 0).unwrap();
+    let (xs, ts) = seqs_for(&m, &[300, 120, 450, 10], 3);
+    let seqs = as_seqs(&xs, &ts);
+    let mut bptt = Bptt::new();
+    let mut g1 = vec![0.0; m.shape().n_params()];
+    let mut g2 = g1.clone();
+    let mut g3 = g1.clone();
+    let l1 = bptt
+        .loss_and_grad(&m, &seqs, Loss::Mse, &mut g1, false)
+        .unwrap();
+    let l2 = bptt
+        .loss_and_grad(&m, &seqs, Loss::Mse, &mut g2, true)
+        .unwrap();
+    let l3 = Bptt::new()
+        .loss_and_grad(&m, &seqs, Loss::Mse, &mut g3, true)
+        .unwrap();
+    assert_eq!(l1, l2);
+    assert_eq!(l1, l3);
+    assert_eq!(g1, g2);
+    assert_eq!(g1, g3);
+    // The loss is the mean squared error of what forward() produces.
+    let mut total = 0.0;
+    for (x, t) in xs.iter().zip(&ts) {
+        let mut mm = m.clone();
+        let mut y = vec![0.0; t.len()];
+        mm.forward(x, &mut y).unwrap();
+        total += y.iter().zip(t).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+    }
+    let n: usize = ts.iter().map(Vec::len).sum();
+    assert!((l1 - total / n as f64).abs() < 1e-14);
+}
+
+#[test]
+fn bias_gradients_are_equal_as_the_biases_are_summed() {
+    let m = Lstm::new(2, 4, 1, HeadActivation::Sigmoid, 0).unwrap();
+    let (xs, ts) = seqs_for(&m, &[20], 1);
+    let mut g = vec![0.0; m.shape().n_params()];
+    Bptt::new()
+        .loss_and_grad(&m, &as_seqs(&xs, &ts), Loss::Mse, &mut g, false)
+        .unwrap();
+    let s = m.shape();
+    let (b1, b2) = (s.tensor_offset(2), s.tensor_offset(3));
+    assert_eq!(g[b1..b1 + 16], g[b2..b2 + 16]);
+    assert!(g[b1..b1 + 16].iter().any(|&v| v != 0.0));
+}
+
+#[test]
+fn random_init_is_pytorch_like_and_seeded() {
+    let a = Lstm::new(2, 16, 1, HeadActivation::Sigmoid, 5).unwrap();
+    let b = Lstm::new(2, 16, 1, HeadActivation::Sigmoid, 5).unwrap();
+    let c = Lstm::new(2, 16, 1, HeadActivation::Sigmoid, 6).unwrap();
+    assert_eq!(a.parameters(), b.parameters());
+    assert_ne!(a.parameters(), c.parameters());
+    assert_eq!(a.parameters().len(), 4 * 16 * (2 + 16) + 8 * 16 + 16 + 1);
+    let bound = 0.25;
+    assert!(a.parameters().iter().all(|v| v.abs() < bound));
+    let spread = a.parameters().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(spread > 0.9 * bound);
+}
+
+#[test]
+fn bad_input_is_refused_and_leaves_the_state_alone() {
+    let mut m = Lstm::new(2, 4, 1, HeadActivation::Sigmoid, 0).unwrap();
+    m.step(&[0.6, 0.7]).unwrap();
+    let before = (m.state().0.to_vec(), m.state().1.to_vec());
+    let e = m.step(&[0.6]).unwrap_err();
+    assert!(e.to_string().starts_with("x: expected 2 values"), "{e}");
+    let e = m.step(&[f64::NAN, 0.5]).unwrap_err();
+    assert!(e.to_string().starts_with("x: contains a non-finite"), "{e}");
+    let mut ys = vec![0.0; 2];
+    assert!(m.forward(&[0.5, 0.5, f64::INFINITY, 0.1], &mut ys).is_err());
+    assert!(m.forward(&[0.5, 0.5, 0.3], &mut ys).is_err());
+    assert_eq!((m.state().0.to_vec(), m.state().1.to_vec()), before);
+    assert!(m.set_state(&[0.0; 3], &[0.0; 4]).is_err());
+    assert!(m.set_parameters(&[0.0; 3]).is_err());
+    let mut th = m.parameters().to_vec();
+    th[5] = f64::NAN;
+    assert!(m
+        .set_parameters(&th)
+        .unwrap_err()
+        .to_string()
+        .starts_with("parameters:"));
+    assert!(Lstm::new(0, 4, 1, HeadActivation::Sigmoid, 0).is_err());
+    assert!(HeadActivation::from_name("relu").is_err());
+}
+
+#[test]
+fn training_inputs_are_validated() {
+    let m = Lstm::new(2, 4, 1, HeadActivation::Sigmoid, 0).unwrap();
+    let mut g = vec![0.0; m.shape().n_params()];
+    let mut b = Bptt::new();
+    let x = [0.5; 6];
+    let bad_t = [0.5; 2];
+    let e = b
+        .loss_and_grad(
+            &m,
+            &[Sequence {
+                inputs: &x,
+                targets: &bad_t,
+            }],
+            Loss::Mse,
+            &mut g,
+            false,
+        )
+        .unwrap_err();
+    assert!(e.to_string().starts_with("targets[0]"), "{e}");
+    let nan_t = [0.5, f64::NAN, 0.5];
+    assert!(b
+        .loss(
+            &m,
+            &[Sequence {
+                inputs: &x,
+                targets: &nan_t
+            }],
+            Loss::Mse,
+            false
+        )
+        .is_err());
+    let t = [0.5; 3];
+    let e = b
+        .loss(
+            &m,
+            &[Sequence {
+                inputs: &x,
+                targets: &t,
+            }],
+            Loss::CrossEntropy,
+            false,
+        )
+        .unwrap_err();
+    assert!(e.to_string().starts_with("loss:"), "{e}");
+    assert!(b.loss(&m, &[], Loss::Mse, false).is_err());
+}
+
+#[test]
+fn from_tensors_round_trips_and_names_bad_tensors() {
+    let m = Lstm::new(3, 5, 2, HeadActivation::Softmax, 8).unwrap();
+    let s = m.shape();
+    let shapes: Vec<Vec<usize>> = (0..6).map(|k| s.tensor_shape(k)).collect();
+    let t = |k: usize| TensorRef {
+        shape: &shapes[k],
+        data: m.tensor(k),
+    };
+    let back = Lstm::from_tensors(&[t(0), t(1), t(2), t(3), t(4), t(5)], m.activation()).unwrap();
+    assert_eq!(back.parameters(), m.parameters());
+    assert_eq!(back.shape(), s);
+    let wrong = [4usize, 5];
+    let mut ts = [t(0), t(1), t(2), t(3), t(4), t(5)];
+    ts[1] = TensorRef {
+        shape: &wrong,
+        data: &m.tensor(1)[..20],
+    };
+    let e = Lstm::from_tensors(&ts, m.activation()).unwrap_err();
+    assert!(e.to_string().starts_with("weight_hh_l0:"), "{e}");
+    let short = [19usize];
+    let mut ts = [t(0), t(1), t(2), t(3), t(4), t(5)];
+    ts[2] = TensorRef {
+        shape: &short,
+        data: &m.tensor(2)[..19],
+    };
+    let e = Lstm::from_tensors(&ts, m.activation()).unwrap_err();
+    assert!(e.to_string().starts_with("bias_ih_l0:"), "{e}");
+    let mut bad = m.tensor(4).to_vec();
+    bad[3] = f64::INFINITY;
+    let mut ts = [t(0), t(1), t(2), t(3), t(4), t(5)];
+    ts[4] = TensorRef {
+        shape: &shapes[4],
+        data: &bad,
+    };
+    let e = Lstm::from_tensors(&ts, m.activation()).unwrap_err();
+    assert!(e.to_string().starts_with("head.weight:"), "{e}");
+}
