@@ -162,7 +162,7 @@ impl Bptt {
             .chain(rest.iter())
             .map(|ws| ws.loss)
             .sum();
-        let off: Vec<usize> = (0..6).map(|k| shape.tensor_offset(k)).collect();
+        let off: [usize; 6] = std::array::from_fn(|k| shape.tensor_offset(k));
         for r in 0..g {
             for k in 0..i {
                 grad[off[0] + r * i + k] = first.g_wt_ih[k * g + r];

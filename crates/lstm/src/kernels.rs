@@ -5,9 +5,12 @@
 //! a = W_ih x + b_ih + W_hh h + b_hh;  i = σ(a_i), f = σ(a_f), g = tanh(a_g), o = σ(a_o);
 //! c' = f⊙c + i⊙g;  h' = o⊙tanh(c').  Head: y = act(W h' + b).
 
+// Explicit lane indices keep the blocked kernels close to the equations.
+#![allow(clippy::needless_range_loop)]
+
 #[cfg(target_arch = "x86_64")]
 use crate::simd::Fused;
-use crate::simd::{axpy, dot, exp, sigmoid, sigmoid_inplace, tanh_inplace, Arith, Isa, Plain};
+use crate::simd::{axpy, dot, exp, sigmoid, tanh, Arith, Isa, Plain};
 use crate::weights::{HeadActivation, View};
 
 /// The loss minimised by BPTT.
@@ -34,14 +37,14 @@ fn preactivate<A: Arith>(w: &View<'_>, x: &[f64], h: &[f64], gates: &mut [f64]) 
     while r0 < full {
         let mut acc = [0.0f64; B];
         acc.copy_from_slice(&w.bias[r0..r0 + B]);
-        for (k, &xk) in x.iter().enumerate() {
-            let col = &w.wt_ih[k * g + r0..k * g + r0 + B];
+        for (row, &xk) in w.wt_ih.chunks_exact(g).zip(x) {
+            let col: &[f64; B] = row[r0..r0 + B].try_into().expect("block in range");
             for l in 0..B {
                 acc[l] = A::fma(col[l], xk, acc[l]);
             }
         }
-        for (j, &hj) in h.iter().enumerate() {
-            let col = &w.wt_hh[j * g + r0..j * g + r0 + B];
+        for (row, &hj) in w.wt_hh.chunks_exact(g).zip(h) {
+            let col: &[f64; B] = row[r0..r0 + B].try_into().expect("block in range");
             for l in 0..B {
                 acc[l] = A::fma(col[l], hj, acc[l]);
             }
@@ -74,18 +77,47 @@ fn cell<A: Arith>(
 ) {
     let n = w.h;
     preactivate::<A>(w, x, h, gates);
-    sigmoid_inplace::<A>(&mut gates[..2 * n]);
-    tanh_inplace::<A>(&mut gates[2 * n..3 * n]);
-    sigmoid_inplace::<A>(&mut gates[3 * n..]);
-    let (gi, rest) = gates.split_at(n);
-    let (gf, rest) = rest.split_at(n);
-    let (gg, go) = rest.split_at(n);
-    for j in 0..n {
-        c[j] = A::fma(gf[j], c[j], gi[j] * gg[j]);
+    let (gi, rest) = gates.split_at_mut(n);
+    let (gf, rest) = rest.split_at_mut(n);
+    let (gg, go) = rest.split_at_mut(n);
+    // Blocks of L lanes copied to local arrays: straight-line code that LLVM
+    // vectorises without alias checks (it would not across these slices).
+    const L: usize = 4;
+    let mut j = 0;
+    while j + L <= n {
+        let r = j..j + L;
+        let mut vi: [f64; L] = gi[r.clone()].try_into().expect("lane block");
+        let mut vf: [f64; L] = gf[r.clone()].try_into().expect("lane block");
+        let mut vg: [f64; L] = gg[r.clone()].try_into().expect("lane block");
+        let mut vo: [f64; L] = go[r.clone()].try_into().expect("lane block");
+        let mut vc: [f64; L] = c[r.clone()].try_into().expect("lane block");
+        let mut vt = [0.0f64; L];
+        let mut vh = [0.0f64; L];
+        for l in 0..L {
+            vi[l] = sigmoid::<A>(vi[l]);
+            vf[l] = sigmoid::<A>(vf[l]);
+            vg[l] = tanh::<A>(vg[l]);
+            vo[l] = sigmoid::<A>(vo[l]);
+            vc[l] = A::fma(vf[l], vc[l], vi[l] * vg[l]);
+            vt[l] = tanh::<A>(vc[l]);
+            vh[l] = vo[l] * vt[l];
+        }
+        gi[r.clone()].copy_from_slice(&vi);
+        gf[r.clone()].copy_from_slice(&vf);
+        gg[r.clone()].copy_from_slice(&vg);
+        go[r.clone()].copy_from_slice(&vo);
+        c[r.clone()].copy_from_slice(&vc);
+        tc[r.clone()].copy_from_slice(&vt);
+        h[r].copy_from_slice(&vh);
+        j += L;
     }
-    tc.copy_from_slice(c);
-    tanh_inplace::<A>(tc);
-    for j in 0..n {
+    for j in j..n {
+        gi[j] = sigmoid::<A>(gi[j]);
+        gf[j] = sigmoid::<A>(gf[j]);
+        gg[j] = tanh::<A>(gg[j]);
+        go[j] = sigmoid::<A>(go[j]);
+        c[j] = A::fma(gf[j], c[j], gi[j] * gg[j]);
+        tc[j] = tanh::<A>(c[j]);
         h[j] = go[j] * tc[j];
     }
 }
@@ -144,16 +176,17 @@ fn run<A: Arith>(
 /// grow to the longest sequence seen and are reused: no allocation per iteration.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SeqWork {
-    pub acts: Vec<f64>, // T·4H activated gates
-    pub cs: Vec<f64>,   // T·H cell states
-    pub tcs: Vec<f64>,  // T·H tanh(c)
-    pub hs: Vec<f64>,   // T·H hidden states
-    pub dz: Vec<f64>,   // T·O ∂L/∂logits (already scaled)
-    pub y: Vec<f64>,    // O
-    pub z: Vec<f64>,    // O
-    pub dh: Vec<f64>,   // H
-    pub dc: Vec<f64>,   // H
-    pub da: Vec<f64>,   // 4H
+    pub acts: Vec<f64>,  // T·4H activated gates
+    pub cs: Vec<f64>,    // T·H cell states
+    pub tcs: Vec<f64>,   // T·H tanh(c)
+    pub hs: Vec<f64>,    // T·H hidden states
+    pub dz: Vec<f64>,    // T·O ∂L/∂logits (already scaled)
+    pub y: Vec<f64>,     // O
+    pub z: Vec<f64>,     // O
+    pub dh: Vec<f64>,    // H
+    pub dc: Vec<f64>,    // H
+    pub da: Vec<f64>,    // 4H
+    pub zeros: Vec<f64>, // H zeros (the initial cell state)
     pub g_wt_ih: Vec<f64>,
     pub g_wt_hh: Vec<f64>,
     pub g_b: Vec<f64>,
@@ -181,6 +214,7 @@ impl SeqWork {
         fit(&mut self.dh, h);
         fit(&mut self.dc, h);
         fit(&mut self.da, g);
+        fit(&mut self.zeros, h);
         if grads {
             for (v, n) in [
                 (&mut self.g_wt_ih, i * g),
@@ -319,6 +353,7 @@ fn train_backward<A: Arith>(w: &View<'_>, xs: &[f64], ws: &mut SeqWork) {
         g_b,
         g_hw,
         g_hb,
+        zeros,
         ..
     } = ws;
     let (dh, dc, da) = (&mut dh[..n], &mut dc[..n], &mut da[..g]);
@@ -334,15 +369,36 @@ fn train_backward<A: Arith>(w: &View<'_>, xs: &[f64], ws: &mut SeqWork) {
         }
         let a = &acts[t * g..(t + 1) * g];
         let tc = &tcs[t * n..(t + 1) * n];
-        for j in 0..n {
-            let (gi, gf, gg, go) = (a[j], a[n + j], a[2 * n + j], a[3 * n + j]);
-            let c_prev = if t > 0 { cs[(t - 1) * n + j] } else { 0.0 };
-            let dcj = A::fma(dh[j] * go, 1.0 - tc[j] * tc[j], dc[j]);
-            da[j] = dcj * gg * gi * (1.0 - gi);
-            da[n + j] = dcj * c_prev * gf * (1.0 - gf);
-            da[2 * n + j] = dcj * gi * (1.0 - gg * gg);
-            da[3 * n + j] = dh[j] * tc[j] * go * (1.0 - go);
-            dc[j] = dcj * gf;
+        let (ai, rest) = a.split_at(n);
+        let (af, rest) = rest.split_at(n);
+        let (ag, ao) = rest.split_at(n);
+        let (dai, rest) = da.split_at_mut(n);
+        let (daf, rest) = rest.split_at_mut(n);
+        let (dag, dao) = rest.split_at_mut(n);
+        let c_prev: &[f64] = if t > 0 {
+            &cs[(t - 1) * n..t * n]
+        } else {
+            &zeros[..n]
+        };
+        let lanes = ai
+            .iter()
+            .zip(af)
+            .zip(ag.iter().zip(ao))
+            .zip(tc.iter().zip(c_prev))
+            .zip(dh.iter().zip(dc.iter_mut()))
+            .zip(
+                dai.iter_mut()
+                    .zip(daf.iter_mut())
+                    .zip(dag.iter_mut().zip(dao.iter_mut())),
+            );
+        for (((((&gi, &gf), (&gg, &go)), (&tcj, &cp)), (&dhj, dcj)), ((di, df), (dg, dq))) in lanes
+        {
+            let dcn = A::fma(dhj * go, 1.0 - tcj * tcj, *dcj);
+            *di = dcn * gg * gi * (1.0 - gi);
+            *df = dcn * cp * gf * (1.0 - gf);
+            *dg = dcn * gi * (1.0 - gg * gg);
+            *dq = dhj * tcj * go * (1.0 - go);
+            *dcj = dcn * gf;
         }
         for (b, &d) in g_b[..g].iter_mut().zip(da.iter()) {
             *b += d;
@@ -353,9 +409,10 @@ fn train_backward<A: Arith>(w: &View<'_>, xs: &[f64], ws: &mut SeqWork) {
         }
         if t > 0 {
             let h_prev = &hs[(t - 1) * n..t * n];
-            for (j, &hj) in h_prev.iter().enumerate() {
-                axpy::<A>(&mut g_wt_hh[j * g..(j + 1) * g], hj, da);
-                dh[j] = dot::<A>(&w.wt_hh[j * g..(j + 1) * g], da);
+            let rows = g_wt_hh.chunks_exact_mut(g).zip(w.wt_hh.chunks_exact(g));
+            for ((grow, wrow), (&hj, dhj)) in rows.zip(h_prev.iter().zip(dh.iter_mut())) {
+                axpy::<A>(grow, hj, da);
+                *dhj = dot::<A>(wrow, da);
             }
         }
     }

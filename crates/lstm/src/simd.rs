@@ -69,8 +69,8 @@ impl Isa {
 
 const SHIFT: f64 = 6_755_399_441_055_744.0; // 1.5·2^52: adding it rounds to an integer
 const LOG2E: f64 = std::f64::consts::LOG2_E;
-const LN2_HI: f64 = 6.931_471_803_691_238_164_9e-1;
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000); // fdlibm's ln2_hi
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76); // ln2 − ln2_hi
 const INV_FACT: [f64; 13] = [
     1.0,
     1.0,
@@ -124,40 +124,46 @@ pub(crate) fn tanh<A: Arith>(x: f64) -> f64 {
     1.0 - 2.0 / (1.0 + exp::<A>(2.0 * x))
 }
 
-#[inline(always)]
-pub(crate) fn sigmoid_inplace<A: Arith>(v: &mut [f64]) {
-    for x in v {
-        *x = sigmoid::<A>(*x);
-    }
-}
-
-#[inline(always)]
-pub(crate) fn tanh_inplace<A: Arith>(v: &mut [f64]) {
-    for x in v {
-        *x = tanh::<A>(*x);
-    }
-}
-
-/// `y += a·x`.
+/// `y += a·x` (blocks of 4 through local arrays, so it vectorises after inlining).
 #[inline(always)]
 pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
-    for (yi, &xi) in y.iter_mut().zip(x) {
+    let n = y.len().min(x.len());
+    let (y, x) = (&mut y[..n], &x[..n]);
+    let mut yc = y.chunks_exact_mut(4);
+    let mut xc = x.chunks_exact(4);
+    for (yb, xb) in (&mut yc).zip(&mut xc) {
+        let mut v: [f64; 4] = (*yb).try_into().expect("block of 4");
+        let w: [f64; 4] = xb.try_into().expect("block of 4");
+        for l in 0..4 {
+            v[l] = A::fma(a, w[l], v[l]);
+        }
+        yb.copy_from_slice(&v);
+    }
+    for (yi, &xi) in yc.into_remainder().iter_mut().zip(xc.remainder()) {
         *yi = A::fma(a, xi, *yi);
     }
 }
 
-/// Σ a_i·b_i with eight partial sums (vectorises without reassociation flags).
+/// Σ a_i·b_i with two 4-lane partial sums (vectorises without reassociation flags).
 #[inline(always)]
 pub(crate) fn dot<A: Arith>(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 8];
+    let mut lo = [0.0f64; 4];
+    let mut hi = [0.0f64; 4];
     let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
     let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
-        for l in 0..8 {
-            acc[l] = A::fma(x[l], y[l], acc[l]);
+        let x: &[f64; 8] = x.try_into().expect("block of 8");
+        let y: &[f64; 8] = y.try_into().expect("block of 8");
+        for l in 0..4 {
+            lo[l] = A::fma(x[l], y[l], lo[l]);
+            hi[l] = A::fma(x[4 + l], y[4 + l], hi[l]);
         }
     }
-    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    let mut v = [0.0f64; 4];
+    for l in 0..4 {
+        v[l] = lo[l] + hi[l];
+    }
+    let mut s = (v[0] + v[1]) + (v[2] + v[3]);
     for (x, y) in ra.iter().zip(rb) {
         s = A::fma(*x, *y, s);
     }

@@ -64,10 +64,18 @@ impl Shape {
 
     /// Number of values of parameter tensor `k`.
     pub fn tensor_len(&self, k: usize) -> usize {
-        self.tensor_shape(k).iter().product()
+        let (i, h, o) = (self.input, self.hidden, self.output);
+        match k {
+            0 => 4 * h * i,
+            1 => 4 * h * h,
+            2 | 3 => 4 * h,
+            4 => o * h,
+            5 => o,
+            _ => panic!("parameter index {k} out of range"),
+        }
     }
 
-    /// Offset of tensor `k` in the flat parameter vector.
+    /// Offset of tensor `k` in the flat parameter vector (k = 6 gives the total).
     pub fn tensor_offset(&self, k: usize) -> usize {
         (0..k).map(|j| self.tensor_len(j)).sum()
     }
@@ -126,6 +134,8 @@ pub(crate) struct Weights {
     pub wt_hh: Vec<f64>,
     /// bias_ih + bias_hh (4H).
     pub bias: Vec<f64>,
+    /// Offsets of the tensors in `theta` (and the total at index 6).
+    pub offsets: [usize; 7],
     pub isa: Isa,
 }
 
@@ -170,6 +180,7 @@ impl Weights {
             wt_ih: vec![0.0; shape.input * g],
             wt_hh: vec![0.0; shape.hidden * g],
             bias: vec![0.0; g],
+            offsets: std::array::from_fn(|k| shape.tensor_offset(k)),
             isa: Isa::detect(),
         };
         w.sync();
@@ -190,8 +201,7 @@ impl Weights {
 
     /// Tensor `k` of [`PARAM_NAMES`] as a flat row-major slice.
     pub fn tensor(&self, k: usize) -> &[f64] {
-        let off = self.shape.tensor_offset(k);
-        &self.theta[off..off + self.shape.tensor_len(k)]
+        &self.theta[self.offsets[k]..self.offsets[k + 1]]
     }
 
     /// Recompute the transposed weights and the summed bias from `theta`.
