@@ -92,3 +92,72 @@ pub fn borrow_frames<'py>(
         untyped.dtype()
     )))
 }
+
+/// A float64/float32 numpy array (or, for 1-D, a sequence of floats) as f64
+/// values, borrowed when it already is contiguous float64.
+pub enum FloatArg<'py> {
+    F64(numpy::PyReadonlyArrayDyn<'py, f64>),
+    Owned(Vec<f64>, Vec<usize>),
+}
+
+impl FloatArg<'_> {
+    pub fn shape(&self) -> &[usize] {
+        match self {
+            Self::F64(a) => a.shape(),
+            Self::Owned(_, s) => s,
+        }
+    }
+
+    pub fn values(&self) -> Cow<'_, [f64]> {
+        match self {
+            Self::F64(a) => match a.as_slice() {
+                Ok(s) => Cow::Borrowed(s),
+                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
+            },
+            Self::Owned(v, _) => Cow::Borrowed(v),
+        }
+    }
+}
+
+/// Borrow a float array of `ndim` dimensions named `name` in errors; `layout`
+/// (e.g. "(T, input_size)") goes into the messages. A 1-D argument may also be a
+/// list or tuple of floats.
+pub fn borrow_floats<'py>(
+    name: &str,
+    obj: &Bound<'py, PyAny>,
+    ndim: usize,
+    layout: &str,
+) -> PyResult<FloatArg<'py>> {
+    if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
+        if a.ndim() == ndim {
+            return Ok(FloatArg::F64(a.readonly()));
+        }
+    }
+    let Ok(untyped) = obj.cast::<PyUntypedArray>() else {
+        if ndim == 1 {
+            if let Ok(v) = obj.extract::<Vec<f64>>() {
+                let n = v.len();
+                return Ok(FloatArg::Owned(v, vec![n]));
+            }
+        }
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected a float numpy array of shape {layout}, got {}",
+            obj.get_type().name()?
+        )));
+    };
+    if untyped.ndim() != ndim {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a {ndim}-D array {layout}, got shape {:?}",
+            untyped.shape()
+        )));
+    }
+    if let Ok(a) = obj.cast::<PyArrayDyn<f32>>() {
+        let ro = a.readonly();
+        let v: Vec<f64> = ro.as_array().iter().map(|&x| f64::from(x)).collect();
+        return Ok(FloatArg::Owned(v, untyped.shape().to_vec()));
+    }
+    Err(PyTypeError::new_err(format!(
+        "{name}: expected dtype float64 or float32, got {}",
+        untyped.dtype()
+    )))
+}

@@ -5,10 +5,12 @@ use pyo3::prelude::*;
 
 mod arrays;
 mod lgmd;
+mod lstm;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     lgmd::register(m)?;
+    lstm::register(m)?;
     Ok(())
 }
