@@ -1,5 +1,7 @@
 """Type stubs of the compiled core (crates/py). Kept honest by ``mypy.stubtest``."""
 
+import os
+from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar, final
 
 import numpy as np
@@ -144,3 +146,85 @@ class LgmdBatch:
     @property
     def params(self) -> LgmdParams: ...
     def __len__(self) -> int: ...
+
+FloatArray = npt.NDArray[np.float64]
+FloatInput = npt.NDArray[np.float64] | npt.NDArray[np.float32]
+
+class Lstm:
+    """One LSTM layer with a Linear(H → O) head (seed 000 §3.3), PyTorch layout.
+
+    Gates ordered (i, f, g, o): a = W_ih x + b_ih + W_hh h + b_hh; i, f, o = σ(·),
+    g = tanh(·); c' = f⊙c + i⊙g; h' = o⊙tanh(c'); y = act(W h' + b) with act
+    ``sigmoid`` (seed 000 eq. 10), ``identity`` or ``softmax``. Computed in float64;
+    float32 input is converted. Random init as PyTorch's: U(−1/√H, 1/√H) from ``seed``.
+    """
+
+    PARAMETER_NAMES: ClassVar[list[str]]
+    def __new__(
+        cls,
+        input_size: int,
+        hidden_size: int,
+        output_size: int = 1,
+        head_activation: str = "sigmoid",
+        seed: int = 0,
+    ) -> Lstm: ...
+    @staticmethod
+    def load(path: str | os.PathLike[str]) -> Lstm:
+        """Read a weights ``.npz`` (keys of a PyTorch state dict plus ``head_activation``);
+        ``OSError`` if missing, ``ValueError`` naming the problem if invalid."""
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the weights ``.npz`` at exactly ``path`` (float64 tensors)."""
+    @staticmethod
+    def from_state_dict(state: Mapping[str, Any], head_activation: str = "sigmoid") -> Lstm:
+        """From ``nn.LSTM`` + ``head`` Linear tensors (torch tensors or arrays)."""
+    def state_dict(self) -> dict[str, FloatArray]: ...
+    def step(self, x: FloatInput | Sequence[float]) -> FloatArray:
+        """One step on ``x`` (input_size,); returns y (output_size,), keeps the state."""
+    def forward(self, inputs: FloatInput) -> FloatArray:
+        """(T, input_size) → (T, output_size), continuing from the current state."""
+    def forward_batch(
+        self, inputs: FloatInput, h0: FloatInput | None = None, c0: FloatInput | None = None
+    ) -> FloatArray:
+        """(B, T, input_size) → (B, T, output_size), each sequence from its own state
+        (``h0``, ``c0``: (B, hidden_size), zeros if None); the model's state is untouched."""
+    def reset(self) -> None: ...
+    @property
+    def state(self) -> tuple[FloatArray, FloatArray]:
+        """(h, c) copies."""
+    def set_state(self, h: FloatInput | Sequence[float], c: FloatInput | Sequence[float]) -> None: ...
+    def parameters(self) -> FloatArray:
+        """Flat copy of all parameters, tensors in ``PARAMETER_NAMES`` order, row-major."""
+    def set_parameters(self, theta: FloatInput | Sequence[float]) -> None: ...
+    def loss(
+        self,
+        inputs: Sequence[FloatInput],
+        targets: Sequence[FloatInput],
+        loss: str = "mse",
+        parallel: bool = True,
+    ) -> float:
+        """Mean loss over every sample, each (T_k, ·) sequence run from the zero state."""
+    def loss_and_grad(
+        self,
+        inputs: Sequence[FloatInput],
+        targets: Sequence[FloatInput],
+        loss: str = "mse",
+        parallel: bool = True,
+    ) -> tuple[float, FloatArray]:
+        """Mean loss (``mse`` or, for softmax heads, ``cross_entropy``) and its
+        gradient w.r.t. ``parameters()`` by full-length BPTT."""
+    def copy(self) -> Lstm: ...
+    def __copy__(self) -> Lstm: ...
+    def __deepcopy__(self, _memo: Any) -> Lstm: ...
+    @property
+    def input_size(self) -> int: ...
+    @property
+    def hidden_size(self) -> int: ...
+    @property
+    def output_size(self) -> int: ...
+    @property
+    def head_activation(self) -> str: ...
+    @property
+    def n_parameters(self) -> int: ...
+    @property
+    def simd(self) -> str:
+        """Kernel variant in use: ``"avx2+fma"`` or ``"generic"``."""

@@ -10,7 +10,7 @@
 
 #[cfg(target_arch = "x86_64")]
 use crate::simd::Fused;
-use crate::simd::{axpy, dot, exp, sigmoid, tanh, Arith, Isa, Plain};
+use crate::simd::{axpy, block, block_mut, dot, exp, sigmoid, tanh, Arith, Isa, Plain};
 use crate::weights::{HeadActivation, View};
 
 /// The loss minimised by BPTT.
@@ -35,30 +35,29 @@ fn preactivate<A: Arith>(w: &View<'_>, x: &[f64], h: &[f64], gates: &mut [f64]) 
     let full = g / B * B;
     let mut r0 = 0;
     while r0 < full {
-        let mut acc = [0.0f64; B];
-        acc.copy_from_slice(&w.bias[r0..r0 + B]);
-        for (row, &xk) in w.wt_ih.chunks_exact(g).zip(x) {
-            let col: &[f64; B] = row[r0..r0 + B].try_into().expect("block in range");
+        let mut acc: [f64; B] = *block::<B>(w.bias, r0);
+        for k in 0..w.i {
+            let (col, xk) = (block::<B>(w.wt_ih, k * g + r0), x[k]);
             for l in 0..B {
                 acc[l] = A::fma(col[l], xk, acc[l]);
             }
         }
-        for (row, &hj) in w.wt_hh.chunks_exact(g).zip(h) {
-            let col: &[f64; B] = row[r0..r0 + B].try_into().expect("block in range");
+        for j in 0..w.h {
+            let (col, hj) = (block::<B>(w.wt_hh, j * g + r0), h[j]);
             for l in 0..B {
                 acc[l] = A::fma(col[l], hj, acc[l]);
             }
         }
-        gates[r0..r0 + B].copy_from_slice(&acc);
+        *block_mut::<B>(gates, r0) = acc;
         r0 += B;
     }
     for r in full..g {
         let mut a = w.bias[r];
-        for (k, &xk) in x.iter().enumerate() {
-            a = A::fma(w.wt_ih[k * g + r], xk, a);
+        for k in 0..w.i {
+            a = A::fma(w.wt_ih[k * g + r], x[k], a);
         }
-        for (j, &hj) in h.iter().enumerate() {
-            a = A::fma(w.wt_hh[j * g + r], hj, a);
+        for j in 0..w.h {
+            a = A::fma(w.wt_hh[j * g + r], h[j], a);
         }
         gates[r] = a;
     }
@@ -85,12 +84,11 @@ fn cell<A: Arith>(
     const L: usize = 4;
     let mut j = 0;
     while j + L <= n {
-        let r = j..j + L;
-        let mut vi: [f64; L] = gi[r.clone()].try_into().expect("lane block");
-        let mut vf: [f64; L] = gf[r.clone()].try_into().expect("lane block");
-        let mut vg: [f64; L] = gg[r.clone()].try_into().expect("lane block");
-        let mut vo: [f64; L] = go[r.clone()].try_into().expect("lane block");
-        let mut vc: [f64; L] = c[r.clone()].try_into().expect("lane block");
+        let mut vi = *block::<L>(gi, j);
+        let mut vf = *block::<L>(gf, j);
+        let mut vg = *block::<L>(gg, j);
+        let mut vo = *block::<L>(go, j);
+        let mut vc = *block::<L>(c, j);
         let mut vt = [0.0f64; L];
         let mut vh = [0.0f64; L];
         for l in 0..L {
@@ -102,13 +100,13 @@ fn cell<A: Arith>(
             vt[l] = tanh::<A>(vc[l]);
             vh[l] = vo[l] * vt[l];
         }
-        gi[r.clone()].copy_from_slice(&vi);
-        gf[r.clone()].copy_from_slice(&vf);
-        gg[r.clone()].copy_from_slice(&vg);
-        go[r.clone()].copy_from_slice(&vo);
-        c[r.clone()].copy_from_slice(&vc);
-        tc[r.clone()].copy_from_slice(&vt);
-        h[r].copy_from_slice(&vh);
+        *block_mut::<L>(gi, j) = vi;
+        *block_mut::<L>(gf, j) = vf;
+        *block_mut::<L>(gg, j) = vg;
+        *block_mut::<L>(go, j) = vo;
+        *block_mut::<L>(c, j) = vc;
+        *block_mut::<L>(tc, j) = vt;
+        *block_mut::<L>(h, j) = vh;
         j += L;
     }
     for j in j..n {
@@ -128,22 +126,26 @@ fn head<A: Arith>(w: &View<'_>, h: &[f64], z: &mut [f64], y: &mut [f64]) {
     for o in 0..w.o {
         z[o] = w.head_b[o] + dot::<A>(&w.head_w[o * w.h..(o + 1) * w.h], h);
     }
+    let (z, y) = (&z[..w.o], &mut y[..w.o]);
     match w.act {
         HeadActivation::Identity => y.copy_from_slice(z),
         HeadActivation::Sigmoid => {
-            for (yo, &zo) in y.iter_mut().zip(z.iter()) {
-                *yo = sigmoid::<A>(zo);
+            for o in 0..w.o {
+                y[o] = sigmoid::<A>(z[o]);
             }
         }
         HeadActivation::Softmax => {
-            let m = z.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            let mut s = 0.0;
-            for (yo, &zo) in y.iter_mut().zip(z.iter()) {
-                *yo = exp::<A>(zo - m);
-                s += *yo;
+            let mut m = f64::NEG_INFINITY;
+            for o in 0..w.o {
+                m = m.max(z[o]);
             }
-            for yo in y.iter_mut() {
-                *yo /= s;
+            let mut s = 0.0;
+            for o in 0..w.o {
+                y[o] = exp::<A>(z[o] - m);
+                s += y[o];
+            }
+            for o in 0..w.o {
+                y[o] /= s;
             }
         }
     }
@@ -166,9 +168,11 @@ fn run<A: Arith>(
     s: &mut Scratch<'_>,
     ys: &mut [f64],
 ) {
-    for (x, y) in xs.chunks_exact(w.i).zip(ys.chunks_exact_mut(w.o)) {
+    let steps = xs.len() / w.i;
+    for t in 0..steps {
+        let x = &xs[t * w.i..(t + 1) * w.i];
         cell::<A>(w, x, h, c, s.gates, s.tc);
-        head::<A>(w, h, s.z, y);
+        head::<A>(w, h, s.z, &mut ys[t * w.o..(t + 1) * w.o]);
     }
 }
 
@@ -369,50 +373,58 @@ fn train_backward<A: Arith>(w: &View<'_>, xs: &[f64], ws: &mut SeqWork) {
         }
         let a = &acts[t * g..(t + 1) * g];
         let tc = &tcs[t * n..(t + 1) * n];
-        let (ai, rest) = a.split_at(n);
-        let (af, rest) = rest.split_at(n);
-        let (ag, ao) = rest.split_at(n);
-        let (dai, rest) = da.split_at_mut(n);
-        let (daf, rest) = rest.split_at_mut(n);
-        let (dag, dao) = rest.split_at_mut(n);
         let c_prev: &[f64] = if t > 0 {
             &cs[(t - 1) * n..t * n]
         } else {
             &zeros[..n]
         };
-        let lanes = ai
-            .iter()
-            .zip(af)
-            .zip(ag.iter().zip(ao))
-            .zip(tc.iter().zip(c_prev))
-            .zip(dh.iter().zip(dc.iter_mut()))
-            .zip(
-                dai.iter_mut()
-                    .zip(daf.iter_mut())
-                    .zip(dag.iter_mut().zip(dao.iter_mut())),
-            );
-        for (((((&gi, &gf), (&gg, &go)), (&tcj, &cp)), (&dhj, dcj)), ((di, df), (dg, dq))) in lanes
-        {
-            let dcn = A::fma(dhj * go, 1.0 - tcj * tcj, *dcj);
-            *di = dcn * gg * gi * (1.0 - gi);
-            *df = dcn * cp * gf * (1.0 - gf);
-            *dg = dcn * gi * (1.0 - gg * gg);
-            *dq = dhj * tcj * go * (1.0 - go);
-            *dcj = dcn * gf;
+        const L: usize = 4;
+        let mut j = 0;
+        while j < n {
+            // Blocks of L lanes (vectorised); the tail repeats one lane at a time.
+            let m = if j + L <= n { L } else { 1 };
+            let mut lane = [[0.0f64; L]; 8];
+            for l in 0..m {
+                let jj = j + l;
+                lane[0][l] = a[jj];
+                lane[1][l] = a[n + jj];
+                lane[2][l] = a[2 * n + jj];
+                lane[3][l] = a[3 * n + jj];
+                lane[4][l] = tc[jj];
+                lane[5][l] = c_prev[jj];
+                lane[6][l] = dh[jj];
+                lane[7][l] = dc[jj];
+            }
+            let [gi, gf, gg, go, tcj, cp, dhj, dcj] = lane;
+            let mut out = [[0.0f64; L]; 5];
+            for l in 0..L {
+                let dcn = A::fma(dhj[l] * go[l], 1.0 - tcj[l] * tcj[l], dcj[l]);
+                out[0][l] = dcn * gg[l] * gi[l] * (1.0 - gi[l]);
+                out[1][l] = dcn * cp[l] * gf[l] * (1.0 - gf[l]);
+                out[2][l] = dcn * gi[l] * (1.0 - gg[l] * gg[l]);
+                out[3][l] = dhj[l] * tcj[l] * go[l] * (1.0 - go[l]);
+                out[4][l] = dcn * gf[l];
+            }
+            for l in 0..m {
+                let jj = j + l;
+                da[jj] = out[0][l];
+                da[n + jj] = out[1][l];
+                da[2 * n + jj] = out[2][l];
+                da[3 * n + jj] = out[3][l];
+                dc[jj] = out[4][l];
+            }
+            j += m;
         }
-        for (b, &d) in g_b[..g].iter_mut().zip(da.iter()) {
-            *b += d;
-        }
+        axpy::<A>(g_b, 1.0, da);
         let x = &xs[t * w.i..(t + 1) * w.i];
-        for (k, &xk) in x.iter().enumerate() {
-            axpy::<A>(&mut g_wt_ih[k * g..(k + 1) * g], xk, da);
+        for k in 0..w.i {
+            axpy::<A>(&mut g_wt_ih[k * g..(k + 1) * g], x[k], da);
         }
         if t > 0 {
             let h_prev = &hs[(t - 1) * n..t * n];
-            let rows = g_wt_hh.chunks_exact_mut(g).zip(w.wt_hh.chunks_exact(g));
-            for ((grow, wrow), (&hj, dhj)) in rows.zip(h_prev.iter().zip(dh.iter_mut())) {
-                axpy::<A>(grow, hj, da);
-                *dhj = dot::<A>(wrow, da);
+            for j in 0..n {
+                axpy::<A>(&mut g_wt_hh[j * g..(j + 1) * g], h_prev[j], da);
+                dh[j] = dot::<A>(&w.wt_hh[j * g..(j + 1) * g], da);
             }
         }
     }

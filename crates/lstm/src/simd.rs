@@ -124,48 +124,65 @@ pub(crate) fn tanh<A: Arith>(x: f64) -> f64 {
     1.0 - 2.0 / (1.0 + exp::<A>(2.0 * x))
 }
 
-/// `y += a·x` (blocks of 4 through local arrays, so it vectorises after inlining).
+/// `&s[i..i + N]` as an array reference (bounds-checked once).
+#[inline(always)]
+pub(crate) fn block<const N: usize>(s: &[f64], i: usize) -> &[f64; N] {
+    let sub = &s[i..i + N];
+    // SAFETY: `sub` has exactly N elements, and [f64; N] has the layout of N f64s.
+    unsafe { &*(sub.as_ptr() as *const [f64; N]) }
+}
+
+/// `&mut s[i..i + N]` as an array reference (bounds-checked once).
+#[inline(always)]
+pub(crate) fn block_mut<const N: usize>(s: &mut [f64], i: usize) -> &mut [f64; N] {
+    let sub = &mut s[i..i + N];
+    // SAFETY: as in `block`, and the borrow is unique.
+    unsafe { &mut *(sub.as_mut_ptr() as *mut [f64; N]) }
+}
+
+/// `y += a·x` over min(len) values. Plain index loops over array blocks: these
+/// stay inlined and vectorised even in builds without LTO, unlike iterator adapters.
 #[inline(always)]
 pub(crate) fn axpy<A: Arith>(y: &mut [f64], a: f64, x: &[f64]) {
     let n = y.len().min(x.len());
-    let (y, x) = (&mut y[..n], &x[..n]);
-    let mut yc = y.chunks_exact_mut(4);
-    let mut xc = x.chunks_exact(4);
-    for (yb, xb) in (&mut yc).zip(&mut xc) {
-        let mut v: [f64; 4] = (*yb).try_into().expect("block of 4");
-        let w: [f64; 4] = xb.try_into().expect("block of 4");
+    let full = n / 4 * 4;
+    let mut i = 0;
+    while i < full {
+        let w: [f64; 4] = *block::<4>(x, i);
+        let v = block_mut::<4>(y, i);
         for l in 0..4 {
             v[l] = A::fma(a, w[l], v[l]);
         }
-        yb.copy_from_slice(&v);
+        i += 4;
     }
-    for (yi, &xi) in yc.into_remainder().iter_mut().zip(xc.remainder()) {
-        *yi = A::fma(a, xi, *yi);
+    while i < n {
+        y[i] = A::fma(a, x[i], y[i]);
+        i += 1;
     }
 }
 
-/// Σ a_i·b_i with two 4-lane partial sums (vectorises without reassociation flags).
+/// Σ a_i·b_i over min(len) values, with two 4-lane partial sums (vectorises without
+/// reassociation flags).
 #[inline(always)]
 pub(crate) fn dot<A: Arith>(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let full = n / 8 * 8;
     let mut lo = [0.0f64; 4];
     let mut hi = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        let x: &[f64; 8] = x.try_into().expect("block of 8");
-        let y: &[f64; 8] = y.try_into().expect("block of 8");
+    let mut i = 0;
+    while i < full {
+        let x = block::<8>(a, i);
+        let y = block::<8>(b, i);
         for l in 0..4 {
             lo[l] = A::fma(x[l], y[l], lo[l]);
             hi[l] = A::fma(x[4 + l], y[4 + l], hi[l]);
         }
+        i += 8;
     }
-    let mut v = [0.0f64; 4];
-    for l in 0..4 {
-        v[l] = lo[l] + hi[l];
-    }
-    let mut s = (v[0] + v[1]) + (v[2] + v[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        s = A::fma(*x, *y, s);
+    let mut s = ((lo[0] + hi[0]) + (lo[1] + hi[1])) + ((lo[2] + hi[2]) + (lo[3] + hi[3]));
+    while i < n {
+        s = A::fma(a[i], b[i], s);
+        i += 1;
     }
     s
 }
