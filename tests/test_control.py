@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from bioavoid import Lstm
 from bioavoid.control import (
     STRAIGHT_MM,
@@ -52,7 +51,9 @@ def test_turn_radius_is_monotone_and_vectorised():
 
 
 def test_round_half_away_from_zero():
-    np.testing.assert_array_equal(round_half_away([0.5, 1.5, 2.5, -0.5, -2.5, 2.4]), [1, 2, 3, -1, -3, 2])
+    np.testing.assert_array_equal(
+        round_half_away([0.5, 1.5, 2.5, -0.5, -2.5, 2.4]), [1, 2, 3, -1, -3, 2]
+    )
 
 
 @pytest.mark.parametrize(

@@ -8,7 +8,6 @@ import copy
 import lstm_reference as ref
 import numpy as np
 import pytest
-
 from bioavoid import Lstm
 
 TOL = 1e-10  # float64 throughout; the issue asks for ≤ 1e-5
@@ -21,7 +20,12 @@ def make(rng, i=2, h=16, o=1, act="sigmoid", scale=1.0):
 
 @pytest.mark.parametrize(
     "sizes,act",
-    [((2, 16, 1), "sigmoid"), ((3, 7, 2), "identity"), ((4, 33, 5), "softmax"), ((1, 1, 1), "sigmoid")],
+    [
+        ((2, 16, 1), "sigmoid"),
+        ((3, 7, 2), "identity"),
+        ((4, 33, 5), "softmax"),
+        ((1, 1, 1), "sigmoid"),
+    ],
 )
 def test_parity_with_numpy_reference(sizes, act):
     rng = np.random.default_rng(1)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from bioavoid import Lstm
 
 torch = pytest.importorskip("torch")
@@ -43,7 +42,10 @@ def test_gradient_matches_torch_autograd():
     rng = np.random.default_rng(1)
     xs = [rng.uniform(0.5, 1, (t, 2)) for t in (40, 25)]
     ts = [rng.uniform(0, 1, (t, 1)) for t in (40, 25)]
-    total = sum(((net(torch.from_numpy(x)[:, None, :])[:, 0, :] - torch.from_numpy(t)) ** 2).sum() for x, t in zip(xs, ts, strict=True))
+    total = sum(
+        ((net(torch.from_numpy(x)[:, None, :])[:, 0, :] - torch.from_numpy(t)) ** 2).sum()
+        for x, t in zip(xs, ts, strict=True)
+    )
     loss = total / sum(t.size for t in ts)
     loss.backward()
     grads = {k.removeprefix("lstm."): p.grad.numpy().ravel() for k, p in net.named_parameters()}
@@ -58,7 +60,10 @@ def test_saved_weights_load_into_torch(tmp_path):
     model.save(tmp_path / "w.npz")
     net = Net(2, 16, 1).double()
     with np.load(tmp_path / "w.npz") as z:
-        sd = {("lstm." + k if not k.startswith("head") else k): torch.from_numpy(z[k]) for k in Lstm.PARAMETER_NAMES}
+        sd = {
+            ("lstm." + k if not k.startswith("head") else k): torch.from_numpy(z[k])
+            for k in Lstm.PARAMETER_NAMES
+        }
     net.load_state_dict(sd)
     xs = np.random.default_rng(2).uniform(0.5, 1, (100, 2))
     with torch.no_grad():

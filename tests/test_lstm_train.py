@@ -6,7 +6,6 @@ from __future__ import annotations
 import lstm_reference as ref
 import numpy as np
 import pytest
-
 from bioavoid import Lstm
 from bioavoid.cli import main
 from bioavoid.train import TrainingHistory, adam_step, fit_lstm, leaky_integral_task
@@ -32,7 +31,11 @@ def test_loss_matches_numpy_reference():
 
 @pytest.mark.parametrize(
     "act,loss,sizes",
-    [("sigmoid", "mse", (2, 5, 1)), ("identity", "mse", (3, 4, 2)), ("softmax", "cross_entropy", (2, 4, 3))],
+    [
+        ("sigmoid", "mse", (2, 5, 1)),
+        ("identity", "mse", (3, 4, 2)),
+        ("softmax", "cross_entropy", (2, 4, 3)),
+    ],
 )
 def test_gradient_matches_central_differences(act, loss, sizes):
     rng = np.random.default_rng(1)
@@ -122,7 +125,9 @@ def test_fit_learns_a_leaky_integral_and_generalises():
 def test_same_seed_same_history_and_model():
     xs, ts = leaky_integral_task([120, 80, 100, 60], seed=3)
     a, ha = fit_lstm(xs, ts, hidden=4, iterations=40, seed=5, validation=0.25, progress=False)
-    b, hb = fit_lstm(xs, ts, hidden=4, iterations=40, seed=5, validation=0.25, progress=False, parallel=False)
+    b, hb = fit_lstm(
+        xs, ts, hidden=4, iterations=40, seed=5, validation=0.25, progress=False, parallel=False
+    )
     c, hc = fit_lstm(xs, ts, hidden=4, iterations=40, seed=6, validation=0.25, progress=False)
     np.testing.assert_array_equal(ha.loss, hb.loss)
     np.testing.assert_array_equal(ha.val_loss, hb.val_loss)
@@ -207,7 +212,9 @@ def test_cli_demo_data_round_trip(tmp_path):
     data = tmp_path / "demo.npz"
     assert main(["train", "demo-data", str(data), "--sequences", "2", "--length", "30"]) == 0
     out = tmp_path / "w.npz"
-    code = main(["train", "lstm", str(data), "--out", str(out), "--iterations", "2", "--no-progress"])
+    code = main(
+        ["train", "lstm", str(data), "--out", str(out), "--iterations", "2", "--no-progress"]
+    )
     assert code == 0 and out.exists()
 
 
@@ -218,7 +225,10 @@ def test_cli_demo_data_round_trip(tmp_path):
         ({"inputs_0": np.zeros((5, 2)), "targets_0": np.zeros((4, 1))}, "has 5 rows, targets_0 4"),
         ({"inputs_1": np.zeros((5, 2)), "targets_1": np.zeros((5, 1))}, "numbered 0..0"),
         ({"x": np.zeros((5, 2))}, "unexpected key 'x'"),
-        ({"inputs_0": np.zeros(5), "targets_0": np.zeros((5, 1))}, "inputs_0: expected a non-empty 2-D"),
+        (
+            {"inputs_0": np.zeros(5), "targets_0": np.zeros((5, 1))},
+            "inputs_0: expected a non-empty 2-D",
+        ),
         ({"inputs_0": np.full((5, 2), np.nan), "targets_0": np.zeros((5, 1))}, "non-finite"),
     ],
 )

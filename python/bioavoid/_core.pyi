@@ -2,7 +2,7 @@
 
 import os
 from collections.abc import Mapping, Sequence
-from typing import Any, ClassVar, final
+from typing import Any, ClassVar, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
@@ -147,9 +147,12 @@ class LgmdBatch:
     def params(self) -> LgmdParams: ...
     def __len__(self) -> int: ...
 
-FloatArray = npt.NDArray[np.float64]
-FloatInput = npt.NDArray[np.float64] | npt.NDArray[np.float32]
+# --- LSTM (crates/lstm) ---------------------------------------------------------
 
+_FloatArray: TypeAlias = npt.NDArray[np.float64]
+_FloatInput: TypeAlias = npt.NDArray[np.float64] | npt.NDArray[np.float32]
+
+@final
 class Lstm:
     """One LSTM layer with a Linear(H → O) head (seed 000 §3.3), PyTorch layout.
 
@@ -177,39 +180,41 @@ class Lstm:
     @staticmethod
     def from_state_dict(state: Mapping[str, Any], head_activation: str = "sigmoid") -> Lstm:
         """From ``nn.LSTM`` + ``head`` Linear tensors (torch tensors or arrays)."""
-    def state_dict(self) -> dict[str, FloatArray]: ...
-    def step(self, x: FloatInput | Sequence[float]) -> FloatArray:
+    def state_dict(self) -> dict[str, _FloatArray]: ...
+    def step(self, x: _FloatInput | Sequence[float]) -> _FloatArray:
         """One step on ``x`` (input_size,); returns y (output_size,), keeps the state."""
-    def forward(self, inputs: FloatInput) -> FloatArray:
+    def forward(self, inputs: _FloatInput) -> _FloatArray:
         """(T, input_size) → (T, output_size), continuing from the current state."""
     def forward_batch(
-        self, inputs: FloatInput, h0: FloatInput | None = None, c0: FloatInput | None = None
-    ) -> FloatArray:
+        self, inputs: _FloatInput, h0: _FloatInput | None = None, c0: _FloatInput | None = None
+    ) -> _FloatArray:
         """(B, T, input_size) → (B, T, output_size), each sequence from its own state
         (``h0``, ``c0``: (B, hidden_size), zeros if None); the model's state is untouched."""
     def reset(self) -> None: ...
     @property
-    def state(self) -> tuple[FloatArray, FloatArray]:
+    def state(self) -> tuple[_FloatArray, _FloatArray]:
         """(h, c) copies."""
-    def set_state(self, h: FloatInput | Sequence[float], c: FloatInput | Sequence[float]) -> None: ...
-    def parameters(self) -> FloatArray:
+    def set_state(
+        self, h: _FloatInput | Sequence[float], c: _FloatInput | Sequence[float]
+    ) -> None: ...
+    def parameters(self) -> _FloatArray:
         """Flat copy of all parameters, tensors in ``PARAMETER_NAMES`` order, row-major."""
-    def set_parameters(self, theta: FloatInput | Sequence[float]) -> None: ...
+    def set_parameters(self, theta: _FloatInput | Sequence[float]) -> None: ...
     def loss(
         self,
-        inputs: Sequence[FloatInput],
-        targets: Sequence[FloatInput],
+        inputs: Sequence[_FloatInput],
+        targets: Sequence[_FloatInput],
         loss: str = "mse",
         parallel: bool = True,
     ) -> float:
         """Mean loss over every sample, each (T_k, ·) sequence run from the zero state."""
     def loss_and_grad(
         self,
-        inputs: Sequence[FloatInput],
-        targets: Sequence[FloatInput],
+        inputs: Sequence[_FloatInput],
+        targets: Sequence[_FloatInput],
         loss: str = "mse",
         parallel: bool = True,
-    ) -> tuple[float, FloatArray]:
+    ) -> tuple[float, _FloatArray]:
         """Mean loss (``mse`` or, for softmax heads, ``cross_entropy``) and its
         gradient w.r.t. ``parameters()`` by full-length BPTT."""
     def copy(self) -> Lstm: ...

@@ -115,7 +115,13 @@ def proportional_wheels(
     for name, val in (("u_left", ul), ("u_right", ur)):
         if not np.all(np.isfinite(val)):
             raise ValueError(f"{name}: must be finite")
-    for name, p in (("gain", gain), ("u0", u0), ("kappa_l", kappa_l), ("kappa_r", kappa_r), ("v", v)):
+    for name, p in (
+        ("gain", gain),
+        ("u0", u0),
+        ("kappa_l", kappa_l),
+        ("kappa_r", kappa_r),
+        ("v", v),
+    ):
         if not np.isfinite(p):
             raise ValueError(f"{name}: must be finite, got {p}")
     u = gain * (ul - ur)

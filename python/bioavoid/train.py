@@ -131,7 +131,9 @@ def fit_lstm(
         raise ValueError(f"targets: expected {len(xs)} sequences to match inputs, got {len(ts)}")
     for k, (x, t) in enumerate(zip(xs, ts, strict=True)):
         if x.shape[0] != t.shape[0]:
-            raise ValueError(f"targets[{k}]: expected {x.shape[0]} rows to match inputs[{k}], got {t.shape[0]}")
+            raise ValueError(
+                f"targets[{k}]: expected {x.shape[0]} rows to match inputs[{k}], got {t.shape[0]}"
+            )
     if int(iterations) != iterations or iterations < 1:
         raise ValueError(f"iterations: must be a positive integer, got {iterations}")
     if not (np.isfinite(lr) and lr > 0):

@@ -99,11 +99,15 @@ def load_sequences(path: str) -> tuple[list[np.ndarray], list[np.ndarray]]:
         if x.shape[0] != t.shape[0]:
             raise CliError(f"{path}: inputs_{k} has {x.shape[0]} rows, targets_{k} {t.shape[0]}")
         if x.shape[1] != found["inputs"][0].shape[1]:
-            raise CliError(f"{path}: inputs_{k} has {x.shape[1]} columns, inputs_0 has "
-                           f"{found['inputs'][0].shape[1]}")
+            raise CliError(
+                f"{path}: inputs_{k} has {x.shape[1]} columns, inputs_0 has "
+                f"{found['inputs'][0].shape[1]}"
+            )
         if t.shape[1] != found["targets"][0].shape[1]:
-            raise CliError(f"{path}: targets_{k} has {t.shape[1]} columns, targets_0 has "
-                           f"{found['targets'][0].shape[1]}")
+            raise CliError(
+                f"{path}: targets_{k} has {t.shape[1]} columns, targets_0 has "
+                f"{found['targets'][0].shape[1]}"
+            )
         inputs.append(np.asarray(x, dtype=np.float64))
         targets.append(np.asarray(t, dtype=np.float64))
     return inputs, targets
