@@ -69,3 +69,14 @@ def test_saved_weights_load_into_torch(tmp_path):
     with torch.no_grad():
         want = net(torch.from_numpy(xs)[:, None, :])[:, 0, :].numpy()
     np.testing.assert_allclose(model.forward(xs), want, atol=1e-12)
+
+
+def test_float32_torch_state_dict_agrees_within_1e5():
+    torch.manual_seed(2)
+    net = Net(2, 16, 1)  # float32, as PyTorch trains by default
+    sd = {k.removeprefix("lstm."): v for k, v in net.state_dict().items()}
+    model = Lstm.from_state_dict(sd)  # tensors accepted directly
+    xs = np.random.default_rng(3).uniform(0.5, 1.0, (1000, 2))
+    with torch.no_grad():
+        want = net(torch.from_numpy(xs).float()[:, None, :])[:, 0, :].double().numpy()
+    assert np.max(np.abs(model.forward(xs) - want)) < 1e-5
