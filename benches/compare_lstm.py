@@ -96,9 +96,10 @@ def main() -> None:
     n = 20000 if q else 100000
     results["step_bioavoid_us"] = best_time(lambda: model.step(x), 5, n) * 1e6
     results["step_numpy_us"] = best_time(lambda: ref.step(x), 5, n // 10) * 1e6
-    np.testing.assert_allclose(
-        Lstm.from_state_dict(model.state_dict()).forward(np.tile(x, (3, 1))),
-        np.array([NumpyLstm(model.state_dict()).step(x) for _ in range(3)]),
+    check = NumpyLstm(model.state_dict())
+    np.testing.assert_allclose(  # the NumPy cell is the same LSTM
+        Lstm.from_state_dict(model.state_dict()).forward(np.tile(x, (3, 1)))[:, 0],
+        [check.step(x)[0] for _ in range(3)],
         atol=1e-12,
     )
     if torch is not None:
@@ -184,7 +185,7 @@ def main() -> None:
     r = results
     print("\nper-step latency from Python (2-16-1)")
     row("bioavoid Lstm.step", r["step_bioavoid_us"], None, "us")
-    row("NumPy cell (speed-up of bioavoid)", r["step_numpy_us"], None, "us")
+    row("NumPy cell (preallocated buffers)", r["step_numpy_us"], None, "us")
     print(f"  {'':<44} ratio NumPy/bioavoid = {r['step_numpy_us'] / r['step_bioavoid_us']:.1f}x")
     if "step_torch_us" in r:
         row("torch LSTMCell+Linear", r["step_torch_us"], None, "us")
