@@ -150,6 +150,10 @@ def test_constructor_rejects_bad_sizes_and_options():
         Lstm(2, 0, 1)
     with pytest.raises(ValueError, match="input_size"):
         Lstm(-1, 4, 1)
+    with pytest.raises(ValueError, match=r"hidden_size: a 2-100000-1 LSTM|hidden_size: must be in"):
+        Lstm(2, 100000, 1)
+    with pytest.raises(ValueError, match=r"^hidden_size: a 2-5000-1 LSTM has \d+ parameters"):
+        Lstm(2, 5000, 1)
     with pytest.raises(ValueError, match="head_activation"):
         Lstm(2, 4, 1, head_activation="relu")
     with pytest.raises(ValueError, match="seed"):

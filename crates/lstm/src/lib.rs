@@ -27,7 +27,7 @@ pub use error::LstmError;
 pub use kernels::Loss;
 pub use model::{Lstm, TensorRef};
 pub use simd::Isa;
-pub use weights::{HeadActivation, Shape, MAX_SIZE, PARAM_NAMES};
+pub use weights::{HeadActivation, Shape, MAX_PARAMS, MAX_SIZE, PARAM_NAMES};
 
 #[cfg(test)]
 mod tests;

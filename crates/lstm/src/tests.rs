@@ -322,6 +322,13 @@ fn bad_input_is_refused_and_leaves_the_state_alone() {
         .to_string()
         .starts_with("parameters:"));
     assert!(Lstm::new(0, 4, 1, HeadActivation::Sigmoid, 0).is_err());
+    let e = Lstm::new(2, 4000, 1, HeadActivation::Sigmoid, 0).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("hidden_size: a 2-4000-1 LSTM has"),
+        "{e}"
+    );
+    assert!(Lstm::new(2, 1 << 15, 1, HeadActivation::Sigmoid, 0).is_err());
     assert!(HeadActivation::from_name("relu").is_err());
 }
 

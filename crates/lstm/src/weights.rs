@@ -17,8 +17,12 @@ pub const PARAM_NAMES: [&str; 6] = [
     "head.bias",
 ];
 
-/// Largest input, hidden or output size accepted (keeps every product in range).
-pub const MAX_SIZE: usize = 1 << 16;
+/// Largest input, hidden or output size accepted.
+pub const MAX_SIZE: usize = 1 << 14;
+
+/// Largest number of parameters accepted (16.7 M; the model keeps about three
+/// copies, so ~400 MB), so an absurd size is an error rather than an abort.
+pub const MAX_PARAMS: usize = 1 << 24;
 
 /// Input size I, hidden size H and output size O.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,11 +46,22 @@ impl Shape {
                 ));
             }
         }
-        Ok(Self {
+        let shape = Self {
             input,
             hidden,
             output,
-        })
+        };
+        // Products of sizes ≤ 2^14 cannot overflow usize.
+        if shape.n_params() > MAX_PARAMS {
+            return Err(LstmError::param(
+                "hidden_size",
+                format!(
+                    "a {input}-{hidden}-{output} LSTM has {} parameters, more than the {MAX_PARAMS} supported",
+                    shape.n_params()
+                ),
+            ));
+        }
+        Ok(shape)
     }
 
     /// Shape of parameter tensor `k` of [`PARAM_NAMES`] (biases are 1-D).
