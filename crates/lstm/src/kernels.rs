@@ -26,11 +26,11 @@ impl Loss {
     pub const NAMES: [&'static str; 2] = ["mse", "cross_entropy"];
 }
 
-/// Gate pre-activations: gates = bias + W_ih x + W_hh h (blocked over 16 gate rows
+/// Gate pre-activations: gates = bias + W_ih x + W_hh h (blocked over 32 gate rows,
 /// so the accumulators stay in registers).
 #[inline(always)]
 fn preactivate<A: Arith>(w: &View<'_>, x: &[f64], h: &[f64], gates: &mut [f64]) {
-    const B: usize = 16;
+    const B: usize = 32;
     let g = 4 * w.h;
     let full = g / B * B;
     let mut r0 = 0;

@@ -2,8 +2,9 @@
 //!
 //! The gate nonlinearities are the hot spot of an LSTM step (5·H exponentials per
 //! step), and libm's `exp` is a scalar call. [`exp`] below is branch-free
-//! (Cody–Waite range reduction, a degree-12 Taylor polynomial on |r| ≤ ln2/2 and
-//! exponent insertion by integer arithmetic), so LLVM vectorises loops over it.
+//! (Cody–Waite range reduction, a degree-12 Taylor polynomial on |r| ≤ ln2/2
+//! evaluated by Estrin's scheme, and exponent insertion by integer arithmetic), so
+//! LLVM vectorises loops over it.
 //! Relative error ≤ 1e-15 on the clamped range [−708, 708].
 //!
 //! Kernels are written once, generic over [`Arith`], and compiled twice: with
@@ -95,19 +96,17 @@ pub(crate) fn exp<A: Arith>(x: f64) -> f64 {
     let k = t - SHIFT;
     let r = A::fma(k, -LN2_HI, x);
     let r = A::fma(k, -LN2_LO, r);
-    let mut p = INV_FACT[12];
-    p = A::fma(p, r, INV_FACT[11]);
-    p = A::fma(p, r, INV_FACT[10]);
-    p = A::fma(p, r, INV_FACT[9]);
-    p = A::fma(p, r, INV_FACT[8]);
-    p = A::fma(p, r, INV_FACT[7]);
-    p = A::fma(p, r, INV_FACT[6]);
-    p = A::fma(p, r, INV_FACT[5]);
-    p = A::fma(p, r, INV_FACT[4]);
-    p = A::fma(p, r, INV_FACT[3]);
-    p = A::fma(p, r, INV_FACT[2]);
-    p = A::fma(p, r, INV_FACT[1]);
-    p = A::fma(p, r, INV_FACT[0]);
+    // Estrin's scheme: the same polynomial with a dependency depth of ~4 instead of 12.
+    let c = &INV_FACT;
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let q0 = A::fma(A::fma(c[3], r, c[2]), r2, A::fma(c[1], r, c[0]));
+    let q1 = A::fma(A::fma(c[7], r, c[6]), r2, A::fma(c[5], r, c[4]));
+    let q2 = A::fma(A::fma(c[11], r, c[10]), r2, A::fma(c[9], r, c[8]));
+    let s0 = A::fma(q1, r4, q0);
+    let s1 = A::fma(c[12], r4, q2);
+    let p = A::fma(s1, r8, s0);
     let ki = (t.to_bits() as i64).wrapping_sub(SHIFT.to_bits() as i64);
     f64::from_bits((p.to_bits() as i64).wrapping_add(ki << 52) as u64)
 }
