@@ -5,7 +5,7 @@
 
 1. Per-step latency of a Python ``step`` call: bioavoid.Lstm vs a NumPy LSTM cell
    (preallocated, from the equations) vs torch.nn.LSTMCell + Linear + sigmoid
-   (if torch is installed; one thread, no_grad).
+   (if torch is installed; one thread, inference_mode).
 2. A 1000-step sequence: ``Lstm.forward`` vs the NumPy loop vs torch.nn.LSTM.
 3. One BPTT iteration (loss + gradient) on the seed 000 workload (10 trajectories,
    22530 samples): bioavoid on one core and on all cores vs torch autograd (one
@@ -110,11 +110,11 @@ def main() -> None:
 
         def torch_step():
             nonlocal state
-            with torch.no_grad():
-                state = cell(tx, state)
-                return torch.sigmoid(lin(state[0]))
+            state = cell(tx, state)
+            return torch.sigmoid(lin(state[0]))
 
-        results["step_torch_us"] = best_time(torch_step, 5, n // 10) * 1e6
+        with torch.inference_mode():  # torch's fastest mode, entered once for the loop
+            results["step_torch_us"] = best_time(torch_step, 5, n // 10) * 1e6
 
     # 2. 1000-step sequence
     seq = np.random.default_rng(0).uniform(0.5, 1.0, (1000, 2))
@@ -135,11 +135,11 @@ def main() -> None:
         ts = torch.from_numpy(seq).float()[:, None, :]
 
         def torch_fwd():
-            with torch.no_grad():
-                out, _ = lstm(ts)
-                return torch.sigmoid(lin(out))
+            out, _ = lstm(ts)
+            return torch.sigmoid(lin(out))
 
-        results["seq1000_torch_us"] = best_time(torch_fwd, 5, 20) * 1e6
+        with torch.inference_mode():
+            results["seq1000_torch_us"] = best_time(torch_fwd, 5, 20) * 1e6
 
     # 3. one BPTT iteration on the seed 000 workload
     xs, tg = leaky_integral_task(SEED000_LENGTHS, seed=0)
