@@ -4,6 +4,7 @@ parity, forward == repeated step, batch == singles, weights files and bad input.
 from __future__ import annotations
 
 import copy
+import os
 
 import lstm_reference as ref
 import numpy as np
@@ -126,6 +127,9 @@ def test_save_load_round_trip(tmp_path):
         assert str(z["head_activation"]) == "softmax"
     # Written at exactly the given name, even without the .npz suffix.
     model.save(tmp_path / "weights.bin")
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "weights.bin").stat().st_mode & 0o777 == 0o666 & ~umask
     assert (tmp_path / "weights.bin").exists() and not (tmp_path / "weights.bin.npz").exists()
     # A converted PyTorch state dict (float32, no head_activation key) loads as is.
     sd = {k: v.astype(np.float32) for k, v in model.state_dict().items()}

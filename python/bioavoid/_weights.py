@@ -115,6 +115,9 @@ def write(
     try:
         with os.fdopen(fd, "wb") as f:
             np.savez(f, **dict(tensors), **{ACTIVATION_KEY: np.array(activation)})
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give it a normal file's mode
         os.replace(tmp, target)
     except BaseException:
         if os.path.exists(tmp):

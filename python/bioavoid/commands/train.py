@@ -163,7 +163,9 @@ def _train_lstm(args: argparse.Namespace) -> int:
     stem = args.out[:-4] if args.out.endswith(".npz") else args.out
     plot = args.plot or f"{stem}_loss.png"
     n = sum(len(x) for x in inputs)
-    plot_history(history, plot, f"{model!r}\n{len(inputs)} sequences, {n} samples")
+    sizes = f"{model.input_size}-{model.hidden_size}-{model.output_size}"
+    title = f"LSTM {sizes} ({model.head_activation}), {len(inputs)} sequences, {n} samples"
+    plot_history(history, plot, title)
     val = "" if history.val_loss is None else f", best validation loss {history.val_loss.min():.4g}"
     print(
         f"trained {model!r} on {len(inputs)} sequences ({n} samples) in {history.seconds:.1f} s: "
