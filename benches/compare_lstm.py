@@ -14,6 +14,18 @@
    and on all cores.
 
 All alternatives are measured in the same run; ratios are reported against them.
+
+Measured 2026-12-12 on the 2-vCPU AMD EPYC dev machine (shared with two other
+builds, so absolute times are pessimistic), fast build (LTO off), AVX2+FMA kernels,
+torch 2.15.0 (one thread, inference_mode):
+
+    Lstm.step from Python           1.41 µs   NumPy cell 27.3 µs (19×), torch LSTMCell 92 µs (63×)
+    1000-step Lstm.forward          0.49 ms   NumPy 27.7 ms (57×), torch nn.LSTM 1.24 ms (2.6×)
+    BPTT iteration, seed 000 data   31 ms on 1 core, 17.5 ms on 2; torch autograd 646 ms (21×)
+    1000 Adam iterations (seed 000) 31.3 s on 1 core (goal ≤ 60 s), 18.3 s on 2 cores
+
+Criterion (cargo bench -p bioavoid-lstm): step 519 ns, 1000-step sequence 473 µs,
+BPTT iteration 30.0 ms (1 core) / 15.9 ms (rayon, 2 cores).
 """
 
 from __future__ import annotations
