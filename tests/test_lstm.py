@@ -83,6 +83,7 @@ def test_batch_equals_singles_with_initial_states():
         want, _ = ref.forward(state, xs[b], "identity", h0[b], c0[b])
         assert np.max(np.abs(ys[b] - want)) < TOL
     np.testing.assert_array_equal(model.state[0], before[0])  # untouched
+    assert model.forward_batch(np.zeros((2, 0, 3))).shape == (2, 0, 2)
     zero = model.forward_batch(xs[:2])
     np.testing.assert_array_equal(zero[1], model.copy().forward(xs[1]))
 

@@ -312,6 +312,9 @@ impl Lstm {
                 check_finite(name, s)?;
             }
         }
+        if t == 0 {
+            return Ok(());
+        }
         let w = self.w.view();
         let isa = self.w.isa;
         let run_one = |(b, y): (usize, &mut [f64])| {

@@ -152,6 +152,8 @@ fn batch_equals_singles_from_given_states() {
             .unwrap();
         assert_eq!(&ys[b * t * 2..(b + 1) * t * 2], y.as_slice());
     }
+    // Empty sequences give empty outputs (no panic on zero-sized chunks).
+    m.forward_batch(&[], 4, None, None, &mut []).unwrap();
     // Long batch runs in parallel; still identical to the singles.
     let (bsz, t) = (3, 700);
     let xs = values(bsz * t * 3, 12, -1.0, 1.0);
