@@ -240,6 +240,8 @@ def test_from_state_dict_names_missing_wrong_and_nonfinite_tensors():
 def test_load_rejects_missing_corrupt_and_invalid_files(tmp_path):
     with pytest.raises(FileNotFoundError):
         Lstm.load(tmp_path / "absent.npz")
+    with pytest.raises(TypeError, match="path: expected a str or os.PathLike, got int"):
+        Lstm.load(123)  # type: ignore[arg-type]
     junk = tmp_path / "junk.npz"
     junk.write_bytes(b"this is not a zip archive at all")
     with pytest.raises(ValueError, match="not a readable .npz weights file"):

@@ -80,10 +80,16 @@ def _activation(value: Any, source: str) -> str:
     return item.decode() if isinstance(item, bytes) else str(item)
 
 
+def _fspath(path: object) -> str:
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path: expected a str or os.PathLike, got {type(path).__name__}")
+    return os.fsdecode(os.fspath(path))
+
+
 def read(path: str | os.PathLike[str]) -> tuple[dict[str, npt.NDArray[np.float64]], str]:
     """Tensors and head activation from a weights file (``OSError`` if unreadable,
     ``ValueError`` if it is not a valid weights archive)."""
-    source = os.fspath(path)
+    source = _fspath(path)
     try:
         archive = np.load(source, allow_pickle=False)
     except (FileNotFoundError, IsADirectoryError, PermissionError):
@@ -109,7 +115,7 @@ def write(
     path: str | os.PathLike[str], tensors: Mapping[str, npt.NDArray[Any]], activation: str
 ) -> None:
     """Write a weights file at exactly ``path`` (no ``.npz`` appended), atomically."""
-    target = os.fspath(path)
+    target = _fspath(path)
     folder = os.path.dirname(os.path.abspath(target))
     fd, tmp = tempfile.mkstemp(prefix=".weights-", suffix=".npz", dir=folder)
     try:
