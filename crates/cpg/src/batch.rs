@@ -1,0 +1,130 @@
+//! Many gaits or networks stepped at once (vectorised environments).
+//!
+//! Each member is independent; a batch steps them in parallel with rayon when it
+//! is large enough to pay for the threads ([`PARALLEL_MIN`] members).
+
+use rayon::prelude::*;
+
+use crate::error::CpgError;
+use crate::gait::HexapodGait;
+use crate::hopf::HopfNetwork;
+
+/// Smallest batch stepped in parallel.
+pub const PARALLEL_MIN: usize = 64;
+
+/// N hexapod gaits.
+#[derive(Debug, Clone)]
+pub struct GaitBatch {
+    gaits: Vec<HexapodGait>,
+}
+
+impl GaitBatch {
+    /// N copies of `template` (each then evolves on its own).
+    pub fn new(template: HexapodGait, n: usize) -> Result<Self, CpgError> {
+        if n == 0 {
+            return Err(CpgError::param("n", "must be ≥ 1"));
+        }
+        Ok(Self {
+            gaits: vec![template; n],
+        })
+    }
+
+    /// Step every gait with its own `turn` (mm); `turns.len()` must be N.
+    pub fn step(&mut self, turns: &[f64]) -> Result<(), CpgError> {
+        if turns.len() != self.gaits.len() {
+            return Err(CpgError::param(
+                "turn",
+                format!("expected {} values, got {}", self.gaits.len(), turns.len()),
+            ));
+        }
+        if let Some(t) = turns.iter().find(|t| !t.is_finite()) {
+            return Err(CpgError::param("turn", format!("must be finite, got {t}")));
+        }
+        if self.gaits.len() >= PARALLEL_MIN {
+            self.gaits
+                .par_iter_mut()
+                .zip(turns.par_iter())
+                .try_for_each(|(g, &t)| g.step(t))
+        } else {
+            self.gaits
+                .iter_mut()
+                .zip(turns)
+                .try_for_each(|(g, &t)| g.step(t))
+        }
+    }
+
+    /// The gaits.
+    pub fn gaits(&self) -> &[HexapodGait] {
+        &self.gaits
+    }
+    /// Mutable access (e.g. to change one member's period).
+    pub fn gaits_mut(&mut self) -> &mut [HexapodGait] {
+        &mut self.gaits
+    }
+    /// Number of gaits.
+    pub fn len(&self) -> usize {
+        self.gaits.len()
+    }
+    /// Never empty.
+    pub fn is_empty(&self) -> bool {
+        self.gaits.is_empty()
+    }
+}
+
+/// N Hopf networks of the same shape.
+#[derive(Debug, Clone)]
+pub struct HopfBatch {
+    nets: Vec<HopfNetwork>,
+}
+
+impl HopfBatch {
+    /// N copies of `template`.
+    pub fn new(template: HopfNetwork, n: usize) -> Result<Self, CpgError> {
+        if n == 0 {
+            return Err(CpgError::param("n", "must be ≥ 1"));
+        }
+        Ok(Self {
+            nets: vec![template; n],
+        })
+    }
+
+    /// Advance every network by dt (s).
+    pub fn step(&mut self, dt: f64) -> Result<(), CpgError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CpgError::param(
+                "dt",
+                format!("must be a finite number of seconds > 0, got {dt}"),
+            ));
+        }
+        if self.nets.len() >= PARALLEL_MIN {
+            self.nets.par_iter_mut().for_each(|n| n.step_unchecked(dt));
+        } else {
+            self.nets.iter_mut().for_each(|n| n.step_unchecked(dt));
+        }
+        Ok(())
+    }
+
+    /// Randomise member k's state with seed `seed + k`.
+    pub fn randomize(&mut self, seed: u64) {
+        for (k, n) in self.nets.iter_mut().enumerate() {
+            n.randomize(seed.wrapping_add(k as u64));
+        }
+    }
+
+    /// The networks.
+    pub fn networks(&self) -> &[HopfNetwork] {
+        &self.nets
+    }
+    /// Mutable access (e.g. to modulate one member).
+    pub fn networks_mut(&mut self) -> &mut [HopfNetwork] {
+        &mut self.nets
+    }
+    /// Number of networks.
+    pub fn len(&self) -> usize {
+        self.nets.len()
+    }
+    /// Never empty.
+    pub fn is_empty(&self) -> bool {
+        self.nets.is_empty()
+    }
+}

@@ -1,0 +1,854 @@
+//! Hopf oscillator network with phase coupling (seed 004 eqs. (5)–(7), §3.5, §4.4).
+//!
+//! Each oscillator (seed 004 eq. 5):
+//!
+//! ```text
+//! ẋ = α(μ − r²)x − ω̃·y,   ẏ = α(μ − r²)y + ω̃·x,   r² = x² + y²
+//! ω̃_i = ω_i(y_leader) + Σ_j K_ij·sin(φ_j − φ_i − φ_ij)
+//! ```
+//!
+//! **Coupling form**: the phase coupling of eq. (6) is added to the rotation rate,
+//! with sin(φ_j − φ_i) = (x_i·y_j − y_i·x_j)/(r_i·r_j) and cos(φ_j − φ_i) = (x_i·x_j +
+//! y_i·y_j)/(r_i·r_j). In polar form this is exactly ṙ = α(μ − r²)r and eq. (6),
+//! φ̇_i = ω_i + Σ_j K_ij sin(φ_j − φ_i − φ_ij); it is not the Cartesian coupling of
+//! Righetti & Ijspeert (2008). The origin is an equilibrium (no phase there): any
+//! other start converges to the limit cycle r = √μ.
+//!
+//! **Stance/swing split** (Righetti & Ijspeert 2008): ω_i = ω_st/(e^{b·ŷ} + 1) +
+//! ω_sw/(e^{−b·ŷ} + 1), ŷ = y_l/√μ_l of the oscillator's leader l, with ω_st = π·f/β
+//! and ω_sw = π·f/(1 − β): the half-cycle with y < 0 (stance, the sign switch of
+//! seed 004 §4.4) lasts β/f and the other (1 − β)/f. A shoulder takes its knee as
+//! leader, so both turn at the same instantaneous rate and their phase offset is
+//! kept exactly; β = 1/2 is a plain oscillator at 2πf.
+//!
+//! **Joint angles** (eq. 7): θ_i = A_i·x_i + θ_bias,i. A joint may have a separate
+//! stance mapping (gain g_i, bias θ_st,i) blended with the same switch:
+//! θ_i = w·(A_i x_i + θ_bias,i) + (1 − w)·(g_i A_i x_i + θ_st,i), w = 1/(e^{−b·ŷ} + 1).
+//! The gecko knee uses it to give swing in 0–30° and support in 40–60° (§4.4).
+//!
+//! **Offsets**: φ_ij is the desired φ_j − φ_i. They must be antisymmetric (φ_ji =
+//! −φ_ij) and cycle-consistent (φ_ij + φ_jk = φ_ik mod 2π), i.e. come from one
+//! phase per oscillator; others are rejected.
+//!
+//! **Modulation** (§3.5): frequency and offsets act on the rates only, so the
+//! state and the outputs stay continuous. Amplitudes and biases follow their
+//! targets through a first-order filter, Ȧ = (A_target − A)/τ (τ = 0.1 s by
+//! default, integrated exactly), so a new amplitude never makes the angle jump.
+//! The obstacle rule: A_i = A0_i + k_A,i·f(ρ), ω = ω0·(1 − k_ω·f(ρ)), left legs'
+//! phases +Δφ/2 and right legs' −Δφ/2 (left–right offsets π ± Δφ) for an obstacle
+//! on the left / right, none in front, f(ρ) = min((ρ_max − ρ)/ρ_max, 1) clamped at
+//! 0 for ρ > ρ_max (the seed's formula would go negative there).
+//!
+//! Integration: fixed-step classic RK4 (or explicit Euler); no allocation per step.
+
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+use crate::error::{finite, positive, CpgError};
+
+/// Fixed-step integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// Classic fourth-order Runge–Kutta.
+    Rk4,
+    /// Explicit Euler.
+    Euler,
+}
+
+/// Direction of the obstacle for the modulation rule (seed 004 §3.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Obstacle on the left.
+    Left,
+    /// Obstacle ahead.
+    Front,
+    /// Obstacle on the right.
+    Right,
+}
+
+/// One oscillator's constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OscillatorSpec {
+    /// Name, e.g. "LF_knee".
+    pub name: String,
+    /// μ (limit-cycle radius √μ).
+    pub mu: f64,
+    /// Stance fraction β ∈ (0, 1) of the frequency split (1/2: no split).
+    pub duty: f64,
+    /// Index of the oscillator whose y sets the split (itself for a knee).
+    pub leader: usize,
+    /// Amplitude A (rad per unit of x).
+    pub amplitude: f64,
+    /// θ_bias (rad).
+    pub bias: f64,
+    /// Stance gain g (1 for a linear joint).
+    pub stance_gain: f64,
+    /// Stance bias θ_st (rad; equal to `bias` for a linear joint).
+    pub stance_bias: f64,
+    /// Desired phase (rad); offsets φ_ij = phase_j − phase_i.
+    pub phase: f64,
+}
+
+/// A whole network: oscillators, coupling, shared constants.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NetworkSpec {
+    /// Oscillators.
+    pub oscillators: Vec<OscillatorSpec>,
+    /// Coupling K_ij (row i: what i receives from j), n×n row-major.
+    pub coupling: Vec<f64>,
+    /// Convergence rate α (1/s).
+    pub alpha: f64,
+    /// Frequency f (Hz).
+    pub frequency: f64,
+    /// Steepness b of the stance/swing switch (per unit of y/√μ).
+    pub switch_steepness: f64,
+    /// Time constant of the amplitude / bias filter (s).
+    pub amplitude_tau: f64,
+    /// Indices of the knee (stance-defining) oscillators, reported by `stance()`.
+    pub stance_of: Vec<usize>,
+    /// Indices of left-side and right-side oscillators (for the direction rule).
+    pub left: Vec<usize>,
+    /// Right-side oscillators.
+    pub right: Vec<usize>,
+}
+
+/// Gecko leg order for `stance()`.
+pub const GECKO_LEGS: [&str; 4] = ["LF", "RF", "LH", "RH"];
+
+impl NetworkSpec {
+    /// The 11-oscillator gecko (seed 004 §4.4): shoulder and knee of LF, RF, LH, RH
+    /// and three lateral spine joints. Diagonal gait at 1 Hz (LF–RH and RF–LH in
+    /// phase, π between the pairs), stance 60 %, knee swing 0–30° and support
+    /// 40–60°, shoulder 0–60° peaking mid-swing, spine ±15°, ±10°, ±8° lagging by π/2.
+    pub fn gecko() -> Self {
+        let deg = PI / 180.0;
+        let mut osc = Vec::new();
+        let leg_phase = [0.0, PI, PI, 0.0]; // LF, RF, LH, RH
+        for (leg, name) in GECKO_LEGS.iter().enumerate() {
+            let knee = 2 * leg + 1;
+            osc.push(OscillatorSpec {
+                name: format!("{name}_shoulder"),
+                mu: 1.0,
+                duty: 0.6,
+                leader: knee,
+                amplitude: 30.0 * deg,
+                bias: 30.0 * deg,
+                stance_gain: 1.0,
+                stance_bias: 30.0 * deg,
+                // x_shoulder = sin φ_knee: highest at mid-swing (lifts the leg).
+                phase: leg_phase[leg] - FRAC_PI_2,
+            });
+            osc.push(OscillatorSpec {
+                name: format!("{name}_knee"),
+                mu: 1.0,
+                duty: 0.6,
+                leader: knee,
+                amplitude: 15.0 * deg,
+                bias: 15.0 * deg,
+                stance_gain: 10.0 / 15.0,
+                stance_bias: 50.0 * deg,
+                phase: leg_phase[leg],
+            });
+        }
+        for (k, amp) in [15.0, 10.0, 8.0].into_iter().enumerate() {
+            osc.push(OscillatorSpec {
+                name: format!("spine{}", k + 1),
+                mu: 1.0,
+                duty: 0.5,
+                leader: 8 + k,
+                amplitude: amp * deg,
+                bias: 0.0,
+                stance_gain: 1.0,
+                stance_bias: 0.0,
+                phase: -(k as f64) * FRAC_PI_2,
+            });
+        }
+        let n = osc.len();
+        let mut k = vec![0.0; n * n];
+        let knees = [1usize, 3, 5, 7];
+        for &i in &knees {
+            for &j in &knees {
+                if i != j {
+                    k[i * n + j] = 1.0;
+                }
+            }
+            k[(i - 1) * n + i] = 4.0; // shoulder follows its knee
+            k[8 * n + i] = 0.5; // spine1 entrained by every knee
+        }
+        for s in 8..10 {
+            k[s * n + s + 1] = 2.0;
+            k[(s + 1) * n + s] = 2.0;
+        }
+        Self {
+            oscillators: osc,
+            coupling: k,
+            alpha: 10.0,
+            frequency: 1.0,
+            switch_steepness: 20.0,
+            amplitude_tau: 0.1,
+            stance_of: knees.to_vec(),
+            left: vec![0, 1, 4, 5],
+            right: vec![2, 3, 6, 7],
+        }
+    }
+
+    fn validate(&self) -> Result<(), CpgError> {
+        let n = self.oscillators.len();
+        if n == 0 {
+            return Err(CpgError::param("oscillators", "need at least one oscillator"));
+        }
+        if self.coupling.len() != n * n {
+            return Err(CpgError::param(
+                "coupling",
+                format!("expected {n}×{n} = {} values, got {}", n * n, self.coupling.len()),
+            ));
+        }
+        check_coupling(&self.coupling)?;
+        positive("alpha", self.alpha)?;
+        positive("frequency", self.frequency)?;
+        positive("switch_steepness", self.switch_steepness)?;
+        positive("amplitude_tau", self.amplitude_tau)?;
+        for o in &self.oscillators {
+            positive("mu", o.mu)?;
+            if !(o.duty > 0.0 && o.duty < 1.0) {
+                return Err(CpgError::param(
+                    "duty",
+                    format!("must be in (0, 1), got {}", o.duty),
+                ));
+            }
+            if o.leader >= n {
+                return Err(CpgError::param(
+                    "leader",
+                    format!("index {} out of range for {n} oscillators", o.leader),
+                ));
+            }
+            for (name, v) in [
+                ("amplitudes", o.amplitude),
+                ("bias", o.bias),
+                ("stance_gain", o.stance_gain),
+                ("stance_bias", o.stance_bias),
+                ("phase", o.phase),
+            ] {
+                finite(name, v)?;
+            }
+        }
+        for &i in self.stance_of.iter().chain(&self.left).chain(&self.right) {
+            if i >= n {
+                return Err(CpgError::param(
+                    "stance_of",
+                    format!("index {i} out of range for {n} oscillators"),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn check_coupling(k: &[f64]) -> Result<(), CpgError> {
+    if let Some(v) = k.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+        return Err(CpgError::param(
+            "coupling",
+            format!("every K_ij must be finite and ≥ 0, got {v}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Wrap an angle to (−π, π].
+#[inline]
+fn wrap(a: f64) -> f64 {
+    crate::kinematics::wrap_pi(a)
+}
+
+/// Check an n×n offset matrix: finite, antisymmetric and cycle-consistent
+/// (tolerance `1e-6` rad), and return the implied phases (phase_0 = 0).
+pub fn check_offsets(n: usize, m: &[f64]) -> Result<Vec<f64>, CpgError> {
+    const TOL: f64 = 1e-6;
+    if m.len() != n * n {
+        return Err(CpgError::param(
+            "offsets",
+            format!("expected an {n}×{n} matrix, got {} values", m.len()),
+        ));
+    }
+    if let Some(v) = m.iter().find(|v| !v.is_finite()) {
+        return Err(CpgError::param("offsets", format!("must be finite, got {v}")));
+    }
+    for i in 0..n {
+        if wrap(m[i * n + i]).abs() > TOL {
+            return Err(CpgError::param(
+                "offsets",
+                format!("diagonal must be 0, got offsets[{i}, {i}] = {}", m[i * n + i]),
+            ));
+        }
+        for j in 0..n {
+            if wrap(m[i * n + j] + m[j * n + i]).abs() > TOL {
+                return Err(CpgError::param(
+                    "offsets",
+                    format!(
+                        "must be antisymmetric: offsets[{i}, {j}] = {} but offsets[{j}, {i}] = {}",
+                        m[i * n + j],
+                        m[j * n + i]
+                    ),
+                ));
+            }
+        }
+    }
+    // Consistent iff φ_ij = θ_j − θ_i with θ_j = φ_0j: check every pair against it.
+    for i in 0..n {
+        for j in 0..n {
+            let implied = m[j] - m[i];
+            if wrap(m[i * n + j] - implied).abs() > TOL {
+                return Err(CpgError::param(
+                    "offsets",
+                    format!(
+                        "not cycle-consistent: offsets[0, {i}] + offsets[{i}, {j}] = {} but offsets[0, {j}] = {} (mod 2π)",
+                        m[i] + m[i * n + j],
+                        m[j]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok((0..n).map(|j| m[j]).collect())
+}
+
+/// f(ρ) = min((ρ_max − ρ)/ρ_max, 1), clamped at 0 for ρ > ρ_max (seed 004 §3.5).
+pub fn proximity(rho: f64, rho_max: f64) -> f64 {
+    ((rho_max - rho) / rho_max).clamp(0.0, 1.0)
+}
+
+/// Gains of the obstacle-aware modulation rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModulationGains {
+    /// k_A per oscillator (rad).
+    pub k_amplitude: Vec<f64>,
+    /// k_ω (dimensionless, < 1 keeps ω > 0 at f(ρ) = 1).
+    pub k_omega: f64,
+    /// Δφ (rad).
+    pub delta_phi: f64,
+    /// ρ_max (same unit as ρ, e.g. m).
+    pub rho_max: f64,
+}
+
+impl ModulationGains {
+    /// Gecko defaults: k_A = +10°, +6°, +4° on the spine, k_ω = 0.5, Δφ = π/6,
+    /// ρ_max = 1 (m).
+    pub fn gecko() -> Self {
+        let deg = PI / 180.0;
+        let mut k = vec![0.0; 11];
+        k[8] = 10.0 * deg;
+        k[9] = 6.0 * deg;
+        k[10] = 4.0 * deg;
+        Self {
+            k_amplitude: k,
+            k_omega: 0.5,
+            delta_phi: PI / 6.0,
+            rho_max: 1.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Edge {
+    i: usize,
+    j: usize,
+    k: f64,
+    cos: f64,
+    sin: f64,
+}
+
+/// Constants of the vector field.
+#[derive(Debug, Clone)]
+struct Field {
+    alpha: f64,
+    steepness: f64,
+    mu: Vec<f64>,
+    inv_sqrt_mu: Vec<f64>,
+    duty: Vec<f64>,
+    leader: Vec<usize>,
+    omega_st: Vec<f64>,
+    omega_sw: Vec<f64>,
+    edges: Vec<Edge>,
+}
+
+/// Per-evaluation scratch: 1/r and the stance/swing switch of each oscillator.
+#[derive(Debug, Clone)]
+struct Scratch {
+    inv_r: Vec<f64>,
+    switch: Vec<f64>,
+}
+
+/// Derivative of the whole state `s` into `out`.
+#[inline]
+fn derivative(f: &Field, s: &[[f64; 2]], out: &mut [[f64; 2]], sc: &mut Scratch) {
+    let n = s.len();
+    for i in 0..n {
+        let [x, y] = s[i];
+        let r = (x * x + y * y).sqrt();
+        sc.inv_r[i] = if r > 1e-12 { 1.0 / r } else { 0.0 };
+    }
+    for i in 0..n {
+        let l = f.leader[i];
+        sc.switch[i] = if f.duty[i] == 0.5 {
+            0.5
+        } else {
+            1.0 / (1.0 + (-f.steepness * s[l][1] * f.inv_sqrt_mu[l]).exp())
+        };
+    }
+    for i in 0..n {
+        let w = sc.switch[i];
+        out[i][0] = f.omega_st[i] * (1.0 - w) + f.omega_sw[i] * w;
+    }
+    for e in &f.edges {
+        let (a, c) = (s[e.i], s[e.j]);
+        let norm = sc.inv_r[e.i] * sc.inv_r[e.j];
+        let sin_d = (a[0] * c[1] - a[1] * c[0]) * norm;
+        let cos_d = (a[0] * c[0] + a[1] * c[1]) * norm;
+        out[e.i][0] += e.k * (sin_d * e.cos - cos_d * e.sin);
+    }
+    for i in 0..n {
+        let [x, y] = s[i];
+        let radial = f.alpha * (f.mu[i] - (x * x + y * y));
+        let w = out[i][0];
+        out[i] = [radial * x - w * y, radial * y + w * x];
+    }
+}
+
+/// The oscillator network (see the module docs).
+#[derive(Debug, Clone)]
+pub struct HopfNetwork {
+    spec: NetworkSpec,
+    n: usize,
+    integrator: Integrator,
+    field: Field,
+    phases: Vec<f64>,
+    // Base (A0, f0, phases0) for modulation, and amplitude / bias targets.
+    base_amp: Vec<f64>,
+    base_freq: f64,
+    base_phases: Vec<f64>,
+    target_amp: Vec<f64>,
+    amp: Vec<f64>,
+    target_bias: Vec<f64>,
+    bias: Vec<f64>,
+    stance_gain: Vec<f64>,
+    target_stance_bias: Vec<f64>,
+    stance_bias: Vec<f64>,
+    frequency: f64,
+    // State and scratch (no allocation per step).
+    state: Vec<[f64; 2]>,
+    k1: Vec<[f64; 2]>,
+    k2: Vec<[f64; 2]>,
+    k3: Vec<[f64; 2]>,
+    k4: Vec<[f64; 2]>,
+    tmp: Vec<[f64; 2]>,
+    scratch: Scratch,
+    time: f64,
+}
+
+impl HopfNetwork {
+    /// A network from a spec, started on its limit cycle at the desired phases.
+    pub fn new(spec: NetworkSpec, integrator: Integrator) -> Result<Self, CpgError> {
+        spec.validate()?;
+        let n = spec.oscillators.len();
+        let o = &spec.oscillators;
+        let phases: Vec<f64> = o.iter().map(|s| s.phase).collect();
+        let state = o
+            .iter()
+            .map(|s| {
+                let r = s.mu.sqrt();
+                [r * s.phase.cos(), r * s.phase.sin()]
+            })
+            .collect();
+        let mut net = Self {
+            n,
+            integrator,
+            field: Field {
+                alpha: spec.alpha,
+                steepness: spec.switch_steepness,
+                mu: o.iter().map(|s| s.mu).collect(),
+                inv_sqrt_mu: o.iter().map(|s| 1.0 / s.mu.sqrt()).collect(),
+                duty: o.iter().map(|s| s.duty).collect(),
+                leader: o.iter().map(|s| s.leader).collect(),
+                omega_st: vec![0.0; n],
+                omega_sw: vec![0.0; n],
+                edges: Vec::new(),
+            },
+            phases: phases.clone(),
+            base_amp: o.iter().map(|s| s.amplitude).collect(),
+            base_freq: spec.frequency,
+            base_phases: phases,
+            target_amp: o.iter().map(|s| s.amplitude).collect(),
+            amp: o.iter().map(|s| s.amplitude).collect(),
+            target_bias: o.iter().map(|s| s.bias).collect(),
+            bias: o.iter().map(|s| s.bias).collect(),
+            stance_gain: o.iter().map(|s| s.stance_gain).collect(),
+            target_stance_bias: o.iter().map(|s| s.stance_bias).collect(),
+            stance_bias: o.iter().map(|s| s.stance_bias).collect(),
+            frequency: spec.frequency,
+            state,
+            k1: vec![[0.0; 2]; n],
+            k2: vec![[0.0; 2]; n],
+            k3: vec![[0.0; 2]; n],
+            k4: vec![[0.0; 2]; n],
+            tmp: vec![[0.0; 2]; n],
+            scratch: Scratch {
+                inv_r: vec![0.0; n],
+                switch: vec![0.0; n],
+            },
+            time: 0.0,
+            spec,
+        };
+        net.apply_frequency(net.frequency);
+        net.rebuild_edges();
+        Ok(net)
+    }
+
+    /// The 11-oscillator gecko preset with RK4.
+    pub fn gecko() -> Self {
+        Self::new(NetworkSpec::gecko(), Integrator::Rk4).expect("the gecko preset is valid")
+    }
+
+    fn apply_frequency(&mut self, f: f64) {
+        self.frequency = f;
+        let fd = &mut self.field;
+        for i in 0..self.n {
+            fd.omega_st[i] = PI * f / fd.duty[i];
+            fd.omega_sw[i] = PI * f / (1.0 - fd.duty[i]);
+        }
+    }
+
+    fn rebuild_edges(&mut self) {
+        let n = self.n;
+        self.field.edges.clear();
+        for i in 0..n {
+            for j in 0..n {
+                let k = self.spec.coupling[i * n + j];
+                if i != j && k != 0.0 {
+                    let off = self.phases[j] - self.phases[i];
+                    self.field.edges.push(Edge {
+                        i,
+                        j,
+                        k,
+                        cos: off.cos(),
+                        sin: off.sin(),
+                    });
+                }
+            }
+        }
+    }
+
+    /// Advance by dt seconds (dt > 0 and finite).
+    pub fn step(&mut self, dt: f64) -> Result<(), CpgError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(CpgError::param(
+                "dt",
+                format!("must be a finite number of seconds > 0, got {dt}"),
+            ));
+        }
+        self.step_unchecked(dt);
+        Ok(())
+    }
+
+    /// Advance by dt (caller guarantees dt > 0 and finite).
+    #[inline]
+    pub fn step_unchecked(&mut self, dt: f64) {
+        let n = self.n;
+        let (f, sc) = (&self.field, &mut self.scratch);
+        match self.integrator {
+            Integrator::Euler => {
+                derivative(f, &self.state, &mut self.k1, sc);
+                for i in 0..n {
+                    for c in 0..2 {
+                        self.state[i][c] += dt * self.k1[i][c];
+                    }
+                }
+            }
+            Integrator::Rk4 => {
+                derivative(f, &self.state, &mut self.k1, sc);
+                for i in 0..n {
+                    for c in 0..2 {
+                        self.tmp[i][c] = self.state[i][c] + 0.5 * dt * self.k1[i][c];
+                    }
+                }
+                derivative(f, &self.tmp, &mut self.k2, sc);
+                for i in 0..n {
+                    for c in 0..2 {
+                        self.tmp[i][c] = self.state[i][c] + 0.5 * dt * self.k2[i][c];
+                    }
+                }
+                derivative(f, &self.tmp, &mut self.k3, sc);
+                for i in 0..n {
+                    for c in 0..2 {
+                        self.tmp[i][c] = self.state[i][c] + dt * self.k3[i][c];
+                    }
+                }
+                derivative(f, &self.tmp, &mut self.k4, sc);
+                for i in 0..n {
+                    for c in 0..2 {
+                        self.state[i][c] += dt / 6.0
+                            * (self.k1[i][c] + 2.0 * self.k2[i][c] + 2.0 * self.k3[i][c] + self.k4[i][c]);
+                    }
+                }
+            }
+        }
+        // First-order filter of amplitudes and biases, integrated exactly.
+        let g = 1.0 - (-dt / self.spec.amplitude_tau).exp();
+        for i in 0..n {
+            self.amp[i] += g * (self.target_amp[i] - self.amp[i]);
+            self.bias[i] += g * (self.target_bias[i] - self.bias[i]);
+            self.stance_bias[i] += g * (self.target_stance_bias[i] - self.stance_bias[i]);
+        }
+        self.time += dt;
+    }
+
+    /// Joint angles θ_i (rad) into `out` (length n).
+    pub fn joint_angles_into(&self, out: &mut [f64]) {
+        let b = self.field.steepness;
+        for (i, o) in out.iter_mut().enumerate().take(self.n) {
+            let x = self.state[i][0];
+            let l = self.field.leader[i];
+            let w = 1.0 / (1.0 + (-b * self.state[l][1] * self.field.inv_sqrt_mu[l]).exp());
+            let swing = self.amp[i] * x + self.bias[i];
+            let stance = self.stance_gain[i] * self.amp[i] * x + self.stance_bias[i];
+            *o = w * swing + (1.0 - w) * stance;
+        }
+    }
+
+    /// Joint angles θ_i (rad).
+    pub fn joint_angles(&self) -> Vec<f64> {
+        let mut v = vec![0.0; self.n];
+        self.joint_angles_into(&mut v);
+        v
+    }
+
+    /// Stance flag (y < 0) of each `stance_of` oscillator (gecko: LF, RF, LH, RH).
+    pub fn stance_into(&self, out: &mut [bool]) {
+        for (o, &i) in out.iter_mut().zip(&self.spec.stance_of) {
+            *o = self.state[i][1] < 0.0;
+        }
+    }
+
+    /// Stance flags as a vector.
+    pub fn stance(&self) -> Vec<bool> {
+        let mut v = vec![false; self.spec.stance_of.len()];
+        self.stance_into(&mut v);
+        v
+    }
+
+    /// Set the frequency (Hz, > 0) of every oscillator, and the modulation base.
+    pub fn set_frequency(&mut self, hz: f64) -> Result<(), CpgError> {
+        positive("hz", hz)?;
+        self.base_freq = hz;
+        self.apply_frequency(hz);
+        Ok(())
+    }
+
+    /// Set the amplitude targets A_i (rad, finite), and the modulation base.
+    pub fn set_amplitudes(&mut self, a: &[f64]) -> Result<(), CpgError> {
+        self.check_len("amplitudes", a.len())?;
+        for &v in a {
+            finite("amplitudes", v)?;
+        }
+        self.base_amp.copy_from_slice(a);
+        self.target_amp.copy_from_slice(a);
+        Ok(())
+    }
+
+    /// Set the bias targets θ_bias,i (rad); the stance bias moves by the same amount.
+    pub fn set_biases(&mut self, b: &[f64]) -> Result<(), CpgError> {
+        self.check_len("biases", b.len())?;
+        for &v in b {
+            finite("biases", v)?;
+        }
+        for i in 0..self.n {
+            let shift = b[i] - self.target_bias[i];
+            self.target_bias[i] = b[i];
+            self.target_stance_bias[i] += shift;
+        }
+        Ok(())
+    }
+
+    /// Set the offsets φ_ij (n×n row-major, antisymmetric and cycle-consistent),
+    /// and the modulation base.
+    pub fn set_phase_offsets(&mut self, m: &[f64]) -> Result<(), CpgError> {
+        let phases = check_offsets(self.n, m)?;
+        self.base_phases.clone_from(&phases);
+        self.phases = phases;
+        self.rebuild_edges();
+        Ok(())
+    }
+
+    /// Set the coupling K (n×n row-major, finite, ≥ 0; the diagonal is ignored).
+    pub fn set_coupling(&mut self, k: &[f64]) -> Result<(), CpgError> {
+        if k.len() != self.n * self.n {
+            return Err(CpgError::param(
+                "coupling",
+                format!("expected an {n}×{n} matrix, got {} values", k.len(), n = self.n),
+            ));
+        }
+        check_coupling(k)?;
+        self.spec.coupling.copy_from_slice(k);
+        self.rebuild_edges();
+        Ok(())
+    }
+
+    /// The obstacle-aware rule of seed 004 §3.5 applied to the base (A0, f0, φ0):
+    /// A_i = A0_i + k_A,i·f(ρ), f = f0·(1 − k_ω·f(ρ)), left/right phases ±Δφ/2.
+    pub fn modulate(
+        &mut self,
+        direction: Direction,
+        rho: f64,
+        gains: &ModulationGains,
+    ) -> Result<(), CpgError> {
+        finite("rho", rho)?;
+        positive("rho_max", gains.rho_max)?;
+        finite("k_omega", gains.k_omega)?;
+        finite("delta_phi", gains.delta_phi)?;
+        self.check_len("k_amplitude", gains.k_amplitude.len())?;
+        for &v in &gains.k_amplitude {
+            finite("k_amplitude", v)?;
+        }
+        let f = proximity(rho, gains.rho_max);
+        let freq = self.base_freq * (1.0 - gains.k_omega * f);
+        if !(freq > 0.0) {
+            return Err(CpgError::param(
+                "k_omega",
+                format!("gives a frequency ≤ 0 (1 − k_ω·f(ρ) = {})", 1.0 - gains.k_omega * f),
+            ));
+        }
+        for i in 0..self.n {
+            self.target_amp[i] = self.base_amp[i] + gains.k_amplitude[i] * f;
+        }
+        self.apply_frequency(freq);
+        let shift = match direction {
+            Direction::Left => 0.5 * gains.delta_phi,
+            Direction::Right => -0.5 * gains.delta_phi,
+            Direction::Front => 0.0,
+        };
+        self.phases.clone_from(&self.base_phases);
+        for &i in &self.spec.left {
+            self.phases[i] += shift;
+        }
+        for &i in &self.spec.right {
+            self.phases[i] -= shift;
+        }
+        self.rebuild_edges();
+        Ok(())
+    }
+
+    fn check_len(&self, name: &'static str, len: usize) -> Result<(), CpgError> {
+        if len != self.n {
+            return Err(CpgError::param(
+                name,
+                format!("expected {} values (one per oscillator), got {len}", self.n),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Replace the state (n pairs (x, y), finite).
+    pub fn set_state(&mut self, s: &[[f64; 2]]) -> Result<(), CpgError> {
+        self.check_len("state", s.len())?;
+        if s.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(CpgError::param("state", "must be finite"));
+        }
+        self.state.copy_from_slice(s);
+        Ok(())
+    }
+
+    /// Random phases in [0, 2π) and radii in [0.1, 2]·√μ from a seed (SplitMix64).
+    pub fn randomize(&mut self, seed: u64) {
+        let mut rng = SplitMix64(seed);
+        for i in 0..self.n {
+            let phi = TAU * rng.unit();
+            let r = (0.1 + 1.9 * rng.unit()) * self.field.mu[i].sqrt();
+            self.state[i] = [r * phi.cos(), r * phi.sin()];
+        }
+    }
+
+    /// Number of oscillators.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+    /// Never empty (a spec needs one oscillator).
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+    /// Oscillator names.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.spec.oscillators.iter().map(|o| o.name.as_str())
+    }
+    /// The spec it was built from (coupling as last set).
+    pub fn spec(&self) -> &NetworkSpec {
+        &self.spec
+    }
+    /// State (x, y) per oscillator.
+    pub fn state(&self) -> &[[f64; 2]] {
+        &self.state
+    }
+    /// Phases φ_i = atan2(y, x).
+    pub fn phase_angles(&self) -> Vec<f64> {
+        self.state.iter().map(|s| s[1].atan2(s[0])).collect()
+    }
+    /// Current desired phases (offsets φ_ij = phases_j − phases_i).
+    pub fn target_phases(&self) -> &[f64] {
+        &self.phases
+    }
+    /// Offsets matrix n×n row-major.
+    pub fn phase_offsets(&self) -> Vec<f64> {
+        let n = self.n;
+        let mut m = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                m[i * n + j] = wrap(self.phases[j] - self.phases[i]);
+            }
+        }
+        m
+    }
+    /// Current frequency (Hz).
+    pub fn frequency(&self) -> f64 {
+        self.frequency
+    }
+    /// Current (filtered) amplitudes.
+    pub fn amplitudes(&self) -> &[f64] {
+        &self.amp
+    }
+    /// Amplitude targets.
+    pub fn target_amplitudes(&self) -> &[f64] {
+        &self.target_amp
+    }
+    /// Current (filtered) biases.
+    pub fn biases(&self) -> &[f64] {
+        &self.bias
+    }
+    /// Integrator in use.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+    /// Choose the integrator.
+    pub fn set_integrator(&mut self, integrator: Integrator) {
+        self.integrator = integrator;
+    }
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+}
+
+/// SplitMix64: a tiny, seedable generator for initial states.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// Next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
