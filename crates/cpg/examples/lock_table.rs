@@ -23,15 +23,21 @@ fn fmt(o: (Option<usize>, usize)) -> String {
     }
 }
 
-/// Chaotic start states: the free-running orbit from (1, 1) sampled every 7 steps.
+/// Chaotic start states: the free-running orbit from (1, 1) sampled every 7 steps
+/// after 100 (the set the schedule was tuned on).
 fn starts(n: usize) -> Vec<[f64; 2]> {
+    starts_from(n, 100, 7)
+}
+
+/// Held-out start states: after `skip` free steps, every `stride` steps.
+fn starts_from(n: usize, skip: usize, stride: usize) -> Vec<[f64; 2]> {
     let mut cpg = ChaoticCpg::new(None).unwrap();
-    for _ in 0..100 {
+    for _ in 0..skip {
         cpg.step();
     }
     (0..n)
         .map(|_| {
-            for _ in 0..7 {
+            for _ in 0..stride {
                 cpg.step();
             }
             cpg.output()
@@ -44,32 +50,42 @@ fn scan(ps: &[u32], budgets: &[Option<u32>], n: usize, caps: &[f64], rates: &[f6
     for &p in ps {
         for &budget in budgets {
             for &cap in caps {
-            for &rate in rates {
-                let cfg = ControlConfig { rate: Some(rate), supervise: true, budget, mu_max: Some(cap) };
-                let mut times = Vec::new();
-                let mut fails = 0;
-                for &o in &s {
-                    let mut cpg = ChaoticCpg::with_config(Some(p), cfg).unwrap();
-                    cpg.set_state(o).unwrap();
-                    let (q, t) = outcome(cpg, 3600);
-                    if q == Some(p as usize) && t <= 3000 {
-                        times.push(t);
-                    } else {
-                        fails += 1;
+                for &rate in rates {
+                    let cfg = ControlConfig {
+                        rate: Some(rate),
+                        supervise: true,
+                        budget,
+                        mu_max: Some(cap),
+                    };
+                    let mut times = Vec::new();
+                    let mut fails = 0;
+                    for &o in &s {
+                        let mut cpg = ChaoticCpg::with_config(Some(p), cfg).unwrap();
+                        cpg.set_state(o).unwrap();
+                        let (q, t) = outcome(cpg, 3600);
+                        if q == Some(p as usize) && t <= 3000 {
+                            times.push(t);
+                        } else {
+                            fails += 1;
+                        }
                     }
+                    times.sort();
+                    let med = times.get(times.len() / 2).copied().unwrap_or(0);
+                    let max = times.last().copied().unwrap_or(0);
+                    println!("p={p:2} budget={budget:?} cap={cap} rate={rate:<6} fails={fails:4} median={med:5} max={max:5}");
                 }
-                times.sort();
-                let med = times.get(times.len() / 2).copied().unwrap_or(0);
-                let max = times.last().copied().unwrap_or(0);
-                println!("p={p:2} budget={budget:?} cap={cap} rate={rate:<6} fails={fails:4} median={med:5} max={max:5}");
-            }
             }
         }
     }
 }
 
 fn diag(p: u32, rate: f64, budget: u32, n: usize) {
-    let cfg = ControlConfig { rate: Some(rate), supervise: true, budget: Some(budget), mu_max: None };
+    let cfg = ControlConfig {
+        rate: Some(rate),
+        supervise: true,
+        budget: Some(budget),
+        mu_max: None,
+    };
     for (i, &o) in starts(n).iter().enumerate() {
         let mut cpg = ChaoticCpg::with_config(Some(p), cfg).unwrap();
         cpg.set_state(o).unwrap();
@@ -83,11 +99,16 @@ fn diag(p: u32, rate: f64, budget: u32, n: usize) {
         for s in 0..10000 {
             let k = c2.kicks();
             traj.push(c2.step());
-            if c2.kicks() != k { kick_times.push(s); }
+            if c2.kicks() != k {
+                kick_times.push(s);
+            }
         }
         let q2 = measured_period(&traj, 64, 1e-6);
         let t2 = q2.map(|q| lock_index(&traj, q, 1e-6));
-        println!("start {i}: at3600 {q:?}@{t}  at10000 {q2:?}@{t2:?} kicks {kick_times:?} mu {:.4}", c2.mu());
+        println!(
+            "start {i}: at3600 {q:?}@{t}  at10000 {q2:?}@{t2:?} kicks {kick_times:?} mu {:.4}",
+            c2.mu()
+        );
     }
 }
 
@@ -98,13 +119,33 @@ fn mus(ps: &[u32], n: usize) {
             for &o in &starts(n) {
                 let mut cpg = ChaoticCpg::plain(Some(p), rate).unwrap();
                 cpg.set_state(o).unwrap();
-                for _ in 0..20000 { cpg.step(); if cpg.locked() { break; } }
-                if cpg.locked() { all.push(cpg.mu()); }
+                for _ in 0..20000 {
+                    cpg.step();
+                    if cpg.locked() {
+                        break;
+                    }
+                }
+                if cpg.locked() {
+                    all.push(cpg.mu());
+                }
             }
         }
         all.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let q = |f: f64| all.get(((all.len() as f64 - 1.0) * f) as usize).copied().unwrap_or(f64::NAN);
-        println!("p={p:2} locked={:4}/{} mu q0={:.4} q10={:.4} q50={:.4} q90={:.4} q100={:.4}", all.len(), 3*n, q(0.0), q(0.1), q(0.5), q(0.9), q(1.0));
+        let q = |f: f64| {
+            all.get(((all.len() as f64 - 1.0) * f) as usize)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        println!(
+            "p={p:2} locked={:4}/{} mu q0={:.4} q10={:.4} q50={:.4} q90={:.4} q100={:.4}",
+            all.len(),
+            3 * n,
+            q(0.0),
+            q(0.1),
+            q(0.5),
+            q(0.9),
+            q(1.0)
+        );
     }
 }
 
@@ -112,19 +153,27 @@ fn mus(ps: &[u32], n: usize) {
 fn switches(ps: &[u32]) {
     for &q in ps {
         for &p in ps {
-            if p == q { continue; }
+            if p == q {
+                continue;
+            }
             let mut worst = 0;
             let mut bad = 0;
             for phase in 0..q {
                 let mut cpg = ChaoticCpg::new(Some(q)).unwrap();
-                for _ in 0..3000 + phase { cpg.step(); }
+                for _ in 0..3000 + phase {
+                    cpg.step();
+                }
                 assert!(cpg.locked(), "{q} not locked");
                 cpg.set_period(Some(p)).unwrap();
                 let (per, t) = outcome(cpg, 6000);
-                if per != Some(p as usize) || t > 3000 { bad += 1; }
+                if per != Some(p as usize) || t > 3000 {
+                    bad += 1;
+                }
                 worst = worst.max(t);
             }
-            println!("{q:2} -> {p:2}: worst {worst:5} steps, {bad} of {q} phases over 3000 / wrong");
+            println!(
+                "{q:2} -> {p:2}: worst {worst:5} steps, {bad} of {q} phases over 3000 / wrong"
+            );
         }
     }
 }
@@ -132,7 +181,8 @@ fn switches(ps: &[u32]) {
 /// Supervised defaults from `n` chaotic starts: fraction locked within 3000 and
 /// 20000 steps, median and worst steps.
 fn robust(ps: &[u32], n: usize) {
-    let s = starts(n);
+    // Held out: none of these states was used to choose the schedule.
+    let s = starts_from(n, 100_003, 11);
     for &p in ps {
         let mut times = Vec::new();
         let mut late = 0;
@@ -140,13 +190,21 @@ fn robust(ps: &[u32], n: usize) {
             let mut cpg = ChaoticCpg::new(Some(p)).unwrap();
             cpg.set_state(o).unwrap();
             let (q, t) = outcome(cpg, 20_000);
-            if q == Some(p as usize) { times.push(t) } else { late += 1 }
+            if q == Some(p as usize) {
+                times.push(t)
+            } else {
+                late += 1
+            }
         }
         times.sort();
         let within = times.iter().filter(|&&t| t <= 3000).count();
         let med = times.get(times.len() / 2).copied().unwrap_or(0);
-        println!("| {p:2} | {:.1} % | {:.1} % | {med} | {} |", 100.0 * within as f64 / n as f64,
-            100.0 * times.len() as f64 / n as f64, times.last().copied().unwrap_or(0));
+        println!(
+            "| {p:2} | {:.1} % | {:.1} % | {med} | {} |",
+            100.0 * within as f64 / n as f64,
+            100.0 * times.len() as f64 / n as f64,
+            times.last().copied().unwrap_or(0)
+        );
         let _ = late;
     }
 }
@@ -177,7 +235,12 @@ fn main() {
         return;
     }
     if args.len() > 1 && args[1] == "diag" {
-        diag(args[2].parse().unwrap(), args[3].parse().unwrap(), args[4].parse().unwrap(), args[5].parse().unwrap());
+        diag(
+            args[2].parse().unwrap(),
+            args[3].parse().unwrap(),
+            args[4].parse().unwrap(),
+            args[5].parse().unwrap(),
+        );
         return;
     }
     println!("|  p | supervised: period @ steps | kicks | plain λ=0.05 | plain λ=0.01 |");

@@ -278,9 +278,12 @@ impl HexapodGait {
         }
         let g = &self.opts.geometry;
         for i in 0..LEGS {
-            self.feet[i] = self
-                .arc
-                .foot(g.neutral[i], self.phase[i], self.swing[i], self.opts.shape.lift);
+            self.feet[i] = self.arc.foot(
+                g.neutral[i],
+                self.phase[i],
+                self.swing[i],
+                self.opts.shape.lift,
+            );
             let (q, c) = g.inverse(i, self.feet[i]);
             self.angles[i] = q;
             self.clamped[i] = c;

@@ -4,27 +4,32 @@
 //!
 //! ```text
 //! ẋ = α(μ − r²)x − ω̃·y,   ẏ = α(μ − r²)y + ω̃·x,   r² = x² + y²
-//! ω̃_i = ω_i(y_leader) + Σ_j K_ij·sin(φ_j − φ_i − φ_ij)
+//! ω̃_i = ω + Σ_j K_ij·sin(φ_j − φ_i − φ_ij),   ω = 2πf
 //! ```
 //!
 //! **Coupling form**: the phase coupling of eq. (6) is added to the rotation rate,
 //! with sin(φ_j − φ_i) = (x_i·y_j − y_i·x_j)/(r_i·r_j) and cos(φ_j − φ_i) = (x_i·x_j +
 //! y_i·y_j)/(r_i·r_j). In polar form this is exactly ṙ = α(μ − r²)r and eq. (6),
-//! φ̇_i = ω_i + Σ_j K_ij sin(φ_j − φ_i − φ_ij); it is not the Cartesian coupling of
+//! φ̇_i = ω + Σ_j K_ij sin(φ_j − φ_i − φ_ij); it is not the Cartesian coupling of
 //! Righetti & Ijspeert (2008). The origin is an equilibrium (no phase there): any
 //! other start converges to the limit cycle r = √μ.
 //!
-//! **Stance/swing split** (Righetti & Ijspeert 2008): ω_i = ω_st/(e^{b·ŷ} + 1) +
-//! ω_sw/(e^{−b·ŷ} + 1), ŷ = y_l/√μ_l of the oscillator's leader l, with ω_st = π·f/β
-//! and ω_sw = π·f/(1 − β): the half-cycle with y < 0 (stance, the sign switch of
-//! seed 004 §4.4) lasts β/f and the other (1 − β)/f. A shoulder takes its knee as
-//! leader, so both turn at the same instantaneous rate and their phase offset is
-//! kept exactly; β = 1/2 is a plain oscillator at 2πf.
+//! **Stance/swing duty by a phase-dependent mapping** (not a frequency split): the
+//! oscillators turn uniformly, so the coupling holds the offsets exactly and the
+//! frequency is exactly f; a joint with duty β ≠ 1/2 reads its oscillator through
+//! the piecewise-linear phase warp ψ(φ) = π·φ/(2π(1 − β)) for φ ∈ [0, 2π(1 − β))
+//! (swing) and π + π·(φ − 2π(1 − β))/(2πβ) otherwise (stance), x̃ = r·cos ψ, ỹ =
+//! r·sin ψ. Stance is ỹ < 0 (the sign switch of seed 004 §4.4) and lasts exactly β
+//! of the cycle. A frequency split (ω_st/ω_sw blended by y) was tried first: with
+//! a smooth switch the coupling then fights the uneven phase speeds and the gait
+//! runs ≈ 1 % fast.
 //!
-//! **Joint angles** (eq. 7): θ_i = A_i·x_i + θ_bias,i. A joint may have a separate
-//! stance mapping (gain g_i, bias θ_st,i) blended with the same switch:
-//! θ_i = w·(A_i x_i + θ_bias,i) + (1 − w)·(g_i A_i x_i + θ_st,i), w = 1/(e^{−b·ŷ} + 1).
-//! The gecko knee uses it to give swing in 0–30° and support in 40–60° (§4.4).
+//! **Joint angles** (eq. 7): θ_i = A_i·x̃_i + θ_bias,i. A joint may have a separate
+//! stance mapping (gain g_i, bias θ_st,i) blended with a smooth switch of its
+//! leader's phase: θ_i = w·(A_i x̃_i + θ_bias,i) + (1 − w)·(g_i A_i x̃_i + θ_st,i),
+//! w = 1/(1 + e^{−b·ỹ_l/√μ_l}). The gecko knee uses it for swing in 0–30° and
+//! support in 40–60° (§4.4), which cannot both hold for one linear map; the
+//! blend keeps the angle continuous (steepness b = 20).
 //!
 //! **Offsets**: φ_ij is the desired φ_j − φ_i. They must be antisymmetric (φ_ji =
 //! −φ_ij) and cycle-consistent (φ_ij + φ_jk = φ_ik mod 2π), i.e. come from one
@@ -39,7 +44,8 @@
 //! on the left / right, none in front, f(ρ) = min((ρ_max − ρ)/ρ_max, 1) clamped at
 //! 0 for ρ > ρ_max (the seed's formula would go negative there).
 //!
-//! Integration: fixed-step classic RK4 (or explicit Euler); no allocation per step.
+//! Integration: fixed-step classic RK4 (or explicit Euler) of (x, y); no
+//! allocation per step.
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
@@ -72,9 +78,9 @@ pub struct OscillatorSpec {
     pub name: String,
     /// μ (limit-cycle radius √μ).
     pub mu: f64,
-    /// Stance fraction β ∈ (0, 1) of the frequency split (1/2: no split).
+    /// Stance fraction β ∈ (0, 1) of the phase warp (1/2: no warp).
     pub duty: f64,
-    /// Index of the oscillator whose y sets the split (itself for a knee).
+    /// Oscillator whose stance/swing switch blends this joint's two mappings.
     pub leader: usize,
     /// Amplitude A (rad per unit of x).
     pub amplitude: f64,
@@ -99,7 +105,7 @@ pub struct NetworkSpec {
     pub alpha: f64,
     /// Frequency f (Hz).
     pub frequency: f64,
-    /// Steepness b of the stance/swing switch (per unit of y/√μ).
+    /// Steepness b of the stance/swing blend of the joint mapping (per unit of ỹ/√μ).
     pub switch_steepness: f64,
     /// Time constant of the amplitude / bias filter (s).
     pub amplitude_tau: f64,
@@ -110,6 +116,9 @@ pub struct NetworkSpec {
     /// Right-side oscillators.
     pub right: Vec<usize>,
 }
+
+/// Stance fraction of the gecko legs (seed 004 §4.4: about 60 %).
+pub const DUTY: f64 = 0.6;
 
 /// Gecko leg order for `stance()`.
 pub const GECKO_LEGS: [&str; 4] = ["LF", "RF", "LH", "RH"];
@@ -128,19 +137,19 @@ impl NetworkSpec {
             osc.push(OscillatorSpec {
                 name: format!("{name}_shoulder"),
                 mu: 1.0,
-                duty: 0.6,
+                duty: 0.5,
                 leader: knee,
                 amplitude: 30.0 * deg,
                 bias: 30.0 * deg,
                 stance_gain: 1.0,
                 stance_bias: 30.0 * deg,
-                // x_shoulder = sin φ_knee: highest at mid-swing (lifts the leg).
-                phase: leg_phase[leg] - FRAC_PI_2,
+                // Highest at the knee's mid-swing φ = π(1 − β), lowest at mid-stance.
+                phase: leg_phase[leg] - PI * (1.0 - DUTY),
             });
             osc.push(OscillatorSpec {
                 name: format!("{name}_knee"),
                 mu: 1.0,
-                duty: 0.6,
+                duty: DUTY,
                 leader: knee,
                 amplitude: 15.0 * deg,
                 bias: 15.0 * deg,
@@ -194,12 +203,19 @@ impl NetworkSpec {
     fn validate(&self) -> Result<(), CpgError> {
         let n = self.oscillators.len();
         if n == 0 {
-            return Err(CpgError::param("oscillators", "need at least one oscillator"));
+            return Err(CpgError::param(
+                "oscillators",
+                "need at least one oscillator",
+            ));
         }
         if self.coupling.len() != n * n {
             return Err(CpgError::param(
                 "coupling",
-                format!("expected {n}×{n} = {} values, got {}", n * n, self.coupling.len()),
+                format!(
+                    "expected {n}×{n} = {} values, got {}",
+                    n * n,
+                    self.coupling.len()
+                ),
             ));
         }
         check_coupling(&self.coupling)?;
@@ -270,13 +286,19 @@ pub fn check_offsets(n: usize, m: &[f64]) -> Result<Vec<f64>, CpgError> {
         ));
     }
     if let Some(v) = m.iter().find(|v| !v.is_finite()) {
-        return Err(CpgError::param("offsets", format!("must be finite, got {v}")));
+        return Err(CpgError::param(
+            "offsets",
+            format!("must be finite, got {v}"),
+        ));
     }
     for i in 0..n {
         if wrap(m[i * n + i]).abs() > TOL {
             return Err(CpgError::param(
                 "offsets",
-                format!("diagonal must be 0, got offsets[{i}, {i}] = {}", m[i * n + i]),
+                format!(
+                    "diagonal must be 0, got offsets[{i}, {i}] = {}",
+                    m[i * n + i]
+                ),
             ));
         }
         for j in 0..n {
@@ -360,21 +382,15 @@ struct Edge {
 #[derive(Debug, Clone)]
 struct Field {
     alpha: f64,
-    steepness: f64,
+    omega: f64,
     mu: Vec<f64>,
-    inv_sqrt_mu: Vec<f64>,
-    duty: Vec<f64>,
-    leader: Vec<usize>,
-    omega_st: Vec<f64>,
-    omega_sw: Vec<f64>,
     edges: Vec<Edge>,
 }
 
-/// Per-evaluation scratch: 1/r and the stance/swing switch of each oscillator.
+/// Per-evaluation scratch: 1/r of each oscillator.
 #[derive(Debug, Clone)]
 struct Scratch {
     inv_r: Vec<f64>,
-    switch: Vec<f64>,
 }
 
 /// Derivative of the whole state `s` into `out`.
@@ -386,17 +402,8 @@ fn derivative(f: &Field, s: &[[f64; 2]], out: &mut [[f64; 2]], sc: &mut Scratch)
         let r = (x * x + y * y).sqrt();
         sc.inv_r[i] = if r > 1e-12 { 1.0 / r } else { 0.0 };
     }
-    for i in 0..n {
-        let l = f.leader[i];
-        sc.switch[i] = if f.duty[i] == 0.5 {
-            0.5
-        } else {
-            1.0 / (1.0 + (-f.steepness * s[l][1] * f.inv_sqrt_mu[l]).exp())
-        };
-    }
-    for i in 0..n {
-        let w = sc.switch[i];
-        out[i][0] = f.omega_st[i] * (1.0 - w) + f.omega_sw[i] * w;
+    for o in out.iter_mut() {
+        o[0] = f.omega;
     }
     for e in &f.edges {
         let (a, c) = (s[e.i], s[e.j]);
@@ -420,6 +427,8 @@ pub struct HopfNetwork {
     n: usize,
     integrator: Integrator,
     field: Field,
+    duty: Vec<f64>,
+    leader: Vec<usize>,
     phases: Vec<f64>,
     // Base (A0, f0, phases0) for modulation, and amplitude / bias targets.
     base_amp: Vec<f64>,
@@ -463,15 +472,12 @@ impl HopfNetwork {
             integrator,
             field: Field {
                 alpha: spec.alpha,
-                steepness: spec.switch_steepness,
+                omega: TAU * spec.frequency,
                 mu: o.iter().map(|s| s.mu).collect(),
-                inv_sqrt_mu: o.iter().map(|s| 1.0 / s.mu.sqrt()).collect(),
-                duty: o.iter().map(|s| s.duty).collect(),
-                leader: o.iter().map(|s| s.leader).collect(),
-                omega_st: vec![0.0; n],
-                omega_sw: vec![0.0; n],
                 edges: Vec::new(),
             },
+            duty: o.iter().map(|s| s.duty).collect(),
+            leader: o.iter().map(|s| s.leader).collect(),
             phases: phases.clone(),
             base_amp: o.iter().map(|s| s.amplitude).collect(),
             base_freq: spec.frequency,
@@ -492,7 +498,6 @@ impl HopfNetwork {
             tmp: vec![[0.0; 2]; n],
             scratch: Scratch {
                 inv_r: vec![0.0; n],
-                switch: vec![0.0; n],
             },
             time: 0.0,
             spec,
@@ -509,11 +514,7 @@ impl HopfNetwork {
 
     fn apply_frequency(&mut self, f: f64) {
         self.frequency = f;
-        let fd = &mut self.field;
-        for i in 0..self.n {
-            fd.omega_st[i] = PI * f / fd.duty[i];
-            fd.omega_sw[i] = PI * f / (1.0 - fd.duty[i]);
-        }
+        self.field.omega = TAU * f;
     }
 
     fn rebuild_edges(&mut self) {
@@ -585,7 +586,10 @@ impl HopfNetwork {
                 for i in 0..n {
                     for c in 0..2 {
                         self.state[i][c] += dt / 6.0
-                            * (self.k1[i][c] + 2.0 * self.k2[i][c] + 2.0 * self.k3[i][c] + self.k4[i][c]);
+                            * (self.k1[i][c]
+                                + 2.0 * self.k2[i][c]
+                                + 2.0 * self.k3[i][c]
+                                + self.k4[i][c]);
                     }
                 }
             }
@@ -600,16 +604,41 @@ impl HopfNetwork {
         self.time += dt;
     }
 
+    /// Warped readout (x̃, ỹ) of oscillator i (see the module docs).
+    #[inline]
+    pub fn warped(&self, i: usize) -> [f64; 2] {
+        let [x, y] = self.state[i];
+        let beta = self.duty[i];
+        if beta == 0.5 {
+            return [x, y];
+        }
+        let r = x.hypot(y);
+        let phi = y.atan2(x).rem_euclid(TAU);
+        let split = TAU * (1.0 - beta);
+        let psi = if phi < split {
+            PI * phi / split
+        } else {
+            PI + PI * (phi - split) / (TAU - split)
+        };
+        let (s, c) = psi.sin_cos();
+        [r * c, r * s]
+    }
+
     /// Joint angles θ_i (rad) into `out` (length n).
     pub fn joint_angles_into(&self, out: &mut [f64]) {
-        let b = self.field.steepness;
+        let b = self.spec.switch_steepness;
         for (i, o) in out.iter_mut().enumerate().take(self.n) {
-            let x = self.state[i][0];
-            let l = self.field.leader[i];
-            let w = 1.0 / (1.0 + (-b * self.state[l][1] * self.field.inv_sqrt_mu[l]).exp());
+            let x = self.warped(i)[0];
+            let (gain, st_bias) = (self.stance_gain[i], self.stance_bias[i]);
             let swing = self.amp[i] * x + self.bias[i];
-            let stance = self.stance_gain[i] * self.amp[i] * x + self.stance_bias[i];
-            *o = w * swing + (1.0 - w) * stance;
+            *o = if gain == 1.0 && st_bias == self.bias[i] {
+                swing
+            } else {
+                let l = self.leader[i];
+                let yl = self.warped(l)[1] / self.field.mu[l].sqrt();
+                let w = 1.0 / (1.0 + (-b * yl).exp());
+                w * swing + (1.0 - w) * (gain * self.amp[i] * x + st_bias)
+            };
         }
     }
 
@@ -620,10 +649,10 @@ impl HopfNetwork {
         v
     }
 
-    /// Stance flag (y < 0) of each `stance_of` oscillator (gecko: LF, RF, LH, RH).
+    /// Stance flag (ỹ < 0) of each `stance_of` oscillator (gecko: LF, RF, LH, RH).
     pub fn stance_into(&self, out: &mut [bool]) {
         for (o, &i) in out.iter_mut().zip(&self.spec.stance_of) {
-            *o = self.state[i][1] < 0.0;
+            *o = self.warped(i)[1] < 0.0;
         }
     }
 
@@ -659,10 +688,14 @@ impl HopfNetwork {
         for &v in b {
             finite("biases", v)?;
         }
-        for i in 0..self.n {
-            let shift = b[i] - self.target_bias[i];
-            self.target_bias[i] = b[i];
-            self.target_stance_bias[i] += shift;
+        for ((t, st), &v) in self
+            .target_bias
+            .iter_mut()
+            .zip(self.target_stance_bias.iter_mut())
+            .zip(b)
+        {
+            *st += v - *t;
+            *t = v;
         }
         Ok(())
     }
@@ -682,7 +715,11 @@ impl HopfNetwork {
         if k.len() != self.n * self.n {
             return Err(CpgError::param(
                 "coupling",
-                format!("expected an {n}×{n} matrix, got {} values", k.len(), n = self.n),
+                format!(
+                    "expected an {n}×{n} matrix, got {} values",
+                    k.len(),
+                    n = self.n
+                ),
             ));
         }
         check_coupling(k)?;
@@ -709,10 +746,13 @@ impl HopfNetwork {
         }
         let f = proximity(rho, gains.rho_max);
         let freq = self.base_freq * (1.0 - gains.k_omega * f);
-        if !(freq > 0.0) {
+        if freq.is_nan() || freq <= 0.0 {
             return Err(CpgError::param(
                 "k_omega",
-                format!("gives a frequency ≤ 0 (1 − k_ω·f(ρ) = {})", 1.0 - gains.k_omega * f),
+                format!(
+                    "gives a frequency ≤ 0 (1 − k_ω·f(ρ) = {})",
+                    1.0 - gains.k_omega * f
+                ),
             ));
         }
         for i in 0..self.n {

@@ -1,0 +1,295 @@
+//! Unit tests of the core crate (the Python tests add NumPy/SciPy references).
+
+use crate::chaotic::{lock_index, measured_period, ChaoticCpg, MAX_PERIOD};
+use crate::gait::{leg_delays, GaitOptions, HexapodGait};
+use crate::hopf::{check_offsets, HopfNetwork, Integrator, NetworkSpec};
+use crate::kinematics::{HexapodGeometry, LEGS};
+
+const GAITS: [u32; 4] = [4, 6, 8, 12];
+
+fn run(cpg: &mut ChaoticCpg, n: usize) -> Vec<[f64; 2]> {
+    (0..n).map(|_| cpg.step()).collect()
+}
+
+/// (period reached, steps to lock) over a trajectory of `n` steps.
+fn outcome(cpg: &mut ChaoticCpg, n: usize) -> (Option<usize>, usize) {
+    let traj = run(cpg, n);
+    match measured_period(&traj, 64, 1e-6) {
+        Some(q) => (Some(q), lock_index(&traj, q, 1e-6)),
+        None => (None, n),
+    }
+}
+
+#[test]
+fn locks_each_gait_period_from_the_initial_state() {
+    for p in GAITS {
+        let mut cpg = ChaoticCpg::new(Some(p)).unwrap();
+        let (q, t) = outcome(&mut cpg, 6000);
+        assert_eq!(q, Some(p as usize), "p = {p}");
+        assert!(t <= 3000, "p = {p} locked after {t} steps");
+        assert!(cpg.locked());
+    }
+}
+
+#[test]
+fn relocks_after_every_switch_at_every_phase() {
+    for q in GAITS {
+        for p in GAITS.into_iter().filter(|&p| p != q) {
+            for phase in 0..q as usize {
+                let mut cpg = ChaoticCpg::new(Some(q)).unwrap();
+                run(&mut cpg, 3000 + phase);
+                assert!(cpg.locked(), "{q} not locked before the switch");
+                cpg.set_period(Some(p)).unwrap();
+                assert_eq!(cpg.mu(), 0.0, "μ resets on a switch");
+                let (got, t) = outcome(&mut cpg, 6000);
+                assert_eq!(got, Some(p as usize), "{q} → {p} at phase {phase}");
+                assert!(t <= 3000, "{q} → {p} at phase {phase}: {t} steps");
+            }
+        }
+    }
+}
+
+#[test]
+fn free_running_is_aperiodic() {
+    let mut cpg = ChaoticCpg::new(None).unwrap();
+    let traj = run(&mut cpg, 10_000);
+    // No q ≤ 32 repeats anywhere over a window of 2q + 40 steps in the last half.
+    for q in 1..=32 {
+        let repeats = (5000..10_000 - 2 * q - 40).any(|start| {
+            (start..start + 2 * q + 40).all(|s| {
+                let (a, b) = (traj[s], traj[s + q]);
+                (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6
+            })
+        });
+        assert!(!repeats, "free run repeats with period {q}");
+    }
+}
+
+#[test]
+fn plain_rule_reproduces_the_single_rate_failure() {
+    // The measurement: at λ = 0.05, p = 6 falls onto the period-2 orbit.
+    let mut cpg = ChaoticCpg::plain(Some(6), 0.05).unwrap();
+    assert_eq!(outcome(&mut cpg, 6000).0, Some(2));
+    // ... and p = 4 at λ = 0.05 locks after about 160 steps.
+    let mut cpg = ChaoticCpg::plain(Some(4), 0.05).unwrap();
+    let (q, t) = outcome(&mut cpg, 6000);
+    assert_eq!(q, Some(4));
+    assert!((100..300).contains(&t), "{t}");
+}
+
+#[test]
+fn periods_out_of_range_are_rejected() {
+    for p in [0, 1, MAX_PERIOD + 1, 1000] {
+        assert!(ChaoticCpg::new(Some(p)).is_err());
+        assert!(HexapodGait::new(p).is_err());
+    }
+    assert!(HexapodGait::new(3).is_err());
+    let mut cpg = ChaoticCpg::new(Some(4)).unwrap();
+    let err = cpg.set_period(Some(40)).unwrap_err().to_string();
+    assert!(err.starts_with("period:"), "{err}");
+    assert_eq!(cpg.period(), Some(4));
+    assert!(cpg.set_state([f64::NAN, 0.5]).is_err());
+}
+
+/// Swing flags of each leg over `cycles` cycles after the lock.
+fn swing_record(p: u32, substeps: u32, cycles: usize) -> Vec<[bool; LEGS]> {
+    let opts = GaitOptions {
+        substeps,
+        ..GaitOptions::default()
+    };
+    let mut g = HexapodGait::with_options(p, opts).unwrap();
+    let per = (p * substeps) as usize;
+    for _ in 0..4000 * substeps as usize {
+        g.step(10_000.0).unwrap();
+    }
+    assert!(g.cpg().locked());
+    (0..cycles * per)
+        .map(|_| {
+            g.step(10_000.0).unwrap();
+            *g.swing()
+        })
+        .collect()
+}
+
+#[test]
+fn gaits_have_equal_duty_rising_with_p_and_three_feet_down() {
+    let mut last = 0.0;
+    for p in [4, 5, 6, 7, 8, 10, 12, 16] {
+        let rec = swing_record(p, 1, 20);
+        let n = rec.len() as f64;
+        let duty: Vec<f64> = (0..LEGS)
+            .map(|l| rec.iter().filter(|s| !s[l]).count() as f64 / n)
+            .collect();
+        let expected = (p - 2) as f64 / p as f64;
+        for d in &duty {
+            assert!((d - expected).abs() < 1e-12, "p = {p}: duty {duty:?}");
+        }
+        assert!(expected > last);
+        last = expected;
+        for s in &rec {
+            assert!(s.iter().filter(|x| !**x).count() >= 3, "p = {p}: {s:?}");
+            for side in [0, 3] {
+                let front_pair = s[side] && s[side + 1];
+                let rear_pair = s[side + 1] && s[side + 2];
+                assert!(
+                    !front_pair && !rear_pair,
+                    "p = {p}: neighbours swing together"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn tripod_and_wave_patterns() {
+    let rec = swing_record(4, 2, 10);
+    for s in &rec {
+        let a = [s[0], s[4], s[2]]; // L1 R2 L3
+        let b = [s[3], s[1], s[5]]; // R1 L2 R3
+        assert!(a.iter().all(|x| *x == a[0]) && b.iter().all(|x| *x == b[0]));
+        assert!(a[0] != b[0], "tripods alternate: {s:?}");
+    }
+    let rec = swing_record(12, 1, 6);
+    let mut order = Vec::new();
+    for w in rec.windows(2) {
+        assert!(
+            w[1].iter().filter(|x| **x).count() <= 1,
+            "one leg at a time"
+        );
+        for l in 0..LEGS {
+            if w[1][l] && !w[0][l] {
+                order.push(l);
+            }
+        }
+    }
+    // Back to front on each side: L3 L2 L1 R3 R2 R1 repeating (indices 2 1 0 5 4 3).
+    let start = order.iter().position(|&l| l == 2).unwrap();
+    for (k, &l) in order[start..].iter().enumerate() {
+        assert_eq!(l, [2, 1, 0, 5, 4, 3][k % 6], "{order:?}");
+    }
+}
+
+#[test]
+fn delays_follow_the_coordination_rules() {
+    assert_eq!(leg_delays(4, 1), [0, 2, 0, 2, 0, 2]);
+    assert_eq!(leg_delays(12, 1), [4, 2, 0, 10, 8, 6]);
+    assert_eq!(leg_delays(6, 2), [8, 4, 0, 2, 10, 6]);
+}
+
+#[test]
+fn ik_inverts_fk_and_clamps_without_nan() {
+    let g = HexapodGeometry::default();
+    for leg in 0..LEGS {
+        for &q in &[[0.0, 0.3, -1.2], [0.4, -0.2, -0.5], [-0.6, 0.8, -2.0]] {
+            let p = g.forward(leg, q);
+            let (q2, clamped) = g.inverse(leg, p);
+            assert!(!clamped);
+            let p2 = g.forward(leg, q2);
+            for k in 0..3 {
+                assert!((p[k] - p2[k]).abs() < 1e-12, "leg {leg}: {p:?} vs {p2:?}");
+                assert!((q[k] - q2[k]).abs() < 1e-9, "leg {leg}: {q:?} vs {q2:?}");
+            }
+        }
+        for target in [[5.0, 5.0, 5.0], g.mounts[leg], [f64::NAN, 0.0, 0.0]] {
+            let (q, clamped) = g.inverse(leg, target);
+            assert!(clamped && q.iter().all(|v| v.is_finite()), "{target:?}");
+        }
+    }
+}
+
+#[test]
+fn hopf_reaches_radius_sqrt_mu_and_one_hertz() {
+    let mut spec = NetworkSpec::gecko();
+    for o in &mut spec.oscillators {
+        o.mu = 2.25;
+    }
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    net.randomize(7);
+    let dt = 1e-3;
+    for _ in 0..5000 {
+        net.step(dt).unwrap();
+    }
+    for s in net.state() {
+        assert!((s[0].hypot(s[1]) - 1.5).abs() < 1e-6);
+    }
+    // Upward zero crossings of the LF knee's y: one per second.
+    let mut crossings = Vec::new();
+    let mut prev = net.state()[1][1];
+    for k in 0..5000 {
+        net.step(dt).unwrap();
+        let y = net.state()[1][1];
+        if prev < 0.0 && y >= 0.0 {
+            crossings.push(k as f64 * dt - y / (y - prev) * dt);
+        }
+        prev = y;
+    }
+    let periods: Vec<f64> = crossings.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(periods.len() >= 4);
+    for t in periods {
+        assert!((t - 1.0).abs() < 1e-3, "{t}");
+    }
+}
+
+#[test]
+fn offsets_must_be_antisymmetric_and_consistent() {
+    let n = 3;
+    let ph = [0.0, 1.0, -2.5];
+    let mut m = vec![0.0; 9];
+    for i in 0..n {
+        for j in 0..n {
+            m[i * n + j] = ph[j] - ph[i];
+        }
+    }
+    assert!(check_offsets(n, &m).is_ok());
+    let mut bad = m.clone();
+    bad[1] += 0.1; // breaks antisymmetry
+    assert!(check_offsets(n, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("antisymmetric"));
+    let mut bad = m.clone();
+    bad[n + 2] += 0.3; // φ_12 and φ_21 move together: antisymmetric, inconsistent
+    bad[2 * n + 1] -= 0.3;
+    assert!(check_offsets(n, &bad)
+        .unwrap_err()
+        .to_string()
+        .contains("consistent"));
+    let mut net = HopfNetwork::gecko();
+    assert!(net.set_phase_offsets(&m).is_err());
+    assert!(net.step(0.0).is_err() && net.step(f64::NAN).is_err());
+}
+
+#[test]
+fn rk4_is_fourth_order_and_euler_first() {
+    let run = |integ: Integrator, dt: f64| {
+        let mut net = HopfNetwork::new(NetworkSpec::gecko(), integ).unwrap();
+        net.randomize(3);
+        let steps = (0.5 / dt).round() as usize;
+        for _ in 0..steps {
+            net.step(dt).unwrap();
+        }
+        net.state().to_vec()
+    };
+    let reference = run(Integrator::Rk4, 1e-5);
+    let err = |s: &[[f64; 2]]| {
+        s.iter()
+            .zip(&reference)
+            .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+            .fold(0.0f64, f64::max)
+    };
+    let (e1, e2) = (
+        err(&run(Integrator::Rk4, 2e-3)),
+        err(&run(Integrator::Rk4, 1e-3)),
+    );
+    let order = (e1 / e2).log2();
+    assert!(
+        (3.5..4.6).contains(&order),
+        "RK4 order {order} ({e1:e}, {e2:e})"
+    );
+    let (e1, e2) = (
+        err(&run(Integrator::Euler, 2e-4)),
+        err(&run(Integrator::Euler, 1e-4)),
+    );
+    let order = (e1 / e2).log2();
+    assert!((0.8..1.2).contains(&order), "Euler order {order}");
+}

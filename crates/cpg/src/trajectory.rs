@@ -77,7 +77,11 @@ impl Arc {
             .map(|f| f[0].hypot(f[1] - radius))
             .fold(0.0f64, f64::max);
         let alpha = 2.0 * (shape.step_length / (2.0 * r_max)).min(1.0).asin();
-        let sign = if turn_mm.is_sign_negative() { -1.0 } else { 1.0 };
+        let sign = if turn_mm.is_sign_negative() {
+            -1.0
+        } else {
+            1.0
+        };
         Ok(Self::Turn {
             radius,
             alpha,
