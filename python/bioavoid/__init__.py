@@ -4,7 +4,30 @@ Insect looming detectors (LGMD), central pattern generators and small recurrent
 controllers with a Rust core, for closed-loop experiments on camera frames.
 """
 
-from bioavoid._core import BinocularLgmd, Lgmd, LgmdBatch, LgmdParams
+from bioavoid._core import (
+    BinocularLgmd,
+    ChaoticCpg,
+    HexapodGait,
+    HexapodGaitBatch,
+    HexapodKinematics,
+    HopfNetwork,
+    HopfNetworkBatch,
+    Lgmd,
+    LgmdBatch,
+    LgmdParams,
+)
 from bioavoid._core import __version__ as __version__
 
-__all__ = ["BinocularLgmd", "Lgmd", "LgmdBatch", "LgmdParams", "__version__"]
+__all__ = [
+    "BinocularLgmd",
+    "ChaoticCpg",
+    "HexapodGait",
+    "HexapodGaitBatch",
+    "HexapodKinematics",
+    "HopfNetwork",
+    "HopfNetworkBatch",
+    "Lgmd",
+    "LgmdBatch",
+    "LgmdParams",
+    "__version__",
+]

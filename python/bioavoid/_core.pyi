@@ -1,6 +1,6 @@
 """Type stubs of the compiled core (crates/py). Kept honest by ``mypy.stubtest``."""
 
-from typing import Any, ClassVar, final
+from typing import Any, ClassVar, TypeAlias, final
 
 import numpy as np
 import numpy.typing as npt
@@ -143,4 +143,272 @@ class LgmdBatch:
     def width(self) -> int: ...
     @property
     def params(self) -> LgmdParams: ...
+    def __len__(self) -> int: ...
+
+# ───────────────────────── central pattern generators (crates/cpg) ─────────────────────────
+
+_F64: TypeAlias = npt.NDArray[np.float64]
+_Bools: TypeAlias = npt.NDArray[np.bool_]
+
+@final
+class ChaoticCpg:
+    """Two-neuron chaotic CPG with period control (seed 000 §3.1; Steingrube et al. 2010).
+
+    o1(t+1) = σ(w11·o1 + w12·o2 + θ1 + u1), o2(t+1) = σ(w21·o1 + θ2 + u2), w11 = −22,
+    w12 = 5.9, w21 = −6.6, θ1 = −3.4, θ2 = 3.8, o(0) = (1, 1). Windows of p free steps
+    and one controlled step: Δ = o(now) − o(after the last control), u = W·((μ − 1)·Δ),
+    μ ← min(μ + λ·|Δ|²/p, μ_max). ``period=None`` runs free (chaotic).
+
+    A single λ fails for some p (p = 6 falls to period 2 at λ = 0.05), so λ, μ_max and
+    a restart budget are taken per period (:meth:`schedule`), and a supervisor kicks
+    the state away from divisor orbits and stalled attempts. p ∈ {4, 6, 8, 12} lock
+    within 3000 steps from o = (1, 1) and after any switch; see ``docs/cpg.md`` for
+    the table for p = 2..32. ``supervise=False`` with ``rate=λ`` is the bare rule.
+    """
+
+    MAX_PERIOD: ClassVar[int]
+    def __new__(
+        cls,
+        period: int | None = None,
+        *,
+        rate: float | None = None,
+        mu_max: float | None = None,
+        budget: int | None = None,
+        supervise: bool = True,
+    ) -> ChaoticCpg: ...
+    def step(self) -> tuple[float, float]:
+        """Advance one step; returns (o1, o2)."""
+    def run(self, n: int) -> _F64:
+        """Advance ``n`` steps; returns the (n, 2) outputs."""
+    def reset(self) -> None: ...
+    def set_state(self, o1: float, o2: float) -> None: ...
+    @staticmethod
+    def schedule(period: int) -> dict[str, float]:
+        """The per-period constants ``{"rate", "mu_max", "budget"}``."""
+    @property
+    def period(self) -> int | None: ...
+    @period.setter
+    def period(self, value: int | None) -> None: ...
+    @property
+    def output(self) -> tuple[float, float]: ...
+    @property
+    def mu(self) -> float: ...
+    @property
+    def rate(self) -> float: ...
+    @property
+    def locked(self) -> bool:
+        """max |o(s) − o(s − p)| < 1e-7 over the last p steps and no divisor repeats."""
+    @property
+    def lock_steps(self) -> int | None:
+        """Steps from the last period change to the first lock."""
+    @property
+    def steps_since_switch(self) -> int: ...
+    @property
+    def kicks(self) -> int: ...
+    @property
+    def steps(self) -> int: ...
+    @property
+    def supervise(self) -> bool: ...
+
+@final
+class HexapodKinematics:
+    """Body geometry and coxa–femur–tibia leg kinematics (metres, radians).
+
+    Body frame x forward, y left, z up; legs L1 L2 L3 R1 R2 R3. Per leg q1 coxa yaw
+    (relative to the mount direction), q2 femur pitch (up +), q3 tibia relative to
+    the femur (down −). The inverse takes the knee-up branch; out-of-reach targets
+    are clamped onto the reachable shell and flagged.
+    """
+
+    LEGS: ClassVar[list[str]]
+    def __new__(
+        cls, coxa: float = 0.052, femur: float = 0.066, tibia: float = 0.132
+    ) -> HexapodKinematics: ...
+    def ik(self, targets: npt.ArrayLike) -> tuple[_F64, _Bools]:
+        """Joint angles (6, 3) for foot targets (6, 3) and the (6,) clamped flags."""
+    def fk(self, angles: npt.ArrayLike) -> _F64:
+        """Foot positions (6, 3) for joint angles (6, 3)."""
+    @property
+    def coxa(self) -> float: ...
+    @property
+    def femur(self) -> float: ...
+    @property
+    def tibia(self) -> float: ...
+    @property
+    def mounts(self) -> _F64: ...
+    @property
+    def mount_yaw(self) -> _F64: ...
+    @property
+    def neutral(self) -> _F64: ...
+
+@final
+class HexapodGait:
+    """Chaotic CPG → triangle waves → leg delays → trajectory generator → IK (seed 000 §3.1).
+
+    Swing takes 2 of p CPG steps (duty (p − 2)/p: tripod 1/2 at p = 4, 2/3, 3/4, wave
+    5/6 at p = 12); leg delays (2k + side·p/2) units give a back-to-front wave per side
+    with the sides half a cycle apart. ``step(turn)`` advances one tick (one CPG step
+    when ``substeps=1``); ``turn`` is in mm (seed 000), |turn| ≥ 10000 is straight,
+    positive turns left. Foot targets are metres in the body frame.
+    """
+
+    LEGS: ClassVar[list[str]]
+    def __new__(
+        cls,
+        period: int | None = None,
+        *,
+        substeps: int = 1,
+        step_length: float = 0.06,
+        lift: float = 0.03,
+    ) -> HexapodGait: ...
+    def step(self, turn: float = 10000.0) -> None: ...
+    def run(self, n: int, turn: float = 10000.0) -> dict[str, npt.NDArray[Any]]:
+        """``n`` ticks at a fixed turn: "phase" (n, 6), "swing" (n, 6), "cpg" (n, 2),
+        "feet" (n, 6, 3), "angles" (n, 6, 3)."""
+    def reset(self) -> None: ...
+    def foot_targets(self) -> _F64: ...
+    def joint_angles(self) -> _F64: ...
+    @property
+    def period(self) -> int: ...
+    @period.setter
+    def period(self, value: int) -> None: ...
+    @property
+    def swing(self) -> _Bools: ...
+    @property
+    def phase(self) -> _F64: ...
+    @property
+    def clamped(self) -> _Bools: ...
+    @property
+    def delays(self) -> list[int]: ...
+    @property
+    def cpg_output(self) -> tuple[float, float]: ...
+    @property
+    def locked(self) -> bool: ...
+    @property
+    def turn(self) -> float: ...
+    @property
+    def substeps(self) -> int: ...
+    @property
+    def ticks(self) -> int: ...
+    @property
+    def duty_factor(self) -> float: ...
+    @property
+    def twist(self) -> tuple[float, float, float]:
+        """(forward m, lateral m, yaw rad) per CPG step implied by p and turn."""
+    @property
+    def kinematics(self) -> HexapodKinematics: ...
+
+@final
+class HexapodGaitBatch:
+    """N hexapod gaits stepped at once, each with its own ``turn`` (vectorised envs)."""
+
+    def __new__(
+        cls,
+        n: int,
+        period: int | None = None,
+        *,
+        substeps: int = 1,
+        step_length: float = 0.06,
+        lift: float = 0.03,
+    ) -> HexapodGaitBatch: ...
+    def step(self, turn: float | npt.ArrayLike | None = None) -> None: ...
+    def set_period(self, period: int) -> None: ...
+    def foot_targets(self) -> _F64: ...
+    def joint_angles(self) -> _F64: ...
+    @property
+    def swing(self) -> _Bools: ...
+    @property
+    def phase(self) -> _F64: ...
+    def __len__(self) -> int: ...
+
+@final
+class HopfNetwork:
+    """Hopf oscillators with phase coupling (seed 004 eqs. 5–7, §3.5, §4.4).
+
+    ẋ = α(μ − r²)x − ω̃y, ẏ = α(μ − r²)y + ω̃x with ω̃_i = 2πf + Σ_j K_ij sin(φ_j − φ_i −
+    φ_ij) (eq. 6 added to the rotation rate), θ_i = A_i·x̃_i + θ_bias (eq. 7) where the
+    knees read x̃ through a phase warp giving 60 % stance. Fixed-step RK4 or Euler.
+    """
+
+    LEGS: ClassVar[list[str]]
+    @staticmethod
+    def gecko(*, integrator: str = "rk4", seed: int | None = None) -> HopfNetwork:
+        """11 oscillators: shoulder and knee of LF, RF, LH, RH and spine1..3; diagonal
+        gait at 1 Hz. With ``seed``, random initial phases and radii."""
+    @staticmethod
+    def proximity(rho: float, rho_max: float = 1.0) -> float:
+        """f(ρ) = min((ρ_max − ρ)/ρ_max, 1), clamped at 0 for ρ > ρ_max."""
+    def step(self, dt: float) -> None:
+        """Advance by ``dt`` seconds (finite, > 0)."""
+    def run(self, n: int, dt: float) -> _F64:
+        """``n`` steps of ``dt``; the (n, N) joint angles after each step."""
+    def joint_angles(self) -> _F64: ...
+    def stance(self) -> _Bools:
+        """(4,) stance flags of LF, RF, LH, RH (sign of ỹ of the knee)."""
+    def set_frequency(self, hz: float) -> None: ...
+    def set_amplitudes(self, a: npt.ArrayLike) -> None: ...
+    def set_biases(self, b: npt.ArrayLike) -> None: ...
+    def set_phase_offsets(self, m: npt.ArrayLike) -> None:
+        """φ_ij = desired φ_j − φ_i, (N, N), antisymmetric and cycle-consistent."""
+    def set_coupling(self, k: npt.ArrayLike) -> None: ...
+    def modulate(
+        self,
+        direction: str,
+        rho: float,
+        *,
+        k_amplitude: npt.ArrayLike | None = None,
+        k_omega: float = 0.5,
+        delta_phi: float = ...,
+        rho_max: float = 1.0,
+    ) -> None:
+        """A_i = A0_i + k_A·f(ρ), f = f0·(1 − k_ω·f(ρ)), left/right phases ±Δφ/2
+        (``direction`` in "left", "front", "right"; Δφ defaults to π/6)."""
+    def randomize(self, seed: int) -> None: ...
+    def set_state(self, state: npt.ArrayLike) -> None: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def state(self) -> _F64: ...
+    @property
+    def phases(self) -> _F64: ...
+    @property
+    def warped(self) -> _F64: ...
+    @property
+    def phase_offsets(self) -> _F64: ...
+    @property
+    def coupling(self) -> _F64: ...
+    @property
+    def frequency(self) -> float: ...
+    @property
+    def amplitudes(self) -> _F64: ...
+    @property
+    def target_amplitudes(self) -> _F64: ...
+    @property
+    def biases(self) -> _F64: ...
+    @property
+    def mu(self) -> _F64: ...
+    @property
+    def duty(self) -> _F64: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def integrator(self) -> str: ...
+    @integrator.setter
+    def integrator(self, value: str) -> None: ...
+    def __len__(self) -> int: ...
+
+@final
+class HopfNetworkBatch:
+    """N gecko networks stepped at once; with ``seed`` member k starts from seed + k."""
+
+    def __new__(
+        cls, n: int, *, integrator: str = "rk4", seed: int | None = None
+    ) -> HopfNetworkBatch: ...
+    def step(self, dt: float) -> None: ...
+    def joint_angles(self) -> _F64: ...
+    def stance(self) -> _Bools: ...
+    def set_frequency(self, hz: float | npt.ArrayLike) -> None: ...
+    def modulate(self, directions: list[str], rho: npt.ArrayLike) -> None: ...
     def __len__(self) -> int: ...

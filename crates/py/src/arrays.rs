@@ -92,3 +92,61 @@ pub fn borrow_frames<'py>(
         untyped.dtype()
     )))
 }
+
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// A float array argument of exactly `shape`, copied out as row-major f64
+/// (anything `numpy.asarray(obj, float64)` accepts). Wrong types give a TypeError,
+/// wrong shapes and (unless `allow_nonfinite`) NaN/inf a ValueError naming `name`.
+pub fn f64_array(
+    py: Python<'_>,
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    shape: &[usize],
+    allow_nonfinite: bool,
+) -> PyResult<Vec<f64>> {
+    let expected = shape_text(shape);
+    let converted = py
+        .import("numpy")?
+        .call_method1("asarray", (obj, "float64"))
+        .map_err(|_| {
+            PyTypeError::new_err(format!(
+                "{name}: expected an array of floats of shape {expected}, got {}",
+                obj.get_type()
+                    .name()
+                    .map(|n| n.to_string())
+                    .unwrap_or_else(|_| "?".into())
+            ))
+        })?;
+    let arr = converted
+        .cast::<PyArrayDyn<f64>>()
+        .map_err(|_| PyTypeError::new_err(format!("{name}: expected an array of floats")))?;
+    let view = arr.readonly();
+    if view.shape() != shape {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected shape {expected}, got {}",
+            shape_text(view.shape())
+        )));
+    }
+    let values: Vec<f64> = view.as_array().iter().copied().collect();
+    if !allow_nonfinite {
+        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "{name}: must be finite, got {v}"
+            )));
+        }
+    }
+    Ok(values)
+}

@@ -4,11 +4,13 @@
 use pyo3::prelude::*;
 
 mod arrays;
+mod cpg;
 mod lgmd;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     lgmd::register(m)?;
+    cpg::register(m)?;
     Ok(())
 }
