@@ -332,9 +332,10 @@ class HopfNetwork:
 
     LEGS: ClassVar[list[str]]
     @staticmethod
-    def gecko(*, integrator: str = "rk4", seed: int | None = None) -> HopfNetwork:
+    def gecko(*, integrator: str = "rk4", seed: int | None = None, mu: float = 1.0) -> HopfNetwork:
         """11 oscillators: shoulder and knee of LF, RF, LH, RH and spine1..3; diagonal
-        gait at 1 Hz. With ``seed``, random initial phases and radii."""
+        gait at 1 Hz. With ``seed``, random initial phases and radii in [0.1, 2]·√μ.
+        ``mu`` sets μ of every oscillator (radius √μ; the angles scale with it)."""
     @staticmethod
     def proximity(rho: float, rho_max: float = 1.0) -> float:
         """f(ρ) = min((ρ_max − ρ)/ρ_max, 1), clamped at 0 for ρ > ρ_max."""

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from bioavoid import __version__
 
 #: Modules under bioavoid.commands that add subcommands (one per command group).
-COMMAND_MODULES = ["lgmd"]
+COMMAND_MODULES = ["lgmd", "gait"]
 
 
 class CliError(Exception):

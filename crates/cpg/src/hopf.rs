@@ -37,8 +37,10 @@
 //!
 //! **Modulation** (§3.5): frequency and offsets act on the rates only, so the
 //! state and the outputs stay continuous. Amplitudes and biases follow their
-//! targets through a first-order filter, Ȧ = (A_target − A)/τ (τ = 0.1 s by
-//! default, integrated exactly), so a new amplitude never makes the angle jump.
+//! targets through a critically damped second-order filter (as the amplitude
+//! equation of Ijspeert et al. 2007), Ä = λ(λ/4·(A_target − A) − Ȧ) with λ/2 =
+//! 20 s⁻¹ by default, integrated exactly: a new target changes neither the angle
+//! nor its rate at the switch step.
 //! The obstacle rule: A_i = A0_i + k_A,i·f(ρ), ω = ω0·(1 − k_ω·f(ρ)), left legs'
 //! phases +Δφ/2 and right legs' −Δφ/2 (left–right offsets π ± Δφ) for an obstacle
 //! on the left / right, none in front, f(ρ) = min((ρ_max − ρ)/ρ_max, 1) clamped at
@@ -107,8 +109,8 @@ pub struct NetworkSpec {
     pub frequency: f64,
     /// Steepness b of the stance/swing blend of the joint mapping (per unit of ỹ/√μ).
     pub switch_steepness: f64,
-    /// Time constant of the amplitude / bias filter (s).
-    pub amplitude_tau: f64,
+    /// Rate λ/2 (1/s) of the critically damped amplitude / bias filter.
+    pub amplitude_rate: f64,
     /// Indices of the knee (stance-defining) oscillators, reported by `stance()`.
     pub stance_of: Vec<usize>,
     /// Indices of left-side and right-side oscillators (for the direction rule).
@@ -181,7 +183,9 @@ impl NetworkSpec {
                 }
             }
             k[(i - 1) * n + i] = 4.0; // shoulder follows its knee
-            k[8 * n + i] = 0.5; // spine1 entrained by every knee
+            for s in 8..11 {
+                k[s * n + i] = 2.0; // every spine joint is entrained by every knee
+            }
         }
         for s in 8..10 {
             k[s * n + s + 1] = 2.0;
@@ -193,7 +197,7 @@ impl NetworkSpec {
             alpha: 10.0,
             frequency: 1.0,
             switch_steepness: 20.0,
-            amplitude_tau: 0.1,
+            amplitude_rate: 20.0,
             stance_of: knees.to_vec(),
             left: vec![0, 1, 4, 5],
             right: vec![2, 3, 6, 7],
@@ -222,7 +226,7 @@ impl NetworkSpec {
         positive("alpha", self.alpha)?;
         positive("frequency", self.frequency)?;
         positive("switch_steepness", self.switch_steepness)?;
-        positive("amplitude_tau", self.amplitude_tau)?;
+        positive("amplitude_rate", self.amplitude_rate)?;
         for o in &self.oscillators {
             positive("mu", o.mu)?;
             if !(o.duty > 0.0 && o.duty < 1.0) {
@@ -378,6 +382,19 @@ struct Edge {
     sin: f64,
 }
 
+/// One exact step of e̋ = −2λė − λ²e (e = x − target, critically damped at rate λ):
+/// e(t) = (e0 + (v0 + λe0)t)·e^{−λt}, v(t) = (v0 − λ(v0 + λe0)t)·e^{−λt}.
+#[inline]
+fn follow(x: &mut f64, v: &mut f64, target: f64, lambda: f64, dt: f64, decay: f64) {
+    let e0 = *x - target;
+    if e0 == 0.0 && *v == 0.0 {
+        return;
+    }
+    let c2 = *v + lambda * e0;
+    *x = target + (e0 + c2 * dt) * decay;
+    *v = (*v - lambda * c2 * dt) * decay;
+}
+
 /// Constants of the vector field.
 #[derive(Debug, Clone)]
 struct Field {
@@ -436,11 +453,14 @@ pub struct HopfNetwork {
     base_phases: Vec<f64>,
     target_amp: Vec<f64>,
     amp: Vec<f64>,
+    amp_v: Vec<f64>,
     target_bias: Vec<f64>,
     bias: Vec<f64>,
+    bias_v: Vec<f64>,
     stance_gain: Vec<f64>,
     target_stance_bias: Vec<f64>,
     stance_bias: Vec<f64>,
+    stance_bias_v: Vec<f64>,
     frequency: f64,
     // State and scratch (no allocation per step).
     state: Vec<[f64; 2]>,
@@ -484,6 +504,9 @@ impl HopfNetwork {
             base_phases: phases,
             target_amp: o.iter().map(|s| s.amplitude).collect(),
             amp: o.iter().map(|s| s.amplitude).collect(),
+            amp_v: vec![0.0; n],
+            bias_v: vec![0.0; n],
+            stance_bias_v: vec![0.0; n],
             target_bias: o.iter().map(|s| s.bias).collect(),
             bias: o.iter().map(|s| s.bias).collect(),
             stance_gain: o.iter().map(|s| s.stance_gain).collect(),
@@ -594,12 +617,34 @@ impl HopfNetwork {
                 }
             }
         }
-        // First-order filter of amplitudes and biases, integrated exactly.
-        let g = 1.0 - (-dt / self.spec.amplitude_tau).exp();
+        // Critically damped filter of amplitudes and biases, integrated exactly.
+        let l = self.spec.amplitude_rate;
+        let decay = (-l * dt).exp();
         for i in 0..n {
-            self.amp[i] += g * (self.target_amp[i] - self.amp[i]);
-            self.bias[i] += g * (self.target_bias[i] - self.bias[i]);
-            self.stance_bias[i] += g * (self.target_stance_bias[i] - self.stance_bias[i]);
+            follow(
+                &mut self.amp[i],
+                &mut self.amp_v[i],
+                self.target_amp[i],
+                l,
+                dt,
+                decay,
+            );
+            follow(
+                &mut self.bias[i],
+                &mut self.bias_v[i],
+                self.target_bias[i],
+                l,
+                dt,
+                decay,
+            );
+            follow(
+                &mut self.stance_bias[i],
+                &mut self.stance_bias_v[i],
+                self.target_stance_bias[i],
+                l,
+                dt,
+                decay,
+            );
         }
         self.time += dt;
     }

@@ -240,11 +240,7 @@ impl PyHexapodKinematics {
 
     /// Joint angles (6, 3) for foot targets (6, 3) in the body frame, and a (6,)
     /// bool array of legs whose target was clamped (out of reach or non-finite).
-    fn ik<'py>(
-        &self,
-        py: Python<'py>,
-        targets: &Bound<'py, PyAny>,
-    ) -> PyResult<IkResult<'py>> {
+    fn ik<'py>(&self, py: Python<'py>, targets: &Bound<'py, PyAny>) -> PyResult<IkResult<'py>> {
         let t = f64_array(py, "targets", targets, &[LEGS, 3], false)?;
         let mut q = [[0.0; 3]; LEGS];
         let mut c = [false; LEGS];
@@ -642,11 +638,14 @@ fn square<'py>(py: Python<'py>, n: usize, v: Vec<f64>) -> PyResult<Bound<'py, Py
 impl PyHopfNetwork {
     /// The 11-oscillator gecko preset (diagonal gait at 1 Hz, 60 % stance).
     #[staticmethod]
-    #[pyo3(signature = (*, integrator = "rk4", seed = None))]
-    fn gecko(integrator: &str, seed: Option<u64>) -> PyResult<Self> {
+    #[pyo3(signature = (*, integrator = "rk4", seed = None, mu = 1.0))]
+    fn gecko(integrator: &str, seed: Option<u64>, mu: f64) -> PyResult<Self> {
+        let mut spec = core::NetworkSpec::gecko();
+        for o in &mut spec.oscillators {
+            o.mu = mu;
+        }
         let mut inner =
-            core::HopfNetwork::new(core::NetworkSpec::gecko(), integrator_arg(integrator)?)
-                .map_err(value_error)?;
+            core::HopfNetwork::new(spec, integrator_arg(integrator)?).map_err(value_error)?;
         if let Some(s) = seed {
             inner.randomize(s);
         }
