@@ -373,13 +373,12 @@ impl ModulationGains {
     }
 }
 
+/// One coupling term received by an oscillator: from j, with K·cos φ_ij and K·sin φ_ij.
 #[derive(Debug, Clone, Copy)]
 struct Edge {
-    i: usize,
     j: usize,
-    k: f64,
-    cos: f64,
-    sin: f64,
+    kc: f64,
+    ks: f64,
 }
 
 /// One exact step of e̋ = −2λė − λ²e (e = x − target, critically damped at rate λ):
@@ -395,12 +394,33 @@ fn follow(x: &mut f64, v: &mut f64, target: f64, lambda: f64, dt: f64, decay: f6
     *v = (*v - lambda * c2 * dt) * decay;
 }
 
+/// The phase warp of one state (x, y) for stance fraction β (identity at 1/2).
+#[inline]
+fn warp(xy: [f64; 2], beta: f64) -> [f64; 2] {
+    if beta == 0.5 {
+        return xy;
+    }
+    let [x, y] = xy;
+    let r = (x * x + y * y).sqrt();
+    let phi = y.atan2(x).rem_euclid(TAU);
+    let split = TAU * (1.0 - beta);
+    let psi = if phi < split {
+        PI * phi / split
+    } else {
+        PI + PI * (phi - split) / (TAU - split)
+    };
+    let (s, c) = psi.sin_cos();
+    [r * c, r * s]
+}
+
 /// Constants of the vector field.
 #[derive(Debug, Clone)]
 struct Field {
     alpha: f64,
     omega: f64,
     mu: Vec<f64>,
+    /// Edges received by oscillator i: `edges[rows[i]..rows[i + 1]]`.
+    rows: Vec<usize>,
     edges: Vec<Edge>,
 }
 
@@ -408,31 +428,36 @@ struct Field {
 #[derive(Debug, Clone)]
 struct Scratch {
     inv_r: Vec<f64>,
+    r2: Vec<f64>,
+    unit: Vec<[f64; 2]>,
 }
 
 /// Derivative of the whole state `s` into `out`.
+///
+/// With unit vectors û_j = (x_j, y_j)/r_j the coupling of oscillator i is
+/// Σ_j K_ij sin(φ_j − φ_i − φ_ij) = (x_i·A_i − y_i·B_i)/r_i, A_i = Σ_j K_ij(ŷ_j cos φ_ij −
+/// x̂_j sin φ_ij), B_i = Σ_j K_ij(x̂_j cos φ_ij + ŷ_j sin φ_ij): four products per edge.
 #[inline]
 fn derivative(f: &Field, s: &[[f64; 2]], out: &mut [[f64; 2]], sc: &mut Scratch) {
     let n = s.len();
     for i in 0..n {
         let [x, y] = s[i];
-        let r = (x * x + y * y).sqrt();
-        sc.inv_r[i] = if r > 1e-12 { 1.0 / r } else { 0.0 };
-    }
-    for o in out.iter_mut() {
-        o[0] = f.omega;
-    }
-    for e in &f.edges {
-        let (a, c) = (s[e.i], s[e.j]);
-        let norm = sc.inv_r[e.i] * sc.inv_r[e.j];
-        let sin_d = (a[0] * c[1] - a[1] * c[0]) * norm;
-        let cos_d = (a[0] * c[0] + a[1] * c[1]) * norm;
-        out[e.i][0] += e.k * (sin_d * e.cos - cos_d * e.sin);
+        let r2 = x * x + y * y;
+        let inv_r = if r2 > 1e-24 { 1.0 / r2.sqrt() } else { 0.0 };
+        sc.r2[i] = r2;
+        sc.inv_r[i] = inv_r;
+        sc.unit[i] = [x * inv_r, y * inv_r];
     }
     for i in 0..n {
+        let (mut a, mut b) = (0.0, 0.0);
+        for e in &f.edges[f.rows[i]..f.rows[i + 1]] {
+            let u = sc.unit[e.j];
+            a += e.kc * u[1] - e.ks * u[0];
+            b += e.kc * u[0] + e.ks * u[1];
+        }
         let [x, y] = s[i];
-        let radial = f.alpha * (f.mu[i] - (x * x + y * y));
-        let w = out[i][0];
+        let w = f.omega + (x * a - y * b) * sc.inv_r[i];
+        let radial = f.alpha * (f.mu[i] - sc.r2[i]);
         out[i] = [radial * x - w * y, radial * y + w * x];
     }
 }
@@ -446,6 +471,7 @@ pub struct HopfNetwork {
     field: Field,
     duty: Vec<f64>,
     leader: Vec<usize>,
+    inv_sqrt_mu: Vec<f64>,
     phases: Vec<f64>,
     // Base (A0, f0, phases0) for modulation, and amplitude / bias targets.
     base_amp: Vec<f64>,
@@ -494,10 +520,12 @@ impl HopfNetwork {
                 alpha: spec.alpha,
                 omega: TAU * spec.frequency,
                 mu: o.iter().map(|s| s.mu).collect(),
+                rows: vec![0; n + 1],
                 edges: Vec::new(),
             },
             duty: o.iter().map(|s| s.duty).collect(),
             leader: o.iter().map(|s| s.leader).collect(),
+            inv_sqrt_mu: o.iter().map(|s| 1.0 / s.mu.sqrt()).collect(),
             phases: phases.clone(),
             base_amp: o.iter().map(|s| s.amplitude).collect(),
             base_freq: spec.frequency,
@@ -521,6 +549,8 @@ impl HopfNetwork {
             tmp: vec![[0.0; 2]; n],
             scratch: Scratch {
                 inv_r: vec![0.0; n],
+                r2: vec![0.0; n],
+                unit: vec![[0.0; 2]; n],
             },
             time: 0.0,
             spec,
@@ -544,20 +574,20 @@ impl HopfNetwork {
         let n = self.n;
         self.field.edges.clear();
         for i in 0..n {
+            self.field.rows[i] = self.field.edges.len();
             for j in 0..n {
                 let k = self.spec.coupling[i * n + j];
                 if i != j && k != 0.0 {
-                    let off = self.phases[j] - self.phases[i];
+                    let (sin, cos) = (self.phases[j] - self.phases[i]).sin_cos();
                     self.field.edges.push(Edge {
-                        i,
                         j,
-                        k,
-                        cos: off.cos(),
-                        sin: off.sin(),
+                        kc: k * cos,
+                        ks: k * sin,
                     });
                 }
             }
         }
+        self.field.rows[n] = self.field.edges.len();
     }
 
     /// Advance by dt seconds (dt > 0 and finite).
@@ -577,42 +607,36 @@ impl HopfNetwork {
     pub fn step_unchecked(&mut self, dt: f64) {
         let n = self.n;
         let (f, sc) = (&self.field, &mut self.scratch);
+        let axpy = |dst: &mut [[f64; 2]], x: &[[f64; 2]], a: f64, k: &[[f64; 2]]| {
+            for ((d, x), k) in dst.iter_mut().zip(x).zip(k) {
+                *d = [x[0] + a * k[0], x[1] + a * k[1]];
+            }
+        };
         match self.integrator {
             Integrator::Euler => {
                 derivative(f, &self.state, &mut self.k1, sc);
-                for i in 0..n {
-                    for c in 0..2 {
-                        self.state[i][c] += dt * self.k1[i][c];
-                    }
+                for (s, k) in self.state.iter_mut().zip(&self.k1) {
+                    *s = [s[0] + dt * k[0], s[1] + dt * k[1]];
                 }
             }
             Integrator::Rk4 => {
                 derivative(f, &self.state, &mut self.k1, sc);
-                for i in 0..n {
-                    for c in 0..2 {
-                        self.tmp[i][c] = self.state[i][c] + 0.5 * dt * self.k1[i][c];
-                    }
-                }
+                axpy(&mut self.tmp, &self.state, 0.5 * dt, &self.k1);
                 derivative(f, &self.tmp, &mut self.k2, sc);
-                for i in 0..n {
-                    for c in 0..2 {
-                        self.tmp[i][c] = self.state[i][c] + 0.5 * dt * self.k2[i][c];
-                    }
-                }
+                axpy(&mut self.tmp, &self.state, 0.5 * dt, &self.k2);
                 derivative(f, &self.tmp, &mut self.k3, sc);
-                for i in 0..n {
-                    for c in 0..2 {
-                        self.tmp[i][c] = self.state[i][c] + dt * self.k3[i][c];
-                    }
-                }
+                axpy(&mut self.tmp, &self.state, dt, &self.k3);
                 derivative(f, &self.tmp, &mut self.k4, sc);
-                for i in 0..n {
-                    for c in 0..2 {
-                        self.state[i][c] += dt / 6.0
-                            * (self.k1[i][c]
-                                + 2.0 * self.k2[i][c]
-                                + 2.0 * self.k3[i][c]
-                                + self.k4[i][c]);
+                let h = dt / 6.0;
+                for (((s, a), (b, c)), d) in self
+                    .state
+                    .iter_mut()
+                    .zip(&self.k1)
+                    .zip(self.k2.iter().zip(&self.k3))
+                    .zip(&self.k4)
+                {
+                    for q in 0..2 {
+                        s[q] += h * (a[q] + 2.0 * b[q] + 2.0 * c[q] + d[q]);
                     }
                 }
             }
@@ -652,36 +676,23 @@ impl HopfNetwork {
     /// Warped readout (x̃, ỹ) of oscillator i (see the module docs).
     #[inline]
     pub fn warped(&self, i: usize) -> [f64; 2] {
-        let [x, y] = self.state[i];
-        let beta = self.duty[i];
-        if beta == 0.5 {
-            return [x, y];
-        }
-        let r = x.hypot(y);
-        let phi = y.atan2(x).rem_euclid(TAU);
-        let split = TAU * (1.0 - beta);
-        let psi = if phi < split {
-            PI * phi / split
-        } else {
-            PI + PI * (phi - split) / (TAU - split)
-        };
-        let (s, c) = psi.sin_cos();
-        [r * c, r * s]
+        warp(self.state[i], self.duty[i])
     }
 
     /// Joint angles θ_i (rad) into `out` (length n).
     pub fn joint_angles_into(&self, out: &mut [f64]) {
         let b = self.spec.switch_steepness;
         for (i, o) in out.iter_mut().enumerate().take(self.n) {
-            let x = self.warped(i)[0];
+            let w_i = self.warped(i);
+            let x = w_i[0];
             let (gain, st_bias) = (self.stance_gain[i], self.stance_bias[i]);
             let swing = self.amp[i] * x + self.bias[i];
             *o = if gain == 1.0 && st_bias == self.bias[i] {
                 swing
             } else {
                 let l = self.leader[i];
-                let yl = self.warped(l)[1] / self.field.mu[l].sqrt();
-                let w = 1.0 / (1.0 + (-b * yl).exp());
+                let y_l = if l == i { w_i[1] } else { self.warped(l)[1] };
+                let w = 1.0 / (1.0 + (-b * y_l * self.inv_sqrt_mu[l]).exp());
                 w * swing + (1.0 - w) * (gain * self.amp[i] * x + st_bias)
             };
         }

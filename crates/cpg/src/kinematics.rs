@@ -116,7 +116,7 @@ impl HexapodGeometry {
         }
         let m = self.mounts[leg];
         let (vx, vy, vz) = (target[0] - m[0], target[1] - m[1], target[2] - m[2]);
-        let horiz = vx.hypot(vy);
+        let horiz = (vx * vx + vy * vy).sqrt();
         let yaw = if horiz > 1e-12 {
             vy.atan2(vx)
         } else {
@@ -125,7 +125,7 @@ impl HexapodGeometry {
         let q1 = wrap_pi(yaw - self.mount_yaw[leg]);
         let (l2, l3) = (self.femur, self.tibia);
         let (mut rho, mut z) = (horiz - self.coxa, vz);
-        let mut d = rho.hypot(z);
+        let mut d = (rho * rho + z * z).sqrt();
         let (d_min, d_max) = ((l2 - l3).abs(), l2 + l3);
         let mut clamped = false;
         if d > d_max || d < d_min {
