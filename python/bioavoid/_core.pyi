@@ -161,9 +161,31 @@ class ChaoticCpg:
 
     A single λ fails for some p (p = 6 falls to period 2 at λ = 0.05), so λ, μ_max and
     a restart budget are taken per period (:meth:`schedule`), and a supervisor kicks
-    the state away from divisor orbits and stalled attempts. p ∈ {4, 6, 8, 12} lock
-    within 3000 steps from o = (1, 1) and after any switch; see ``docs/cpg.md`` for
-    the table for p = 2..32. ``supervise=False`` with ``rate=λ`` is the bare rule.
+    the state away from divisor orbits and stalled attempts. ``supervise=False`` with
+    ``rate=λ`` is the bare rule.
+
+    Outcome from o = (1, 1), period reached @ steps to lock (``docs/cpg.md`` has
+    p ≤ 32, every switch and held-out start states):
+
+    ====  ==========  ==============  ==============
+    p     supervised  bare λ = 0.05   bare λ = 0.01
+    ====  ==========  ==============  ==============
+    2     2 @ 72      2 @ 513         2 @ 708
+    3     none        4 @ 18284       1 @ 172
+    4     4 @ 74      4 @ 169         4 @ 12890
+    5     5 @ 83      5 @ 1380        5 @ 5856
+    6     6 @ 279     2 @ 307         6 @ 181
+    7     7 @ 223     7 @ 191         7 @ 552
+    8     8 @ 134     8 @ 206         8 @ 1205
+    9     9 @ 99      9 @ 500         9 @ 6760
+    10    10 @ 296    none            10 @ 241
+    11    11 @ 143    11 @ 395        11 @ 5100
+    12    12 @ 127    12 @ 2821       12 @ 1703
+    13    13 @ 377    13 @ 237        13 @ 1372
+    14    14 @ 299    none            14 @ 373
+    15    15 @ 2864   none            15 @ 960
+    16    16 @ 203    16 @ 951        16 @ 798
+    ====  ==========  ==============  ==============
     """
 
     MAX_PERIOD: ClassVar[int]

@@ -1,8 +1,16 @@
-//! Lock-in outcome table of the chaotic CPG for p = 2..=32: period reached and
-//! steps to lock, from o = (1, 1), with the supervised per-period rates and with
-//! the bare public rule at λ = 0.05 and 0.01.
+//! Lock-in measurements of the chaotic CPG (the numbers in `docs/cpg.md`).
 //!
-//! `cargo run --release -p bioavoid-cpg --example lock_table [-- scan]`
+//! `cargo run --release -p bioavoid-cpg --example lock_table -- MODE ...`
+//!
+//! * no mode — outcome table for p = 2..=32 from o = (1, 1): period reached @ steps
+//!   to lock, supervised (default schedule) and the bare rule at λ = 0.05 and 0.01;
+//! * `switch` — every switch among p ∈ {4, 6, 8, 12} at every phase of the old orbit;
+//! * `robust P,P,.. N` — N held-out chaotic start states per period: share locked
+//!   within 3000 and 20000 steps, median and worst steps;
+//! * `scan P,.. BUDGETS N CAPS RATES` — the grid search behind `default_schedule`;
+//! * `mus P,.. N` — μ at lock under the bare rule; `diag P RATE BUDGET N` — failures.
+//!
+//! Steps to lock: the first index s0 with |o(s + q) − o(s)| < 1e-6 for all s ≥ s0.
 use bioavoid_cpg::chaotic::{lock_index, measured_period, ControlConfig, MAX_PERIOD};
 use bioavoid_cpg::ChaoticCpg;
 

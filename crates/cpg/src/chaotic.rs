@@ -40,8 +40,30 @@
 //! proper divisor repeating. With supervision off ([`ChaoticCpg::plain`]) the
 //! module is the bare public rule, for comparisons.
 //!
-//! The outcome for p = 2..16 from o = (1, 1) is in `docs/cpg.md` and in the
-//! `lock_table` example (`cargo run --release -p bioavoid-cpg --example lock_table`).
+//! ## Outcome from o = (1, 1) (period reached @ steps to lock, over 20000 steps)
+//!
+//! | p | supervised | bare λ = 0.05 | bare λ = 0.01 |
+//! |--:|--:|--:|--:|
+//! | 2 | 2 @ 72 | 2 @ 513 | 2 @ 708 |
+//! | 3 | none (13 kicks) | 4 @ 18284 | 1 @ 172 |
+//! | 4 | 4 @ 74 | 4 @ 169 | 4 @ 12890 |
+//! | 5 | 5 @ 83 | 5 @ 1380 | 5 @ 5856 |
+//! | 6 | 6 @ 279 | 2 @ 307 | 6 @ 181 |
+//! | 7 | 7 @ 223 | 7 @ 191 | 7 @ 552 |
+//! | 8 | 8 @ 134 | 8 @ 206 | 8 @ 1205 |
+//! | 9 | 9 @ 99 | 9 @ 500 | 9 @ 6760 |
+//! | 10 | 10 @ 296 | none | 10 @ 241 |
+//! | 11 | 11 @ 143 | 11 @ 395 | 11 @ 5100 |
+//! | 12 | 12 @ 127 | 12 @ 2821 | 12 @ 1703 |
+//! | 13 | 13 @ 377 | 13 @ 237 | 13 @ 1372 |
+//! | 14 | 14 @ 299 | none | 14 @ 373 |
+//! | 15 | 15 @ 2864 | none | 15 @ 960 |
+//! | 16 | 16 @ 203 | 16 @ 951 | 16 @ 798 |
+//!
+//! Every switch among {4, 6, 8, 12} at every phase re-locks within 593 steps; on
+//! 1000 held-out chaotic starts every p ≤ 14 (except 3) locks within 3000 steps.
+//! Longer periods, switching and robustness tables: `docs/cpg.md`, measured with
+//! `cargo run --release -p bioavoid-cpg --example lock_table`.
 
 use crate::error::{finite, CpgError};
 
