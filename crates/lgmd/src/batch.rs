@@ -62,15 +62,13 @@ impl LgmdBatch {
             .par_chunks_exact(frame_len)
             .enumerate()
             .try_for_each(|(k, f)| {
-                FrameRef::new(f, h, w)?
-                    .check_finite("frames")
-                    .map_err(|e| match e {
-                        LgmdError::Input { reason, .. } => LgmdError::Input {
-                            name: "frames",
-                            reason: format!("frame {k} {reason}"),
-                        },
-                        other => other,
-                    })
+                FrameRef::new(f, h, w)?.check_finite("frames").map_err(|e| match e {
+                    LgmdError::Input { reason, .. } => LgmdError::Input {
+                        name: "frames",
+                        reason: format!("frame {k} {reason}"),
+                    },
+                    other => other,
+                })
             })?;
         self.detectors
             .par_iter_mut()

@@ -73,9 +73,7 @@ impl BinocularLgmd {
         frame.check_finite("frame")?;
         let hw = self.half_width;
         let u_left = self.left.step_checked(frame.crop_columns(0, hw));
-        let u_right = self
-            .right
-            .step_checked(frame.crop_columns(self.width - hw, hw));
+        let u_right = self.right.step_checked(frame.crop_columns(self.width - hw, hw));
         Ok((u_left, u_right))
     }
 

@@ -95,10 +95,7 @@ impl<'a, T: Pixel> FrameRef<'a, T> {
 
     /// The columns `x0 .. x0 + width` of this frame (no copy).
     pub fn crop_columns(&self, x0: usize, width: usize) -> Self {
-        assert!(
-            x0 + width <= self.width && width > 0,
-            "crop outside the frame"
-        );
+        assert!(x0 + width <= self.width && width > 0, "crop outside the frame");
         Self {
             data: &self.data[x0..],
             height: self.height,

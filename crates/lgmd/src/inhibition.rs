@@ -19,9 +19,7 @@ pub(crate) enum InhibitionPlan {
     /// Kernel with w(i, j) = w(i, −j) = w(−i, j): rows ±di are added first, then
     /// columns ±k, so each distinct (di, k) weight costs one multiply.
     /// `rows[d] = (di, [(k, w), ...])` with non-zero weights only.
-    Mirror {
-        rows: Vec<(usize, Vec<(usize, f32)>)>,
-    },
+    Mirror { rows: Vec<(usize, Vec<(usize, f32)>)> },
     /// Any other kernel: one multiply-add per non-zero tap (di, dj, w).
     General { taps: Vec<(isize, isize, f32)> },
 }

@@ -239,20 +239,14 @@ impl LgmdParams {
 
 fn non_negative(name: &'static str, v: f32) -> Result<(), LgmdError> {
     if !v.is_finite() || v < 0.0 {
-        return Err(LgmdError::param(
-            name,
-            format!("must be finite and ≥ 0, got {v}"),
-        ));
+        return Err(LgmdError::param(name, format!("must be finite and ≥ 0, got {v}")));
     }
     Ok(())
 }
 
 fn positive(name: &'static str, v: f32) -> Result<(), LgmdError> {
     if !v.is_finite() || v <= 0.0 {
-        return Err(LgmdError::param(
-            name,
-            format!("must be finite and > 0, got {v}"),
-        ));
+        return Err(LgmdError::param(name, format!("must be finite and > 0, got {v}")));
     }
     Ok(())
 }

@@ -222,10 +222,7 @@ impl Lgmd {
         let suppressed = self.params.ffi_threshold.is_some_and(|t| ffi >= t as f64);
         let grouping = self.params.grouping;
         let (w_i, t_r) = (self.params.w_i, self.params.threshold);
-        let (current, older) = self
-            .history
-            .split_first_mut()
-            .expect("history has ≥ 2 buffers");
+        let (current, older) = self.history.split_first_mut().expect("history has ≥ 2 buffers");
         let p_prev: &[f32] = &older[0];
         let persistence = &self.params.persistence;
         let mut abs_p_sum = 0.0f64;

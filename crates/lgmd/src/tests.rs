@@ -83,11 +83,7 @@ impl Reference {
                 }
                 let idx = (y * w as isize + x) as usize;
                 let sv = pf[idx].abs() - inh.abs() * self.p.w_i as f64;
-                s[idx] = if sv >= self.p.threshold as f64 {
-                    sv
-                } else {
-                    0.0
-                };
+                s[idx] = if sv >= self.p.threshold as f64 { sv } else { 0.0 };
                 if tie(sv, self.p.threshold as f64) {
                     ambiguous += sv.abs();
                 }
@@ -171,10 +167,7 @@ fn check_against_reference(params: LgmdParams, h: usize, w: usize, frames: &[Vec
             (e - e_ref).abs() <= 1e-4 * e_ref.abs() + 1e-2 + slow.ambiguous,
             "frame {f} ({h}x{w}): U = {e}, reference {e_ref}"
         );
-        assert!(
-            (u - u_ref).abs() < 1e-6,
-            "frame {f}: u = {u}, reference {u_ref}"
-        );
+        assert!((u - u_ref).abs() < 1e-6, "frame {f}: u = {u}, reference {u_ref}");
     }
 }
 
@@ -182,10 +175,7 @@ fn check_against_reference(params: LgmdParams, h: usize, w: usize, frames: &[Vec
 fn first_frame_gives_one_half() {
     let mut lgmd = Lgmd::new(4, 6, LgmdParams::cizek2017()).unwrap();
     let frame = vec![200u8; 24];
-    assert_eq!(
-        lgmd.step(FrameRef::new(&frame, 4, 6).unwrap()).unwrap(),
-        0.5
-    );
+    assert_eq!(lgmd.step(FrameRef::new(&frame, 4, 6).unwrap()).unwrap(), 0.5);
     assert_eq!(lgmd.excitation(), 0.0);
 }
 

@@ -35,9 +35,9 @@ pub struct PyLgmdParams {
 }
 
 fn extract_f32(name: &str, v: &Bound<'_, PyAny>) -> PyResult<f32> {
-    let x: f64 = v.extract().map_err(|_| {
-        PyTypeError::new_err(format!("{name}: expected a float, got {}", type_name(v)))
-    })?;
+    let x: f64 = v
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{name}: expected a float, got {}", type_name(v))))?;
     Ok(x as f32)
 }
 
@@ -96,10 +96,7 @@ fn apply_overrides(
                 }
                 "grouping" => {
                     p.grouping = v.extract().map_err(|_| {
-                        PyTypeError::new_err(format!(
-                            "grouping: expected a bool, got {}",
-                            type_name(v)
-                        ))
+                        PyTypeError::new_err(format!("grouping: expected a bool, got {}", type_name(v)))
                     })?
                 }
                 "delta_c" => p.delta_c = extract_f32("delta_c", v)?,
@@ -335,10 +332,7 @@ impl PyLgmd {
     #[new]
     #[pyo3(signature = (height, width, params = None))]
     fn new(height: i64, width: i64, params: Option<&PyLgmdParams>) -> PyResult<Self> {
-        let (h, w) = (
-            positive_size("height", height)?,
-            positive_size("width", width)?,
-        );
+        let (h, w) = (positive_size("height", height)?, positive_size("width", width)?);
         let inner = core::Lgmd::new(h, w, params_or_default(params)).map_err(value_error)?;
         Ok(Self { inner })
     }
@@ -426,12 +420,9 @@ impl PyBinocularLgmd {
     #[new]
     #[pyo3(signature = (height, width, params = None, overlap = 0.10))]
     fn new(height: i64, width: i64, params: Option<&PyLgmdParams>, overlap: f64) -> PyResult<Self> {
-        let (h, w) = (
-            positive_size("height", height)?,
-            positive_size("width", width)?,
-        );
-        let inner = core::BinocularLgmd::new(h, w, params_or_default(params), overlap)
-            .map_err(value_error)?;
+        let (h, w) = (positive_size("height", height)?, positive_size("width", width)?);
+        let inner =
+            core::BinocularLgmd::new(h, w, params_or_default(params), overlap).map_err(value_error)?;
         Ok(Self { inner })
     }
 
@@ -463,10 +454,7 @@ impl PyBinocularLgmd {
     /// (U_left, U_right) of the last step.
     #[getter]
     fn excitation(&self) -> (f64, f64) {
-        (
-            self.inner.left().excitation(),
-            self.inner.right().excitation(),
-        )
+        (self.inner.left().excitation(), self.inner.right().excitation())
     }
     /// (u_left, u_right) of the last step.
     #[getter]
@@ -520,12 +508,8 @@ impl PyLgmdBatch {
     #[pyo3(signature = (n, height, width, params = None))]
     fn new(n: i64, height: i64, width: i64, params: Option<&PyLgmdParams>) -> PyResult<Self> {
         let n = positive_size("n", n)?;
-        let (h, w) = (
-            positive_size("height", height)?,
-            positive_size("width", width)?,
-        );
-        let inner =
-            core::LgmdBatch::new(n, h, w, params_or_default(params)).map_err(value_error)?;
+        let (h, w) = (positive_size("height", height)?, positive_size("width", width)?);
+        let inner = core::LgmdBatch::new(n, h, w, params_or_default(params)).map_err(value_error)?;
         Ok(Self { inner })
     }
 
@@ -560,12 +544,7 @@ impl PyLgmdBatch {
     /// U_f of each detector's last step.
     #[getter]
     fn excitation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let e: Vec<f64> = self
-            .inner
-            .detectors()
-            .iter()
-            .map(|d| d.excitation())
-            .collect();
+        let e: Vec<f64> = self.inner.detectors().iter().map(|d| d.excitation()).collect();
         e.into_pyarray(py)
     }
     #[getter]
