@@ -276,12 +276,7 @@ class HexapodGait:
 
     LEGS: ClassVar[list[str]]
     def __new__(
-        cls,
-        period: int | None = None,
-        *,
-        substeps: int = 1,
-        step_length: float = 0.06,
-        lift: float = 0.03,
+        cls, period: int = 4, *, substeps: int = 1, step_length: float = 0.06, lift: float = 0.03
     ) -> HexapodGait: ...
     def step(self, turn: float = 10000.0) -> None: ...
     def run(self, n: int, turn: float = 10000.0) -> dict[str, npt.NDArray[Any]]:
@@ -327,7 +322,7 @@ class HexapodGaitBatch:
     def __new__(
         cls,
         n: int,
-        period: int | None = None,
+        period: int = 4,
         *,
         substeps: int = 1,
         step_length: float = 0.06,

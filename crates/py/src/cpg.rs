@@ -307,6 +307,16 @@ impl PyHexapodKinematics {
 
 // ───────────────────────────── HexapodGait ─────────────────────────────
 
+/// A gait period as u32 (range checked by the core: 4..=32).
+fn gait_period(p: i64) -> PyResult<u32> {
+    u32::try_from(p).map_err(|_| {
+        PyValueError::new_err(format!(
+            "period: a gait needs an integer in [4, {}], got {p}",
+            core::chaotic::MAX_PERIOD
+        ))
+    })
+}
+
 fn gait_options(substeps: i64, step_length: f64, lift: f64) -> PyResult<core::GaitOptions> {
     let substeps = u32::try_from(substeps).map_err(|_| {
         PyValueError::new_err(format!("substeps: must be in [1, 64], got {substeps}"))
@@ -327,17 +337,9 @@ pub struct PyHexapodGait {
 #[pymethods]
 impl PyHexapodGait {
     #[new]
-    #[pyo3(signature = (period = None, *, substeps = 1, step_length = 0.06, lift = 0.03))]
-    fn new(
-        period: Option<&Bound<'_, PyAny>>,
-        substeps: i64,
-        step_length: f64,
-        lift: f64,
-    ) -> PyResult<Self> {
-        let p = match period {
-            Some(v) if !v.is_none() => int_arg("period", v, "")?,
-            _ => 4,
-        };
+    #[pyo3(signature = (period = 4, *, substeps = 1, step_length = 0.06, lift = 0.03))]
+    fn new(period: i64, substeps: i64, step_length: f64, lift: f64) -> PyResult<Self> {
+        let p = gait_period(period)?;
         let opts = gait_options(substeps, step_length, lift)?;
         let inner = core::HexapodGait::with_options(p, opts).map_err(value_error)?;
         Ok(Self { inner })
@@ -489,19 +491,10 @@ pub struct PyHexapodGaitBatch {
 #[pymethods]
 impl PyHexapodGaitBatch {
     #[new]
-    #[pyo3(signature = (n, period = None, *, substeps = 1, step_length = 0.06, lift = 0.03))]
-    fn new(
-        n: i64,
-        period: Option<&Bound<'_, PyAny>>,
-        substeps: i64,
-        step_length: f64,
-        lift: f64,
-    ) -> PyResult<Self> {
+    #[pyo3(signature = (n, period = 4, *, substeps = 1, step_length = 0.06, lift = 0.03))]
+    fn new(n: i64, period: i64, substeps: i64, step_length: f64, lift: f64) -> PyResult<Self> {
         let n = positive_size("n", n)?;
-        let p = match period {
-            Some(v) if !v.is_none() => int_arg("period", v, "")?,
-            _ => 4,
-        };
+        let p = gait_period(period)?;
         let opts = gait_options(substeps, step_length, lift)?;
         let g = core::HexapodGait::with_options(p, opts).map_err(value_error)?;
         let inner = core::GaitBatch::new(g, n).map_err(value_error)?;
