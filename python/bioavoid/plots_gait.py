@@ -72,8 +72,8 @@ def plot_hexapod(
     axes[0].set_ylabel("CPG output")
     axes[0].legend(loc="upper right", fontsize=8, ncol=3)
     axes[0].set_title(
-        f"Chaotic CPG locked to period {period} ({name}): "
-        f"{'locked' if locked else 'NOT locked'} after {settle} steps"
+        f"Chaotic CPG at period {period} ({name}): "
+        f"{'locked' if locked else 'NOT locked'} after a {settle}-step settle"
     )
     for k, leg in enumerate(legs):
         axes[1].plot(t, rec["phase"][:, k] + 2.5 * (len(legs) - 1 - k), lw=1.2, label=leg)
