@@ -99,6 +99,19 @@ def test_metachronal_wave_each_side(period: int) -> None:
             assert t0 + 2 in t[mid] and t0 + 4 in t[front]
 
 
+@pytest.mark.parametrize(("old", "new"), [(4, 12), (12, 4), (6, 8)])
+def test_gait_switch_is_continuous(old: int, new: int) -> None:
+    """Delays slew one tick per tick after a period change: no foot jumps."""
+    gait = HexapodGait(period=old, substeps=4)
+    steady = gait.run(SETTLE * 4)["feet"]
+    step_max = np.abs(np.diff(steady[-400:], axis=0)).max()
+    gait.period = new
+    after = gait.run(3000 * 4)["feet"]
+    jumps = np.abs(np.diff(np.concatenate([steady[-1:], after]), axis=0))
+    assert jumps.max() <= 2.0 * step_max + 1e-12
+    assert gait.locked and gait.delays == leg_delays(new, 4)
+
+
 def test_ik_fk_round_trip_and_reference() -> None:
     kin = HexapodKinematics()
     rng = np.random.default_rng(5)

@@ -24,8 +24,11 @@
 //! = one swing, so neighbours on one side never swing together) and the two sides
 //! half a cycle apart. p = 4: L1-R2-L3 alternate with R1-L2-R3 (tripod); p = 12:
 //! L3, L2, L1, R3, R2, R1 one at a time (wave). With S = 1 and odd p the half-cycle
-//! is rounded down to whole steps. Changing p re-reads the delay line with the new
-//! delays, so legs may jump in phase at a switch; the CPG then re-locks.
+//! is rounded down to whole steps. When p changes, each leg's delay slews to its
+//! new value by one tick per tick (a leg holds its wave while its delay grows and
+//! reads two samples per tick while it shrinks), so the waves and feet stay
+//! continuous across a gait switch (at most twice the normal rate of change);
+//! the CPG meanwhile re-locks.
 
 use crate::chaotic::{check_period, ChaoticCpg, ControlConfig, MAX_PERIOD};
 use crate::error::CpgError;
@@ -165,7 +168,9 @@ pub struct HexapodGait {
     cpg: ChaoticCpg,
     wave: TriangleWave,
     opts: GaitOptions,
+    /// Delays in use (slewing towards `target_delays` after a period change).
     delays: [usize; LEGS],
+    target_delays: [usize; LEGS],
     /// Ring buffer of the master wave (value, swing), one entry per tick.
     line: Vec<(f64, bool)>,
     head: usize,
@@ -204,6 +209,7 @@ impl HexapodGait {
             cpg,
             wave: TriangleWave::new(period, opts.substeps),
             delays: leg_delays(period, opts.substeps),
+            target_delays: leg_delays(period, opts.substeps),
             line: vec![(-1.0, false); len],
             head: 0,
             sub: 0,
@@ -227,6 +233,7 @@ impl HexapodGait {
         self.cpg.reset();
         self.wave = TriangleWave::new(p, self.opts.substeps);
         self.line.fill((-1.0, false));
+        self.delays = self.target_delays;
         self.head = 0;
         self.sub = 0;
         self.ticks = 0;
@@ -238,7 +245,7 @@ impl HexapodGait {
         check_gait_period(period)?;
         self.cpg.set_period(Some(period))?;
         self.wave.set_period(period);
-        self.delays = leg_delays(period, self.opts.substeps);
+        self.target_delays = leg_delays(period, self.opts.substeps);
         Ok(())
     }
 
@@ -264,6 +271,13 @@ impl HexapodGait {
         let master = self.wave.tick();
         self.head = (self.head + 1) % self.line.len();
         self.line[self.head] = master;
+        for (d, &t) in self.delays.iter_mut().zip(&self.target_delays) {
+            if *d < t {
+                *d += 1;
+            } else if *d > t {
+                *d -= 1;
+            }
+        }
         self.ticks += 1;
         self.update_legs();
         Ok(())
@@ -326,9 +340,14 @@ impl HexapodGait {
     pub fn clamped(&self) -> &[bool; LEGS] {
         &self.clamped
     }
-    /// Delay of each leg in ticks.
+    /// Delay of each leg in ticks (while slewing after a period change, the
+    /// delays in use; see [`target_delays`](Self::target_delays)).
     pub fn delays(&self) -> &[usize; LEGS] {
         &self.delays
+    }
+    /// Delays of the current period's coordination rule.
+    pub fn target_delays(&self) -> &[usize; LEGS] {
+        &self.target_delays
     }
     /// Ticks since construction or reset.
     pub fn ticks(&self) -> u64 {

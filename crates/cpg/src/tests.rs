@@ -293,3 +293,35 @@ fn rk4_is_fourth_order_and_euler_first() {
     let order = (e1 / e2).log2();
     assert!((0.8..1.2).contains(&order), "Euler order {order}");
 }
+
+#[test]
+fn gait_switch_keeps_waves_continuous() {
+    let s = 4u32;
+    let opts = GaitOptions {
+        substeps: s,
+        ..GaitOptions::default()
+    };
+    let mut g = HexapodGait::with_options(4, opts).unwrap();
+    for _ in 0..4000 * s {
+        g.step(10_000.0).unwrap();
+    }
+    for p in [12, 6, 8, 4] {
+        g.set_period(p).unwrap();
+        let mut prev = *g.phase();
+        for _ in 0..3000 * s {
+            g.step(10_000.0).unwrap();
+            for (a, b) in g.phase().iter().zip(&prev) {
+                // Rising slope 1/S per tick, at most doubled while a delay shrinks.
+                assert!(
+                    (a - b).abs() <= 2.0 / f64::from(s) + 1e-12,
+                    "jump {} → {}",
+                    b,
+                    a
+                );
+            }
+            prev = *g.phase();
+        }
+        assert_eq!(g.delays(), g.target_delays());
+        assert!(g.cpg().locked());
+    }
+}
