@@ -383,15 +383,23 @@ struct Edge {
 
 /// One exact step of e̋ = −2λė − λ²e (e = x − target, critically damped at rate λ):
 /// e(t) = (e0 + (v0 + λe0)t)·e^{−λt}, v(t) = (v0 − λ(v0 + λe0)t)·e^{−λt}.
+/// Returns true once settled (then x = target exactly and v = 0).
 #[inline]
-fn follow(x: &mut f64, v: &mut f64, target: f64, lambda: f64, dt: f64, decay: f64) {
+fn follow(x: &mut f64, v: &mut f64, target: f64, lambda: f64, dt: f64, decay: f64) -> bool {
     let e0 = *x - target;
     if e0 == 0.0 && *v == 0.0 {
-        return;
+        return true;
     }
     let c2 = *v + lambda * e0;
-    *x = target + (e0 + c2 * dt) * decay;
+    let e = (e0 + c2 * dt) * decay;
     *v = (*v - lambda * c2 * dt) * decay;
+    if e.abs() <= 1e-15 * (1.0 + target.abs()) && v.abs() <= 1e-13 {
+        *x = target;
+        *v = 0.0;
+        return true;
+    }
+    *x = target + e;
+    false
 }
 
 /// The phase warp of one state (x, y) for stance fraction β (identity at 1/2).
@@ -487,6 +495,8 @@ pub struct HopfNetwork {
     target_stance_bias: Vec<f64>,
     stance_bias: Vec<f64>,
     stance_bias_v: Vec<f64>,
+    /// Every amplitude and bias equals its target (the filter can be skipped).
+    settled: bool,
     frequency: f64,
     // State and scratch (no allocation per step).
     state: Vec<[f64; 2]>,
@@ -535,6 +545,7 @@ impl HopfNetwork {
             amp_v: vec![0.0; n],
             bias_v: vec![0.0; n],
             stance_bias_v: vec![0.0; n],
+            settled: true,
             target_bias: o.iter().map(|s| s.bias).collect(),
             bias: o.iter().map(|s| s.bias).collect(),
             stance_gain: o.iter().map(|s| s.stance_gain).collect(),
@@ -735,6 +746,7 @@ impl HopfNetwork {
         }
         self.base_amp.copy_from_slice(a);
         self.target_amp.copy_from_slice(a);
+        self.settled = false;
         Ok(())
     }
 
@@ -753,6 +765,7 @@ impl HopfNetwork {
             *st += v - *t;
             *t = v;
         }
+        self.settled = false;
         Ok(())
     }
 
@@ -814,6 +827,7 @@ impl HopfNetwork {
         for i in 0..self.n {
             self.target_amp[i] = self.base_amp[i] + gains.k_amplitude[i] * f;
         }
+        self.settled = false;
         self.apply_frequency(freq);
         let shift = match direction {
             Direction::Left => 0.5 * gains.delta_phi,
