@@ -4,6 +4,7 @@
 use pyo3::prelude::*;
 
 mod arrays;
+mod cpg;
 mod lgmd;
 mod lstm;
 
@@ -12,5 +13,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     lgmd::register(m)?;
     lstm::register(m)?;
+    cpg::register(m)?;
     Ok(())
 }
