@@ -160,6 +160,7 @@ pub fn borrow_floats<'py>(
         "{name}: expected dtype float64 or float32, got {}",
         untyped.dtype()
     )))
+}
 
 fn shape_text(shape: &[usize]) -> String {
     match shape {
