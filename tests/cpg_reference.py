@@ -177,7 +177,8 @@ def feet_reference(
     step_length: float = 0.06,
     lift: float = 0.03,
 ) -> F64:
-    """Foot targets (..., 6, 3) on arcs about C = (0, turn/1000) (Fig. 2 of seed 000)."""
+    """Foot targets (..., 6, 3) on arcs about C = (0, −turn/1000) (Fig. 2 of seed 000):
+    positive turn puts the centre on the right and turns right."""
     neutral = default_geometry()["neutral"]
     assert isinstance(neutral, np.ndarray)
     z = neutral[:, 2] + np.where(swing, lift * (1 - phase**2), 0.0)
@@ -185,10 +186,10 @@ def feet_reference(
         x = neutral[:, 0] + 0.5 * phase * step_length
         y = np.broadcast_to(neutral[:, 1], x.shape)
         return np.stack([x, y, z], -1)
-    r = turn_mm / 1000.0
+    r = -turn_mm / 1000.0
     r_max = np.max(np.hypot(neutral[:, 0], neutral[:, 1] - r))
     alpha = 2 * math.asin(min(step_length / (2 * r_max), 1.0))
-    sign = -1.0 if math.copysign(1.0, turn_mm) < 0 else 1.0
+    sign = 1.0 if math.copysign(1.0, turn_mm) < 0 else -1.0
     ang = sign * phase * alpha / 2
     dx, dy = neutral[:, 0], neutral[:, 1] - r
     x = dx * np.cos(ang) - dy * np.sin(ang)

@@ -166,10 +166,11 @@ def test_turning_rollout_yaw_rate(period: int, turn: float) -> None:
         assert roll.x[-1] / steps == pytest.approx(forward, rel=0.02)
         assert abs(roll.y[-1]) < 1e-9
     else:
-        assert np.sign(yaw_rate) == np.sign(turn) == np.sign(expected)
+        # Positive turn = turning right = negative (clockwise) yaw rate.
+        assert np.sign(yaw_rate) == -np.sign(turn) == np.sign(expected)
         assert yaw_rate == pytest.approx(expected, rel=0.05)
         # The trunk moves on a circle of radius |turn| about the turning centre.
-        radius = np.hypot(roll.x, roll.y - turn / 1000)
+        radius = np.hypot(roll.x, roll.y + turn / 1000)
         assert radius.max() - radius.min() < 0.05 * abs(turn) / 1000 + 0.002
 
 

@@ -363,7 +363,8 @@ class HexapodGait:
     5/6 at p = 12); leg delays (2k + side·p/2) units give a back-to-front wave per side
     with the sides half a cycle apart. ``step(turn)`` advances one tick (one CPG step
     when ``substeps=1``); ``turn`` is in mm (seed 000), |turn| ≥ 10000 is straight,
-    positive turns left. Foot targets are metres in the body frame. After a change
+    positive turns right (seed 000: Φ(e) > 0 when the left LGMD is stronger). Foot
+    targets are metres in the body frame. After a change
     of ``period`` the leg delays slew one tick per tick, so the feet stay continuous.
     """
 

@@ -1,23 +1,28 @@
 //! Turning trajectory generator (seed 000 §3.1, Fig. 2).
 //!
 //! The turning centre C lies at distance `turn` from the robot centre on the line
-//! through the middle legs' default positions (the body y axis): C = (0, R) with
+//! through the middle legs' default positions (the body y axis): C = (0, −R) with
 //! R = turn in metres (the seed defines `turn` in millimetres; it is converted here
-//! and nowhere else). Positive `turn` puts C on the left and turns left (positive
-//! yaw rate); negative turns right; |turn| ≥ 10000 mm is straight walking. `turn`
-//! = 0 turns on the spot (left for +0.0, right for −0.0).
+//! and nowhere else). Positive `turn` puts C on the right and turns right (negative
+//! yaw rate, clockwise seen from above); negative turns left; |turn| ≥ 10000 mm is
+//! straight walking. `turn` = 0 turns on the spot (right for +0.0, left for −0.0).
+//!
+//! Why positive is right: seed 000's controller feeds Φ(e) of eq. (9) straight into
+//! `turn`, and e = u_left − u_right > 0 means the left LGMD sees the obstacle, so a
+//! positive `turn` has to steer away from the left.
 //!
 //! Each foot moves on the arc about C through its neutral position. The arc angle
 //! α is the largest that keeps the furthest foot's chord within the step length
 //! y_max: α = 2·asin(y_max / (2·r_max)), r_max = max_i |neutral_i − C|. A triangle
-//! wave value s ∈ [−1, 1] puts the foot at angle sign(R)·s·α/2 from its neutral
+//! wave value s ∈ [−1, 1] puts the foot at angle σ·s·α/2 from its neutral
 //! point (s = +1 front end, −1 back end of the step); in swing the foot is lifted
 //! by h·(1 − s²). Straight walking moves every foot by s·y_max/2 along x.
 //!
 //! During support the feet sweep −α (or −y_max) relative to the body in the p − s_w
 //! support units of one cycle (s_w = 2 swing units), so the body twist per CPG step
-//! is yaw rate sign(R)·α/(p − 2) and forward speed |R|·α/(p − 2) (straight:
-//! y_max/(p − 2)): the period sets the speed, `turn` the angular velocity.
+//! is yaw rate σ·α/(p − 2) and forward speed |R|·α/(p − 2) (straight:
+//! y_max/(p − 2)): the period sets the speed, `turn` the angular velocity. Here
+//! σ = −sign(turn) (with the sign of zero), the side of C.
 
 use crate::error::{finite, positive, CpgError};
 use crate::kinematics::{HexapodGeometry, LEGS};
@@ -70,7 +75,8 @@ impl Arc {
                 step_length: shape.step_length,
             });
         }
-        let radius = turn_mm / 1000.0;
+        // C = (0, radius) in the body frame: on the right (−y) for positive turn.
+        let radius = -turn_mm / 1000.0;
         let r_max = geom
             .neutral
             .iter()
@@ -78,9 +84,9 @@ impl Arc {
             .fold(0.0f64, f64::max);
         let alpha = 2.0 * (shape.step_length / (2.0 * r_max)).min(1.0).asin();
         let sign = if turn_mm.is_sign_negative() {
-            -1.0
-        } else {
             1.0
+        } else {
+            -1.0
         };
         Ok(Self::Turn {
             radius,
