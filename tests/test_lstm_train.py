@@ -248,3 +248,16 @@ def test_cli_reports_missing_and_corrupt_files(tmp_path, capsys):
     bad.write_bytes(b"garbage")
     assert main(["train", "lstm", str(bad), "--out", "w.npz"]) == 2
     assert "not a readable .npz" in capsys.readouterr().err
+
+
+def test_history_reads_as_the_loss_per_iteration() -> None:
+    import numpy as np
+    from bioavoid.train import fit_lstm
+
+    rng = np.random.default_rng(0)
+    inputs = [rng.uniform(0.5, 1.0, (30, 2)) for _ in range(2)]
+    targets = [np.full((30, 1), 0.5) for _ in inputs]
+    _, history = fit_lstm(inputs, targets, hidden=3, iterations=5, seed=0, progress=False)
+    assert len(history) == 5 and history[0] == float(history.loss[0])
+    np.testing.assert_array_equal(np.asarray(history), history.loss)
+    assert list(history) == [float(v) for v in history.loss]

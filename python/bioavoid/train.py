@@ -8,7 +8,7 @@ this module only runs the optimiser, the validation split and the progress bar.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -42,6 +42,16 @@ class TrainingHistory:
 
     def __len__(self) -> int:
         return len(self.loss)
+
+    # It also reads as the loss per iteration: history[k], list(history), np.asarray(history).
+    def __getitem__(self, k: int) -> float:
+        return float(self.loss[k])
+
+    def __iter__(self) -> Iterator[float]:
+        return (float(v) for v in self.loss)
+
+    def __array__(self, dtype: object = None, copy: object = None) -> FloatArray:
+        return np.asarray(self.loss, dtype=dtype)
 
 
 def adam_step(
