@@ -21,11 +21,15 @@ fn main() {
         }
     }
     let mut params = LgmdParams::preset(preset).expect("preset");
-    // Optional 5th argument "photoreceptor": FFI always on, so only P is computed.
-    if args.get(5).map(String::as_str) == Some("photoreceptor") {
+    // Optional "photoreceptor" after the steps: FFI always on, so only P is computed.
+    if args.iter().skip(5).any(|a| a == "photoreceptor") {
         params.ffi_threshold = Some(0.0);
     }
     let mut lgmd = Lgmd::new(h, w, params).unwrap();
+    // Optional "portable" anywhere after the steps: SSE2 kernels instead of AVX2.
+    if args.iter().skip(5).any(|a| a == "portable") {
+        lgmd.force_portable();
+    }
     let mut total = 0.0;
     for k in 0..steps {
         total += lgmd
