@@ -33,3 +33,8 @@ __all__ = [
     "Lstm",
     "__version__",
 ]
+
+# Environments are registered by name only; MuJoCo loads when one is made.
+from bioavoid.envs import register_envs as _register_envs  # noqa: E402
+
+_register_envs()

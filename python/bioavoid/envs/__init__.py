@@ -1,0 +1,17 @@
+"""Gymnasium environments over MuJoCo models, one module per robot/task.
+
+``import bioavoid`` registers ``bioavoid/HexapodArena-v0`` (seed 000's hexapod in a
+cluttered lab arena, :mod:`bioavoid.envs.hexapod`).
+"""
+
+from __future__ import annotations
+
+
+def register_envs() -> None:
+    import gymnasium
+
+    if "bioavoid/HexapodArena-v0" not in gymnasium.registry:
+        gymnasium.register(
+            id="bioavoid/HexapodArena-v0",
+            entry_point="bioavoid.envs.hexapod:HexapodArenaEnv",
+        )

@@ -1,0 +1,241 @@
+"""``bioavoid/HexapodArena-v0``: the seed 000 hexapod in a cluttered lab arena.
+
+Observation: the forward camera's grey frame, uint8 (144, 176) — 78° horizontal
+field of view as in seed 000 §4, moving with the trunk so the gait shakes it.
+Action: normalised steering a ∈ [−1, 1], one-to-one with the trajectory
+generator's turn: turn = R_min/a mm with R_min = 100 mm (the tightest turn of
+seed 000 eq. (9), Φ(±0.5) = ±100 mm), and |turn| ≥ 10000 mm (|a| ≤ 0.01) straight.
+So a = 2e reproduces the direct mapping Φ(e) = 100/(2e), and positive a turns
+right (the package's turn convention).
+
+Each step advances one camera frame (``camera_rate`` Hz). The gait runs
+``substeps`` ticks per CPG step of ``cpg_step`` seconds; joint targets go to the
+position servos every tick.
+
+Reward (the seed defines none; this is for RL users): metres walked this step
+minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the path
+length walked, the collision flag of this step, the collision count (new
+contacts between robot and obstacle or wall geoms, a new one only after
+``COLLISION_GAP`` = 1 s without contact) and the nearest-obstacle
+distance (from the trunk centre to the closest obstacle footprint or wall).
+
+Status: groundwork for the seed 000 closed-loop issue — controllers, expert,
+training and the experiment runner are not here yet.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import cv2
+import gymnasium as gym
+import mujoco
+import numpy as np
+import numpy.typing as npt
+from gymnasium import spaces
+
+from bioavoid._core import HexapodGait
+from bioavoid.envs.arena import Arena, build_arena
+
+__all__ = ["MIN_TURN_MM", "HexapodArenaEnv", "steering_to_turn"]
+
+#: Tightest turn (mm): seed 000 eq. (9) at |e| = 0.5.
+MIN_TURN_MM = 100.0
+#: |turn| at or beyond this is straight walking (seed 000 eq. (9)).
+STRAIGHT_TURN_MM = 10000.0
+HEIGHT, WIDTH = 144, 176
+#: Seconds without robot–obstacle contact before a new contact counts as a new collision.
+COLLISION_GAP = 1.0
+
+
+def steering_to_turn(action: float) -> float:
+    """turn = R_min/a (mm), straight (10000) for |a| ≤ R_min/10000."""
+    if not math.isfinite(action) or abs(action) > 1.0 + 1e-6:
+        raise ValueError(f"action: expected steering in [-1, 1], got {action}")
+    if abs(action) * STRAIGHT_TURN_MM <= MIN_TURN_MM:
+        return STRAIGHT_TURN_MM
+    return MIN_TURN_MM / action
+
+
+class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        *,
+        gait_period: int = 4,
+        camera_rate: float = 10.0,
+        cpg_step: float = 0.1,
+        substeps: int = 8,
+        arena_seed: int = 0,
+        family: str = "train",
+        max_episode_steps: int = 600,
+    ) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+        if not (math.isfinite(camera_rate) and camera_rate > 0):
+            raise ValueError(f"camera_rate: must be > 0 Hz, got {camera_rate}")
+        if not (math.isfinite(cpg_step) and cpg_step > 0):
+            raise ValueError(f"cpg_step: must be > 0 s, got {cpg_step}")
+        if substeps < 1:
+            raise ValueError(f"substeps: must be ≥ 1, got {substeps}")
+        if max_episode_steps < 1:
+            raise ValueError(f"max_episode_steps: must be ≥ 1, got {max_episode_steps}")
+        self.render_mode = render_mode
+        self.gait_period = int(gait_period)
+        self.camera_rate = float(camera_rate)
+        self.cpg_step = float(cpg_step)
+        self.substeps = int(substeps)
+        self.family = family
+        self.max_episode_steps = int(max_episode_steps)
+        self.observation_space = spaces.Box(0, 255, (HEIGHT, WIDTH), np.uint8)
+        self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self._arena_seed = int(arena_seed)
+        self._build(self._arena_seed)
+        self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
+
+    # -- model -----------------------------------------------------------------
+    def _build(self, arena_seed: int) -> None:
+        self.arena: Arena = build_arena(arena_seed, self.family)
+        self.model = self.arena.compile()
+        self.data = mujoco.MjData(self.model)
+        self._renderer = mujoco.Renderer(self.model, HEIGHT, WIDTH)
+        self._overview: mujoco.Renderer | None = None
+        m = self.model
+        trunk = m.body("trunk").id
+        # Robot geoms: every geom of the trunk's subtree.
+        robot_bodies = {b for b in range(m.nbody) if self._is_descendant(b, trunk)}
+        self._robot_geom = np.array([m.geom_bodyid[g] in robot_bodies for g in range(m.ngeom)])
+        floor = m.geom("floor").id
+        self._obstacle_geom = ~self._robot_geom & (m.geom_contype != 0)
+        self._obstacle_geom[floor] = False
+        self._tick = self.cpg_step / self.substeps
+        self._physics_per_tick = max(1, round(self._tick / m.opt.timestep))
+        self._ticks_per_frame = max(1, round(1.0 / (self.camera_rate * self._tick)))
+
+    def _is_descendant(self, body: int, root: int) -> bool:
+        while body > 0:
+            if body == root:
+                return True
+            body = int(self.model.body_parentid[body])
+        return body == root
+
+    # -- gym API ---------------------------------------------------------------
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[npt.NDArray[np.uint8], dict[str, Any]]:
+        super().reset(seed=seed)
+        options = dict(options or {})
+        arena_seed = int(options.pop("arena_seed", self._arena_seed))
+        period = int(options.pop("gait_period", self.gait_period))
+        if options:
+            raise ValueError(f"options: unknown keys {sorted(options)}")
+        if arena_seed != self._arena_seed:
+            self._arena_seed = arena_seed
+            self._build(arena_seed)
+        if period != self.gait_period:
+            self.gait_period = period
+        self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
+        # Lock the CPG before walking (kinematic ticks only, no physics).
+        while not self._gait.locked:
+            self._gait.run(self.substeps * 50)
+        m, d = self.model, self.data
+        mujoco.mj_resetDataKeyframe(m, d, m.key("stand").id)
+        x, y, yaw = self.arena.start
+        d.qpos[0:3] = [x, y, 0.11]
+        d.qpos[3:7] = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+        d.ctrl[:] = self._gait.joint_angles().reshape(-1)
+        mujoco.mj_forward(m, d)
+        self._steps = 0
+        self._distance = 0.0
+        self._last_distance = 0.0
+        self._collisions = 0
+        self._since_contact = math.inf
+        return self._observe(), self._info(False)
+
+    def step(
+        self, action: npt.NDArray[np.float32]
+    ) -> tuple[npt.NDArray[np.uint8], float, bool, bool, dict[str, Any]]:
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.shape != (1,) or not np.isfinite(a[0]):
+            raise ValueError(f"action: expected one finite steering value, got {action!r}")
+        turn = steering_to_turn(float(np.clip(a[0], -1.0, 1.0)))
+        m, d = self.model, self.data
+        before = d.qpos[0:2].copy()
+        collided = False
+        for _ in range(self._ticks_per_frame):
+            self._gait.step(turn)
+            d.ctrl[:] = self._gait.joint_angles().reshape(-1)
+            for _ in range(self._physics_per_tick):
+                mujoco.mj_step(m, d)
+            if self._touching_obstacle():
+                # Legs brushing an obstacle make and break contact many times; a new
+                # collision needs COLLISION_GAP seconds without any contact first.
+                if self._since_contact >= COLLISION_GAP:
+                    self._collisions += 1
+                    collided = True
+                self._since_contact = 0.0
+            else:
+                self._since_contact += self._tick
+            pos = d.qpos[0:2]
+            self._distance += float(np.hypot(*(pos - before)))
+            before = pos.copy()
+        self._steps += 1
+        walked = self._distance
+        up = d.xmat[m.body("trunk").id].reshape(3, 3)[2, 2]
+        terminated = bool(up < 0.3)  # on its back: nothing more to learn
+        truncated = self._steps >= self.max_episode_steps
+        reward = float(walked - self._last_distance) - (1.0 if collided else 0.0)
+        self._last_distance = walked
+        return self._observe(), reward, terminated, truncated, self._info(collided)
+
+    def render(self) -> npt.NDArray[np.uint8] | None:
+        if self.render_mode != "rgb_array":
+            return None
+        if self._overview is None:
+            self._overview = mujoco.Renderer(self.model, 480, 640)
+        self._overview.update_scene(self.data, "overview")
+        return self._overview.render()
+
+    def close(self) -> None:
+        self._renderer.close()
+        if self._overview is not None:
+            self._overview.close()
+
+    # -- helpers ---------------------------------------------------------------
+    def _observe(self) -> npt.NDArray[np.uint8]:
+        self._renderer.update_scene(self.data, "forward")
+        rgb = self._renderer.render()
+        return cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+
+    def _touching_obstacle(self) -> bool:
+        d = self.data
+        for k in range(d.ncon):
+            g1, g2 = d.contact.geom1[k], d.contact.geom2[k]
+            if (self._robot_geom[g1] and self._obstacle_geom[g2]) or (
+                self._robot_geom[g2] and self._obstacle_geom[g1]
+            ):
+                return True
+        return False
+
+    def _nearest_obstacle(self) -> float:
+        x, y = self.data.qpos[0], self.data.qpos[1]
+        hx, hy = self.arena.half_size
+        walls = min(hx - abs(x), hy - abs(y))
+        footprints = [math.hypot(x - o.x, y - o.y) - o.radius for o in self.arena.obstacles]
+        return float(min([walls, *footprints]))
+
+    def _info(self, collided: bool) -> dict[str, Any]:
+        q = self.data.qpos
+        yaw = math.atan2(2 * (q[3] * q[6] + q[4] * q[5]), 1 - 2 * (q[5] ** 2 + q[6] ** 2))
+        return {
+            "pose": (float(q[0]), float(q[1]), yaw),
+            "distance_walked": self._distance,
+            "collision": collided,
+            "collisions": self._collisions,
+            "nearest_obstacle": self._nearest_obstacle(),
+            "gait_period": self.gait_period,
+            "arena_seed": self._arena_seed,
+        }
