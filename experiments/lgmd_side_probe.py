@@ -20,7 +20,7 @@ stats = []
 for arena in range(6):
     obs, info = env.reset(seed=0, options={"arena_seed": arena})
     lg = BinocularLgmd(144, 176, LgmdParams.cizek2017(threshold=thr), overlap=0.10)
-    for k in range(int(8 * rate)):
+    for _ in range(int(8 * rate)):
         ul, ur = lg.step(obs)
         x, y, yaw = info["pose"]
         best = None
@@ -39,8 +39,10 @@ e = S[:, 0] - S[:, 1]
 near = ~np.isnan(S[:, 2])
 agree = np.sign(e[near]) == np.sign(S[near, 2])
 big = np.abs(e[near]) >= 0.2
+big_agree = agree[big].mean() if big.any() else float("nan")
 print(
-    f"cpg_step {cpg_step} s ({0.03 / cpg_step:.2f} m/s) rate {rate} Tr {thr}: mean u {S[:, :2].mean():.3f}, "
-    f"far |e| {np.abs(e[~near]).mean():.3f}, near |e| {np.abs(e[near]).mean():.3f}, "
-    f"sign agree {agree.mean():.2f} (|e|>=.2: {agree[big].mean() if big.any() else float('nan'):.2f}, n={big.sum()}), frames {len(S)}"
+    f"cpg_step {cpg_step} s ({0.03 / cpg_step:.2f} m/s), camera {rate} Hz, T_r {thr}: "
+    f"mean u {S[:, :2].mean():.3f}, far |e| {np.abs(e[~near]).mean():.3f}, "
+    f"near |e| {np.abs(e[near]).mean():.3f}, sign agrees {agree.mean():.2f} "
+    f"(|e| >= 0.2: {big_agree:.2f}, n = {big.sum()}), frames {len(S)}"
 )

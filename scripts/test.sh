@@ -6,7 +6,7 @@ cd "$(dirname "$0")/.."
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 cargo test --workspace --exclude bioavoid-py
-ruff check python tests benches
-ruff format --check python tests benches
+ruff check python tests benches experiments
+ruff format --check python tests benches experiments
 python -m mypy.stubtest bioavoid._core --ignore-missing-stub
 python -m pytest -q tests
