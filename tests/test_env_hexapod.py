@@ -12,7 +12,11 @@ gym = pytest.importorskip("gymnasium")
 pytest.importorskip("mujoco")
 
 import bioavoid  # noqa: E402,F401  (registers the environment)
-from bioavoid.envs.hexapod import HexapodArenaEnv, steering_to_turn  # noqa: E402
+from bioavoid.envs.hexapod import (  # noqa: E402
+    HexapodArenaEnv,
+    steering_to_turn,
+    turn_to_steering,
+)
 
 
 def test_steering_maps_one_to_one_onto_turn() -> None:
@@ -25,6 +29,10 @@ def test_steering_maps_one_to_one_onto_turn() -> None:
     assert steering_to_turn(2 * e) == pytest.approx(100.0 / (2 * e))
     with pytest.raises(ValueError, match="action"):
         steering_to_turn(1.5)
+    for a in (-1.0, -0.4, 0.02, 0.7, 1.0):
+        assert turn_to_steering(steering_to_turn(a)) == pytest.approx(a)
+    assert turn_to_steering(10000.0) == 0.0 and turn_to_steering(-20000.0) == 0.0
+    assert turn_to_steering(50.0) == 1.0  # tighter than R_min is clipped to the tightest
 
 
 def test_check_env_passes() -> None:
@@ -69,11 +77,22 @@ def _yaw_change(env: HexapodArenaEnv, steering: float, steps: int) -> tuple[floa
 
 
 def test_robot_walks_and_positive_steering_turns_right() -> None:
+    from bioavoid import HexapodGait
+
     env = HexapodArenaEnv(arena_seed=4, family="eval")
-    straight, walked = _yaw_change(env, 0.0, 15)
-    right, _ = _yaw_change(env, 1.0, 15)
-    left, _ = _yaw_change(env, -1.0, 15)
+    steps = 40  # 2 s of simulated walking at 20 Hz
+    seconds = steps * env.frame_dt
+    straight, walked = _yaw_change(env, 0.0, steps)
+    right, _ = _yaw_change(env, 1.0, steps)
+    left, _ = _yaw_change(env, -1.0, steps)
     env.close()
-    assert walked > 0.3  # 1.5 s of tripod gait
-    assert abs(straight) < 0.2
-    assert right < -0.3 and left > 0.3
+    # Kinematic predictions of the gait (per CPG step of env.cpg_step seconds).
+    gait = HexapodGait(period=4, substeps=env.substeps)
+    gait.step(10000.0)
+    speed = gait.twist[0] / env.cpg_step
+    gait.step(100.0)
+    yaw_rate = gait.twist[2] / env.cpg_step  # negative: turning right
+    assert walked > 0.5 * speed * seconds
+    assert abs(straight) < 0.1
+    assert right < 0.5 * yaw_rate * seconds < 0
+    assert left > -0.5 * yaw_rate * seconds > 0

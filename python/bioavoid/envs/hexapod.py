@@ -8,9 +8,11 @@ seed 000 eq. (9), Φ(±0.5) = ±100 mm), and |turn| ≥ 10000 mm (|a| ≤ 0.01) 
 So a = 2e reproduces the direct mapping Φ(e) = 100/(2e), and positive a turns
 right (the package's turn convention).
 
-Each step advances one camera frame (``camera_rate`` Hz). The gait runs
-``substeps`` ticks per CPG step of ``cpg_step`` seconds; joint targets go to the
-position servos every tick.
+Each step advances one camera frame (``camera_rate`` Hz, rounded to whole gait
+ticks; ``frame_dt`` is the result). The gait runs ``substeps`` ticks per CPG step
+of ``cpg_step`` seconds; joint targets go to the position servos every tick. The
+defaults (CPG step 0.25 s, tripod ≈ 0.12 m/s, camera 20 Hz) follow the probes in
+``sims/README.md``: at 0.3 m/s the LGMD's large errors point the wrong way.
 
 Reward (the seed defines none; this is for RL users): metres walked this step
 minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the path
@@ -38,7 +40,7 @@ from gymnasium import spaces
 from bioavoid._core import HexapodGait
 from bioavoid.envs.arena import Arena, build_arena
 
-__all__ = ["MIN_TURN_MM", "HexapodArenaEnv", "steering_to_turn"]
+__all__ = ["MIN_TURN_MM", "HexapodArenaEnv", "steering_to_turn", "turn_to_steering"]
 
 #: Tightest turn (mm): seed 000 eq. (9) at |e| = 0.5.
 MIN_TURN_MM = 100.0
@@ -47,6 +49,18 @@ STRAIGHT_TURN_MM = 10000.0
 HEIGHT, WIDTH = 144, 176
 #: Seconds without robot–obstacle contact before a new contact counts as a new collision.
 COLLISION_GAP = 1.0
+
+
+def turn_to_steering(turn_mm: float) -> float:
+    """The inverse mapping: a = R_min/turn, 0 for straight (|turn| ≥ 10000 mm), clipped
+    to [−1, 1] for turns tighter than R_min."""
+    if math.isnan(turn_mm):
+        raise ValueError("turn_mm: must not be NaN")
+    if abs(turn_mm) >= STRAIGHT_TURN_MM:
+        return 0.0
+    if turn_mm == 0.0:
+        return math.copysign(1.0, turn_mm)
+    return max(-1.0, min(1.0, MIN_TURN_MM / turn_mm))
 
 
 def steering_to_turn(action: float) -> float:
@@ -66,9 +80,9 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         render_mode: str | None = None,
         *,
         gait_period: int = 4,
-        camera_rate: float = 10.0,
-        cpg_step: float = 0.1,
-        substeps: int = 8,
+        camera_rate: float = 20.0,
+        cpg_step: float = 0.25,
+        substeps: int = 10,
         arena_seed: int = 0,
         family: str = "train",
         max_episode_steps: int = 600,
@@ -114,6 +128,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         self._tick = self.cpg_step / self.substeps
         self._physics_per_tick = max(1, round(self._tick / m.opt.timestep))
         self._ticks_per_frame = max(1, round(1.0 / (self.camera_rate * self._tick)))
+        #: Simulated seconds per env step (one camera frame), after rounding to ticks.
+        self.frame_dt = self._ticks_per_frame * self._tick
 
     def _is_descendant(self, body: int, root: int) -> bool:
         while body > 0:
