@@ -1,0 +1,1 @@
+"""Experiments: the seed 000 trials, the continuous crawl and their runner."""

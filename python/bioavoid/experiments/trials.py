@@ -1,0 +1,518 @@
+"""Seed 000 §4.2 experiments on the hexapod: aimed trials and the continuous crawl.
+
+Trials (§4.2, "the robot has been directed to intercept different obstacles"): the
+robot starts on an *evaluation* arena 1.0–1.5 m (uniform, :data:`START_DISTANCE_M`)
+from the footprint of one obstacle, facing its centre, with a free straight line
+to it. A trial **succeeds** when the trunk has walked :data:`TRIAL_PATH_M` = 4 m of
+path without touching any obstacle or wall; it **fails** on the first collision
+(the env's contact test, robot geoms against obstacle/wall geoms), if the robot
+falls over, or on a **timeout** of :data:`TRIAL_TIMEOUT_S` = 75 s of simulated time
+(4 m at the tripod's 0.12 m/s takes ≈ 33 s straight; turning is slower).
+
+Aim points: boxes, chairs and the wooden barrier are aimed at their footprint
+centre. The walker fits under a 0.73 m table top and can only touch its legs, so
+a table is aimed at one of its legs (chosen by the seed).
+
+Every frame records the binocular LGMD outputs (u_left, u_right; §3.2, overlap
+10 %), e_direct = u_left − u_right (eq. (9)'s error, the earlier method [3]) and
+e_rnn (the 2-16-1 LSTM's estimate, §3.3), both computed whatever controller
+steers, as Fig. 7 compares them, plus the pose, the steering and the turn radius.
+
+Continuous crawl (§4.2, "≈ 140 m while colliding only 8 times"): the robot walks
+from the arena's start under the controller; on each collision it **backs off and
+turns**. The trajectory generator has no reverse gait, so the back-off is
+kinematic: the trunk is set back to its pose :data:`BACKOFF_S` = 2 s earlier and
+rotated 100–160° (seeded) away from the contact point, like a handler setting
+the robot back, then the LGMD and the controller restart. Path walked during the
+recovery is not counted as crawled distance. If the robot makes less than
+:data:`STUCK_M` of progress in :data:`STUCK_S` without a new collision (e.g. held
+in a continuing contact), it is recovered the same way and the event is counted
+separately as ``stuck``.
+
+Controllers: ``lstm`` (§3.3: LSTM → e → Φ(e), eq. (9)), ``direct`` (eq. (9) on
+u_left − u_right, [3]) and ``expert`` (privileged ground truth, §4.1's manual
+guidance) when :mod:`bioavoid.experiments.expert` exists. The expert adapter
+expects ``ExpertController(env)`` with ``reset()`` and ``step(info) -> turn_mm``.
+The turn radius goes to the env through :func:`turn_to_steering` (a = 100/turn).
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+from collections import deque
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from bioavoid._core import BinocularLgmd, LgmdParams, Lstm
+from bioavoid.control import DirectController, LstmController
+from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
+
+__all__ = [
+    "BACKOFF_S",
+    "CONTROLLERS",
+    "FRAME_KEYS",
+    "START_DISTANCE_M",
+    "TRIAL_PATH_M",
+    "TRIAL_TIMEOUT_S",
+    "TrialStart",
+    "arena_map",
+    "expert_available",
+    "make_env",
+    "run_crawl_segment",
+    "run_trial",
+    "set_pose",
+    "trial_arena_seed",
+    "trial_start",
+]
+
+#: Path length (m) a successful trial walks without touching anything (§4.2).
+TRIAL_PATH_M = 4.0
+#: Simulated seconds after which a trial that has not walked TRIAL_PATH_M fails.
+TRIAL_TIMEOUT_S = 75.0
+#: Distance (m) from the robot's centre to the target's footprint at the start.
+START_DISTANCE_M = (1.0, 1.5)
+#: Robot footprint radius (m) used to keep starts clear of other obstacles.
+ROBOT_RADIUS = 0.25
+#: Crawl recovery: set back to the pose this many seconds earlier, then turn.
+BACKOFF_S = 2.0
+#: Crawl: less than STUCK_M of progress in STUCK_S seconds means stuck.
+STUCK_S, STUCK_M = 5.0, 0.05
+#: The seed 000 controllers (``expert`` only if its module is installed).
+CONTROLLERS = ("lstm", "direct", "expert")
+#: Per-frame columns of a trial or crawl record.
+FRAME_KEYS = (
+    "t",
+    "x",
+    "y",
+    "yaw",
+    "u_left",
+    "u_right",
+    "e_rnn",
+    "e_direct",
+    "e_control",
+    "steering",
+    "turn_mm",
+    "nearest_obstacle",
+)
+#: Arena layouts per --seed: trials use eval arenas base + i, crawl segments base + 100 + k.
+ARENAS_PER_SEED = 200
+
+
+def make_env(render: bool = False) -> HexapodArenaEnv:
+    """The seed 000 hexapod on the evaluation family, without episode truncation
+    (the trials and the crawl apply their own limits). Default env timing: CPG
+    step 0.25 s (tripod ≈ 0.12 m/s), camera 20 Hz."""
+    return HexapodArenaEnv(
+        render_mode="rgb_array" if render else None,
+        family="eval",
+        max_episode_steps=2**31 - 1,
+    )
+
+
+def trial_arena_seed(seed: int, index: int) -> int:
+    """The evaluation layout of trial ``index`` for run ``seed``."""
+    _check_seed(seed)
+    if not 0 <= index < 100:
+        raise ValueError(f"index: expected 0 ≤ index < 100, got {index}")
+    return seed * ARENAS_PER_SEED + index
+
+
+def crawl_arena_seed(seed: int, segment: int) -> int:
+    """The evaluation layout of crawl segment ``segment`` for run ``seed``."""
+    _check_seed(seed)
+    if not 0 <= segment < 100:
+        raise ValueError(f"segment: expected 0 ≤ segment < 100, got {segment}")
+    return seed * ARENAS_PER_SEED + 100 + segment
+
+
+def _check_seed(seed: int) -> None:
+    if not isinstance(seed, int | np.integer) or not 0 <= seed < 1_000_000 // ARENAS_PER_SEED:
+        raise ValueError(
+            f"seed: expected an int in [0, {1_000_000 // ARENAS_PER_SEED}), got {seed}"
+        )
+
+
+def expert_available() -> bool:
+    """Whether :mod:`bioavoid.experiments.expert` (the privileged expert) is installed."""
+    try:
+        importlib.import_module("bioavoid.experiments.expert")
+    except ModuleNotFoundError as exc:
+        if exc.name in ("bioavoid.experiments.expert", "bioavoid.experiments"):
+            return False
+        raise
+    return True
+
+
+# -- poses ------------------------------------------------------------------------
+def set_pose(env: HexapodArenaEnv, x: float, y: float, yaw: float) -> None:
+    """Place the trunk at (x, y) with heading ``yaw`` (rad), keeping its height, roll
+    and pitch relative to the heading, the joint angles, and zero velocity."""
+    for name, v in (("x", x), ("y", y), ("yaw", yaw)):
+        if not math.isfinite(v):
+            raise ValueError(f"{name}: must be finite, got {v}")
+    e = env.unwrapped if hasattr(env, "unwrapped") else env
+    d = e.data
+    q = d.qpos[3:7].copy()
+    cur = math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
+    half = (yaw - cur) / 2
+    rz = np.array([math.cos(half), 0.0, 0.0, math.sin(half)])
+    out = np.empty(4)
+    mujoco.mju_mulQuat(out, rz, q)
+    d.qpos[0:2] = [x, y]
+    d.qpos[3:7] = out / np.linalg.norm(out)
+    d.qvel[:] = 0.0
+    mujoco.mj_forward(e.model, d)
+
+
+def _yaw(env: HexapodArenaEnv) -> float:
+    q = env.data.qpos[3:7]
+    return math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
+
+
+@dataclass(frozen=True)
+class TrialStart:
+    """Where a trial starts: the pose, and the obstacle point it is aimed at."""
+
+    arena_seed: int
+    x: float
+    y: float
+    yaw: float
+    target_kind: str
+    target_geom: str
+    target_x: float
+    target_y: float
+    target_radius: float
+    distance_m: float  # robot centre to the target footprint
+
+
+def _targets(env: HexapodArenaEnv) -> list[tuple[int, str, str, float, float, float]]:
+    """(obstacle index, kind, geom, x, y, radius) aim points; tables by their legs."""
+    out = []
+    m = env.model
+    for k, o in enumerate(env.arena.obstacles):
+        if o.kind == "table":
+            for g in o.geoms:
+                if "_leg" in g:
+                    geom = m.geom(g)
+                    out.append((k, o.kind, g, float(geom.pos[0]), float(geom.pos[1]), 0.02))
+        else:
+            out.append((k, o.kind, o.geoms[0], o.x, o.y, o.radius))
+    return out
+
+
+def _segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    dx, dy = bx - ax, by - ay
+    n2 = dx * dx + dy * dy
+    s = 0.0 if n2 == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / n2))
+    return math.hypot(px - ax - s * dx, py - ay - s * dy)
+
+
+def trial_start(env: HexapodArenaEnv, seed: int, index: int) -> TrialStart:
+    """Choose trial ``index``'s start on the env's current arena (deterministic in
+    ``seed`` and ``index``): a target, a distance in START_DISTANCE_M from its
+    footprint, an approach direction such that the robot (radius 0.25 m) is inside
+    the walls and clear of other obstacles, and the straight line to the target
+    passes no other obstacle. ``RuntimeError`` if the arena has no such start."""
+    rng = np.random.default_rng([int(seed), int(index), 0x0A1])
+    hx, hy = env.arena.half_size
+    obstacles = env.arena.obstacles
+    targets = _targets(env)
+    if not targets:
+        raise RuntimeError(f"arena {env.arena.seed}: no obstacles to aim at")
+    for _ in range(2000):
+        k, kind, geom, tx, ty, tr = targets[int(rng.integers(len(targets)))]
+        dist = float(rng.uniform(*START_DISTANCE_M))
+        theta = float(rng.uniform(-math.pi, math.pi))
+        x = tx + (dist + tr) * math.cos(theta)
+        y = ty + (dist + tr) * math.sin(theta)
+        if abs(x) > hx - ROBOT_RADIUS - 0.2 or abs(y) > hy - ROBOT_RADIUS - 0.2:
+            continue
+        ok = True
+        for j, o in enumerate(obstacles):
+            if math.hypot(x - o.x, y - o.y) < o.radius + ROBOT_RADIUS + 0.1:
+                ok = False
+                break
+            if j != k and _segment_distance(o.x, o.y, x, y, tx, ty) < o.radius + ROBOT_RADIUS:
+                ok = False
+                break
+        if ok:
+            yaw = math.atan2(ty - y, tx - x)
+            return TrialStart(env.arena.seed, x, y, yaw, kind, geom, tx, ty, tr, dist)
+    raise RuntimeError(f"arena {env.arena.seed}: no clear start facing an obstacle")
+
+
+def arena_map(env: HexapodArenaEnv) -> dict[str, Any]:
+    """The arena's collision footprints for plots: walls' half size and, per
+    obstacle geom, a rotated rectangle (boxes) or a circle (cylinders)."""
+    m = env.model
+    shapes: list[dict[str, Any]] = []
+    for o in env.arena.obstacles:
+        for g in o.geoms:
+            geom = m.geom(g)
+            quat = np.asarray(geom.quat, dtype=np.float64)
+            angle = 2 * math.atan2(quat[3], quat[0])
+            x, y = float(geom.pos[0]), float(geom.pos[1])
+            top = o.kind == "table" and g.endswith("_top")
+            if int(geom.type[0]) == int(mujoco.mjtGeom.mjGEOM_CYLINDER):
+                shapes.append(
+                    {
+                        "kind": o.kind,
+                        "shape": "circle",
+                        "x": x,
+                        "y": y,
+                        "r": float(geom.size[0]),
+                        "overhead": False,
+                    }
+                )
+            else:
+                shapes.append(
+                    {
+                        "kind": o.kind,
+                        "shape": "rect",
+                        "x": x,
+                        "y": y,
+                        "hx": float(geom.size[0]),
+                        "hy": float(geom.size[1]),
+                        "angle": angle,
+                        "overhead": top or o.kind == "chair" and g.endswith("_seat"),
+                    }
+                )
+    return {"half_size": list(env.arena.half_size), "shapes": shapes, "seed": env.arena.seed}
+
+
+# -- controllers ------------------------------------------------------------------
+class _Brain:
+    """LGMD + every controller, stepped together on each frame (Fig. 7 compares
+    e_rnn with e_direct whatever steers)."""
+
+    def __init__(self, controller: str, lstm: Lstm, env: HexapodArenaEnv) -> None:
+        if controller not in CONTROLLERS:
+            raise ValueError(f"controller: expected one of {CONTROLLERS}, got {controller!r}")
+        self.controller = controller
+        self.lgmd = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)
+        self.direct = DirectController()
+        self.lstm = LstmController(lstm)
+        self.expert: Any = None
+        if controller == "expert":
+            mod = importlib.import_module("bioavoid.experiments.expert")
+            self.expert = mod.ExpertController(env)
+
+    def reset(self) -> None:
+        self.lgmd.reset()
+        self.direct.reset()
+        self.lstm.reset()
+        if self.expert is not None and hasattr(self.expert, "reset"):
+            self.expert.reset()
+
+    def step(self, obs: np.ndarray, info: dict[str, Any]) -> dict[str, float]:
+        ul, ur = self.lgmd.step(obs)
+        turn_direct = self.direct.step(ul, ur)
+        turn_lstm = self.lstm.step(ul, ur)
+        if self.controller == "lstm":
+            turn = turn_lstm
+        elif self.controller == "direct":
+            turn = turn_direct
+        else:
+            turn = float(self.expert.step(info))
+        steering = turn_to_steering(turn)
+        e_control = {"lstm": self.lstm.last_error, "direct": self.direct.last_error}.get(
+            self.controller, steering / 2.0
+        )
+        return {
+            "u_left": float(ul),
+            "u_right": float(ur),
+            "e_rnn": self.lstm.last_error,
+            "e_direct": self.direct.last_error,
+            "e_control": float(e_control),
+            "steering": steering,
+            "turn_mm": float(turn),
+        }
+
+
+def _frame(t: float, info: dict[str, Any], brain_out: dict[str, float]) -> list[float]:
+    x, y, yaw = info["pose"]
+    row = {"t": t, "x": x, "y": y, "yaw": yaw, "nearest_obstacle": info["nearest_obstacle"]}
+    row.update(brain_out)
+    return [float(row[k]) for k in FRAME_KEYS]
+
+
+def _act(steering: float) -> np.ndarray:
+    return np.array([steering], dtype=np.float32)
+
+
+# -- trials -----------------------------------------------------------------------
+def run_trial(
+    env: HexapodArenaEnv,
+    controller: str,
+    lstm: Lstm,
+    *,
+    seed: int,
+    index: int,
+    path_m: float = TRIAL_PATH_M,
+    timeout_s: float = TRIAL_TIMEOUT_S,
+    video: Any = None,
+) -> dict[str, Any]:
+    """One seed 000 §4.2 trial (see the module docstring). Returns a record with
+    the start, ``outcome`` ("success" | "collision" | "fallen" | "timeout"),
+    ``success``, ``path_m``, ``sim_time_s``, ``frames`` (FRAME_KEYS columns) and the
+    arena map. ``video`` (optional) is called with each overview RGB frame."""
+    if not path_m > 0:
+        raise ValueError(f"path_m: must be > 0, got {path_m}")
+    if not timeout_s > 0:
+        raise ValueError(f"timeout_s: must be > 0, got {timeout_s}")
+    arena_seed = trial_arena_seed(seed, index)
+    env.reset(seed=seed, options={"arena_seed": arena_seed})
+    start = trial_start(env, seed, index)
+    set_pose(env, start.x, start.y, start.yaw)
+    brain = _Brain(controller, lstm, env)
+    obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
+    d0 = info["distance_walked"]
+    brain.reset()
+    frames: list[list[float]] = []
+    outcome = "timeout"
+    t = 0.0
+    for _ in range(int(math.ceil(timeout_s / env.frame_dt))):
+        out = brain.step(obs, info)
+        frames.append(_frame(t, info, out))
+        obs, _, terminated, _, info = env.step(_act(out["steering"]))
+        t += env.frame_dt
+        if video is not None:
+            video(env.render())
+        if info["collision"]:
+            outcome = "collision"
+            break
+        if terminated:
+            outcome = "fallen"
+            break
+        if info["distance_walked"] - d0 >= path_m:
+            outcome = "success"
+            break
+    walked = info["distance_walked"] - d0
+    arr = np.asarray(frames, dtype=np.float64).reshape(-1, len(FRAME_KEYS))
+    return {
+        "controller": controller,
+        "index": index,
+        "seed": seed,
+        "start": asdict(start),
+        "outcome": outcome,
+        "success": outcome == "success",
+        "path_m": float(walked),
+        "sim_time_s": float(t),
+        "final_pose": list(info["pose"]),
+        "min_nearest_obstacle_m": float(arr[:, FRAME_KEYS.index("nearest_obstacle")].min()),
+        "frames": arr,
+        "map": arena_map(env),
+    }
+
+
+# -- continuous crawl -------------------------------------------------------------
+def _contact_bearing(env: HexapodArenaEnv) -> float | None:
+    """Bearing (rad, + = left) of the first robot–world contact point, if any."""
+    m, d = env.model, env.data
+    trunk = m.body("trunk").id
+    floor = m.geom("floor").id
+    robot = m.body_rootid[m.geom_bodyid] == m.body_rootid[trunk]
+    x, y = d.qpos[0], d.qpos[1]
+    yaw = _yaw(env)
+    for k in range(d.ncon):
+        g1, g2 = int(d.contact.geom1[k]), int(d.contact.geom2[k])
+        if floor in (g1, g2) or robot[g1] == robot[g2]:
+            continue
+        px, py = d.contact.pos[k][0], d.contact.pos[k][1]
+        return math.remainder(math.atan2(py - y, px - x) - yaw, 2 * math.pi)
+    return None
+
+
+def run_crawl_segment(
+    env: HexapodArenaEnv,
+    controller: str,
+    lstm: Lstm,
+    *,
+    seed: int,
+    segment: int,
+    distance_m: float,
+    max_sim_s: float | None = None,
+) -> dict[str, Any]:
+    """One segment of the continuous crawl (module docstring): walk ``distance_m``
+    of controlled path on evaluation arena :func:`crawl_arena_seed`, recovering
+    from each collision. ``max_sim_s`` (default distance / 0.03 m/s) caps the
+    simulated time. Returns distance, collisions, stuck and fallen counts,
+    ``sim_time_s``, the frames (FRAME_KEYS) with a ``recovery`` marker list and
+    the arena map."""
+    if not distance_m > 0:
+        raise ValueError(f"distance_m: must be > 0, got {distance_m}")
+    cap = distance_m / 0.03 if max_sim_s is None else float(max_sim_s)
+    rng = np.random.default_rng([int(seed), int(segment), 0xC4A])
+    env.reset(seed=seed, options={"arena_seed": crawl_arena_seed(seed, segment)})
+    brain = _Brain(controller, lstm, env)
+    dt = env.frame_dt
+    backoff = max(1, round(BACKOFF_S / dt))
+    stuck_n = max(1, round(STUCK_S / dt))
+    poses: deque[tuple[float, float, float]] = deque(maxlen=backoff)
+    progress: deque[float] = deque(maxlen=stuck_n)
+    obs, _, _, _, info = env.step(_act(0.0))
+    brain.reset()
+    walked = 0.0
+    t = 0.0
+    collisions_at: list[float] = []
+    stuck = fallen = 0
+    frames: list[list[float]] = []
+    recoveries: list[int] = []
+    while walked < distance_m and t < cap:
+        out = brain.step(obs, info)
+        frames.append(_frame(t, info, out))
+        before = info["distance_walked"]
+        poses.append(tuple(info["pose"]))  # type: ignore[arg-type]
+        obs, _, terminated, _, info = env.step(_act(out["steering"]))
+        t += dt
+        walked += info["distance_walked"] - before
+        progress.append(walked)
+        reason = None
+        if info["collision"]:
+            collisions_at.append(walked)
+            reason = "collision"
+        elif terminated:
+            fallen += 1
+            reason = "fallen"
+        elif len(progress) == stuck_n and progress[-1] - progress[0] < STUCK_M:
+            stuck += 1
+            reason = "stuck"
+        if reason is None:
+            continue
+        # Back off (to the pose BACKOFF_S ago) and turn away from the contact.
+        recoveries.append(len(frames) - 1)
+        bearing = _contact_bearing(env)
+        side = -math.copysign(1.0, bearing) if bearing is not None else float(rng.choice([-1, 1]))
+        bx, by, byaw = poses[0]
+        if reason == "fallen":
+            env.reset(seed=seed, options={"arena_seed": crawl_arena_seed(seed, segment)})
+            bx, by, byaw = env.arena.start
+        set_pose(env, bx, by, byaw + side * math.radians(float(rng.uniform(100, 160))))
+        poses.clear()
+        progress.clear()
+        obs, _, _, _, info = env.step(_act(0.0))
+        t += dt
+        if info["collision"]:
+            collisions_at.append(walked)
+        brain.reset()
+    arr = np.asarray(frames, dtype=np.float64).reshape(-1, len(FRAME_KEYS))
+    return {
+        "controller": controller,
+        "segment": segment,
+        "seed": seed,
+        "arena_seed": crawl_arena_seed(seed, segment),
+        "distance_m": float(walked),
+        "collisions": len(collisions_at),
+        "collisions_at_m": collisions_at,
+        "stuck": stuck,
+        "fallen": fallen,
+        "sim_time_s": float(t),
+        "completed": walked >= distance_m,
+        "frames": arr,
+        "recoveries": recoveries,
+        "map": arena_map(env),
+    }
