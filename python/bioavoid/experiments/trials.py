@@ -81,6 +81,10 @@ ROBOT_RADIUS = 0.25
 BACKOFF_S = 2.0
 #: Crawl: less than STUCK_M of progress in STUCK_S seconds means stuck.
 STUCK_S, STUCK_M = 5.0, 0.05
+#: Frames the LGMD sees (walking straight) before a controller takes over: its first
+#: difference frame has no inhibition from a previous one (eq. (2) uses P_{f-1}) and
+#: saturates both sides, a start-up transient rather than a stimulus.
+WARMUP_FRAMES = 3
 #: The seed 000 controllers (``expert`` only if its module is installed).
 CONTROLLERS = ("lstm", "direct", "expert")
 #: Per-frame columns of a trial or crawl record.
@@ -333,6 +337,20 @@ class _Brain:
         }
 
 
+def _warm_up(
+    env: HexapodArenaEnv, brain: _Brain, obs: np.ndarray
+) -> tuple[np.ndarray, dict[str, Any], int]:
+    """Feed WARMUP_FRAMES frames of straight walking to the LGMD only; also returns
+    the number of new collisions during them."""
+    info: dict[str, Any] = {}
+    hits = 0
+    for _ in range(WARMUP_FRAMES):
+        brain.lgmd.step(obs)
+        obs, _, _, _, info = env.step(_act(0.0))
+        hits += int(info["collision"])
+    return obs, info, hits
+
+
 def _frame(t: float, info: dict[str, Any], brain_out: dict[str, float]) -> list[float]:
     x, y, yaw = info["pose"]
     row = {"t": t, "x": x, "y": y, "yaw": yaw, "nearest_obstacle": info["nearest_obstacle"]}
@@ -370,8 +388,9 @@ def run_trial(
     set_pose(env, start.x, start.y, start.yaw)
     brain = _Brain(controller, lstm, env)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
-    d0 = info["distance_walked"]
     brain.reset()
+    obs, info, _ = _warm_up(env, brain, obs)  # ≥ 1 m from anything: no contact
+    d0 = info["distance_walked"]
     frames: list[list[float]] = []
     outcome = "timeout"
     t = 0.0
@@ -456,6 +475,7 @@ def run_crawl_segment(
     progress: deque[float] = deque(maxlen=stuck_n)
     obs, _, _, _, info = env.step(_act(0.0))
     brain.reset()
+    obs, info, _ = _warm_up(env, brain, obs)  # the arena start is kept clear
     walked = 0.0
     t = 0.0
     collisions_at: list[float] = []
@@ -495,10 +515,11 @@ def run_crawl_segment(
         poses.clear()
         progress.clear()
         obs, _, _, _, info = env.step(_act(0.0))
-        t += dt
-        if info["collision"]:
-            collisions_at.append(walked)
         brain.reset()
+        obs, info, hits = _warm_up(env, brain, obs)
+        t += (1 + WARMUP_FRAMES) * dt
+        # Contacts while being set down count too (honest, they rarely happen).
+        collisions_at.extend([walked] * (hits + int(info["collision"])))
     arr = np.asarray(frames, dtype=np.float64).reshape(-1, len(FRAME_KEYS))
     return {
         "controller": controller,

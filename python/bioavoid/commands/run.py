@@ -1,0 +1,159 @@
+"""``bioavoid run``: the seed 000 experiment (§4.2) on the hexapod's evaluation arenas.
+
+With no arguments: 20 aimed trials each for the LSTM controller (§3.3, the
+shipped weights) and the direct mapping (eq. (9), [3]), plus a 140 m continuous
+crawl with the LSTM; prints this run's numbers beside the paper's (17/20
+successes; ≈ 140 m with 8 collisions, 5.7 per 100 m; the direct mapping "unable
+to operate" in clutter) and writes the report folder (see
+:mod:`bioavoid.experiments.runner`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from importlib import resources
+from pathlib import Path
+
+from bioavoid.commands import CliError
+
+CONTROLLER_CHOICES = ("lstm", "direct", "expert", "all")
+
+
+def shipped_weights() -> Path:
+    """Where the package's trained seed 000 LSTM weights live."""
+    return Path(
+        str(resources.files("bioavoid") / "sims" / "hexapod" / "weights" / "lstm_seed000.npz")
+    )
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "run",
+        help="run the seed 000 experiment (trials + crawl) and write a report",
+        description=(
+            "Seed 000 §4.2 on the MuJoCo hexapod: aimed trials (start 1-1.5 m from an "
+            "obstacle, success = 4 m of path without touching anything, 75 s timeout) "
+            "for the LSTM and the direct mapping on evaluation arenas, and a continuous "
+            "crawl with back-off after each collision. Writes results.json, trials.csv, "
+            "crawl.csv, frames.npz and PNG plots to --out."
+        ),
+    )
+    p.add_argument("--seed", type=int, default=0, help="experiment seed (default 0)")
+    p.add_argument("--trials", type=int, default=20, help="trials per controller (default 20)")
+    p.add_argument("--no-crawl", action="store_true", help="skip the continuous crawl")
+    p.add_argument("--crawl-m", type=float, default=140.0, help="crawl distance in m (default 140)")
+    p.add_argument("--out", default="report", metavar="DIR", help="report folder (report/)")
+    p.add_argument(
+        "--controller",
+        choices=CONTROLLER_CHOICES,
+        default=None,
+        help=(
+            "controller for trials and crawl (default: trials for lstm and direct, "
+            "crawl for lstm; 'all' adds expert if installed)"
+        ),
+    )
+    p.add_argument(
+        "--workers", type=int, default=None, help="worker processes (default: all cores)"
+    )
+    p.add_argument("--video", action="store_true", help="write trial_video.mp4 of one trial")
+    p.add_argument(
+        "--weights",
+        default=None,
+        metavar="PATH",
+        help="LSTM weights .npz (default: the shipped lstm_seed000.npz)",
+    )
+    p.add_argument("--path-m", type=float, default=4.0, help="trial path length in m (4)")
+    p.add_argument(
+        "--timeout-s", type=float, default=75.0, help="trial timeout in simulated s (75)"
+    )
+    p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.set_defaults(func=_run)
+
+
+def _resolve_weights(arg: str | None) -> str:
+    from bioavoid._core import Lstm
+
+    if arg is None:
+        path = shipped_weights()
+        if not path.is_file():
+            raise CliError(
+                f"no trained LSTM weights at {path}; run `bioavoid train hexapod` first "
+                "(or pass --weights PATH)"
+            )
+    else:
+        path = Path(arg)
+        if not path.is_file():
+            raise CliError(f"--weights: {arg}: no such file")
+    try:
+        model = Lstm.load(path)
+    except (OSError, ValueError) as exc:
+        raise CliError(f"--weights: {path}: not a valid LSTM weights file ({exc})") from None
+    if model.input_size != 2 or model.output_size != 1:
+        raise CliError(
+            f"--weights: {path}: expected a 2-input, 1-output LSTM (seed 000 §3.3), got "
+            f"{model.input_size}-{model.hidden_size}-{model.output_size}"
+        )
+    return str(path)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from bioavoid.experiments import runner
+    from bioavoid.experiments.trials import expert_available
+
+    if args.trials < 0:
+        raise CliError(f"--trials: must be ≥ 0, got {args.trials}")
+    if not args.crawl_m >= 0:
+        raise CliError(f"--crawl-m: must be ≥ 0, got {args.crawl_m}")
+    if args.workers is not None and args.workers < 1:
+        raise CliError(f"--workers: must be ≥ 1, got {args.workers}")
+    if not args.path_m > 0:
+        raise CliError(f"--path-m: must be > 0, got {args.path_m}")
+    if not args.timeout_s > 0:
+        raise CliError(f"--timeout-s: must be > 0, got {args.timeout_s}")
+    if not 0 <= args.seed < 5000:
+        raise CliError(f"--seed: expected 0 ≤ seed < 5000, got {args.seed}")
+    weights = _resolve_weights(args.weights)
+    if args.controller is None:
+        controllers, crawl = ["lstm", "direct"], ["lstm"]
+    elif args.controller == "all":
+        controllers = ["lstm", "direct"]
+        if expert_available():
+            controllers.append("expert")
+        else:
+            print("bioavoid run: bioavoid.experiments.expert not installed; skipping expert",
+                  file=sys.stderr)  # fmt: skip
+        crawl = list(controllers)
+    elif args.controller == "expert" and not expert_available():
+        raise CliError("--controller expert: bioavoid.experiments.expert is not installed")
+    else:
+        controllers, crawl = [args.controller], [args.controller]
+    crawl_m = 0.0 if args.no_crawl else args.crawl_m
+    if args.trials == 0 and crawl_m == 0:
+        raise CliError("nothing to run: --trials 0 with --no-crawl (or --crawl-m 0)")
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    try:
+        results = runner.run_experiment(
+            args.out,
+            weights=weights,
+            controllers=controllers,
+            crawl_controllers=crawl,
+            trials=args.trials,
+            crawl_m=crawl_m,
+            seed=args.seed,
+            workers=args.workers,
+            video=args.video,
+            path_m=args.path_m,
+            timeout_s=args.timeout_s,
+            progress=not args.no_progress,
+            plots=not args.no_plots,
+        )
+    except OSError as exc:
+        raise CliError(f"--out: {args.out}: {exc.strerror or exc}") from None
+    print(runner.format_table(results))
+    print(f"report: {Path(args.out) / 'results.json'}")
+    for name, path in sorted(results["files"].items()):
+        print(f"  {name}: {path}")
+    return 0

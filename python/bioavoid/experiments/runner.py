@@ -1,0 +1,443 @@
+"""The seed 000 experiment runner: trials and crawl segments spread over local cores.
+
+Jobs (one trial, or one crawl segment) run in a ``spawn`` process pool, each worker
+with its own MuJoCo model and EGL context (``MUJOCO_GL=egl`` is set for them).
+Every job is deterministic in (``seed``, controller, index), so the results do
+not depend on ``workers`` or on scheduling. The report folder gets:
+
+- ``results.json`` — ``{"trials": {ctrl: {"n", "successes", ...}}, "crawl":
+  {ctrl: {"distance_m", "collisions", "collisions_per_100m", ...}}, "paper": ...,
+  "config": ..., "timing": ...}``;
+- ``trials.csv`` — one row per trial; ``crawl.csv`` — one row per crawl segment;
+- ``frames.npz`` — the per-frame records (``<ctrl>_trial<k>``,
+  ``<ctrl>_crawl<k>``; columns :data:`bioavoid.experiments.trials.FRAME_KEYS`);
+- ``trajectories_<ctrl>.png`` (like seed 000 Fig. 6), ``signals_<ctrl>.png``
+  (like Fig. 7), ``crawl_<ctrl>.png``;
+- ``trial_video.mp4`` with ``video=True`` (overview camera of the first trial).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import multiprocessing as mp
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = ["PAPER", "Job", "format_table", "plan_jobs", "run_experiment", "run_job"]
+
+#: Seed 000 §4.2 figures for the real robot.
+PAPER = {
+    "trials": {"lstm": {"n": 20, "successes": 17}, "direct": "unable to operate (no count)"},
+    "crawl": {"lstm": {"distance_m": 140.0, "collisions": 8, "collisions_per_100m": 5.7}},
+}
+#: Crawl distance per segment (m); a crawl of D m runs ceil(D / CRAWL_SEGMENT_M) segments.
+CRAWL_SEGMENT_M = 10.0
+
+
+@dataclass(frozen=True)
+class Job:
+    kind: str  # "trial" | "crawl"
+    controller: str
+    index: int
+    seed: int
+    weights: str
+    path_m: float = 4.0
+    timeout_s: float = 75.0
+    distance_m: float = 0.0
+    video: str | None = None
+
+
+def plan_jobs(
+    controllers: Sequence[str],
+    crawl_controllers: Sequence[str],
+    *,
+    trials: int,
+    crawl_m: float,
+    seed: int,
+    weights: str,
+    path_m: float,
+    timeout_s: float,
+    video: str | None = None,
+) -> list[Job]:
+    """All jobs, longest first (crawl segments, then trials), for load balance."""
+    if trials < 0:
+        raise ValueError(f"trials: must be ≥ 0, got {trials}")
+    if not crawl_m >= 0:
+        raise ValueError(f"crawl_m: must be ≥ 0, got {crawl_m}")
+    jobs: list[Job] = []
+    if crawl_m > 0:
+        n = max(1, math.ceil(crawl_m / CRAWL_SEGMENT_M - 1e-9))
+        for c in crawl_controllers:
+            for k in range(n):
+                dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
+                jobs.append(Job("crawl", c, k, seed, weights, distance_m=dist))
+    for i in range(trials):
+        for c in controllers:
+            v = video if (video and i == 0 and c == controllers[0]) else None
+            jobs.append(Job("trial", c, i, seed, weights, path_m, timeout_s, video=v))
+    return jobs
+
+
+# -- worker side -----------------------------------------------------------------
+_WORKER: dict[str, Any] = {}
+
+
+def _init_worker() -> None:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
+
+def run_job(job: Job) -> dict[str, Any]:
+    """Run one job in this process (reusing this process's env and weights)."""
+    from bioavoid._core import Lstm
+    from bioavoid.experiments import trials as T
+
+    t0 = time.perf_counter()
+    if "env" not in _WORKER:
+        _WORKER["env"] = T.make_env()
+    if _WORKER.get("weights_path") != job.weights:
+        _WORKER["lstm"] = Lstm.load(job.weights)
+        _WORKER["weights_path"] = job.weights
+    lstm = _WORKER["lstm"]
+    if job.kind == "trial":
+        if job.video:
+            rec = _trial_with_video(job, lstm)
+        else:
+            rec = T.run_trial(
+                _WORKER["env"],
+                job.controller,
+                lstm,
+                seed=job.seed,
+                index=job.index,
+                path_m=job.path_m,
+                timeout_s=job.timeout_s,
+            )
+    elif job.kind == "crawl":
+        rec = T.run_crawl_segment(
+            _WORKER["env"],
+            job.controller,
+            lstm,
+            seed=job.seed,
+            segment=job.index,
+            distance_m=job.distance_m,
+        )
+    else:
+        raise ValueError(f"job.kind: expected 'trial' or 'crawl', got {job.kind!r}")
+    rec["kind"] = job.kind
+    rec["wall_s"] = time.perf_counter() - t0
+    return rec
+
+
+def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
+    import cv2
+
+    from bioavoid.experiments import trials as T
+
+    env = T.make_env(render=True)
+    writer: list[Any] = []
+
+    def frame(rgb: np.ndarray) -> None:
+        if not writer:
+            h, w = rgb.shape[:2]
+            fps = 1.0 / env.frame_dt
+            vw = cv2.VideoWriter(str(job.video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+            if not vw.isOpened():
+                raise OSError(f"{job.video}: cannot open an mp4v video writer")
+            writer.append(vw)
+        writer[0].write(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+
+    try:
+        return T.run_trial(
+            env,
+            job.controller,
+            lstm,
+            seed=job.seed,
+            index=job.index,
+            path_m=job.path_m,
+            timeout_s=job.timeout_s,
+            video=frame,
+        )
+    finally:
+        if writer:
+            writer[0].release()
+        env.close()
+
+
+# -- parent side -----------------------------------------------------------------
+def _execute(jobs: list[Job], workers: int, progress: bool) -> tuple[list[dict[str, Any]], float]:
+    from tqdm import tqdm
+
+    t0 = time.perf_counter()
+    results: list[dict[str, Any]] = []
+    bar = tqdm(total=len(jobs), desc="bioavoid run", unit="job", disable=not progress)
+    if workers <= 1 or len(jobs) <= 1:
+        for job in jobs:
+            results.append(run_job(job))
+            bar.update()
+    else:
+        os.environ.setdefault("MUJOCO_GL", "egl")
+        ctx = mp.get_context("spawn")
+        with ctx.Pool(min(workers, len(jobs)), initializer=_init_worker) as pool:
+            for rec in pool.imap_unordered(run_job, jobs):
+                results.append(rec)
+                bar.update()
+    bar.close()
+    return results, time.perf_counter() - t0
+
+
+def _summarise_trials(recs: list[dict[str, Any]]) -> dict[str, Any]:
+    recs = sorted(recs, key=lambda r: r["index"])
+    outcomes: dict[str, int] = {}
+    for r in recs:
+        outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
+    return {
+        "n": len(recs),
+        "successes": sum(r["success"] for r in recs),
+        "outcomes": outcomes,
+        "mean_path_m": float(np.mean([r["path_m"] for r in recs])) if recs else 0.0,
+        "per_trial": [
+            {
+                "index": r["index"],
+                "arena_seed": r["start"]["arena_seed"],
+                "target": r["start"]["target_kind"],
+                "start_distance_m": round(r["start"]["distance_m"], 3),
+                "outcome": r["outcome"],
+                "path_m": round(r["path_m"], 3),
+                "sim_time_s": round(r["sim_time_s"], 2),
+            }
+            for r in recs
+        ],
+    }
+
+
+def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
+    recs = sorted(recs, key=lambda r: r["segment"])
+    dist = float(sum(r["distance_m"] for r in recs))
+    coll = int(sum(r["collisions"] for r in recs))
+    return {
+        "distance_m": round(dist, 2),
+        "collisions": coll,
+        "collisions_per_100m": round(100.0 * coll / dist, 2) if dist > 0 else None,
+        "stuck_recoveries": int(sum(r["stuck"] for r in recs)),
+        "fallen": int(sum(r["fallen"] for r in recs)),
+        "sim_time_s": round(float(sum(r["sim_time_s"] for r in recs)), 1),
+        "segments": [
+            {
+                "segment": r["segment"],
+                "arena_seed": r["arena_seed"],
+                "distance_m": round(r["distance_m"], 2),
+                "collisions": r["collisions"],
+                "stuck": r["stuck"],
+                "completed": r["completed"],
+            }
+            for r in recs
+        ],
+        "note": (
+            f"split into {len(recs)} independent segments of ≤ {CRAWL_SEGMENT_M:g} m on "
+            "different evaluation arenas (run in parallel); kinematic back-off + turn "
+            "after each collision"
+        ),
+    }
+
+
+def run_experiment(
+    out: str | os.PathLike[str],
+    *,
+    weights: str | os.PathLike[str],
+    controllers: Sequence[str] = ("lstm", "direct"),
+    crawl_controllers: Sequence[str] = ("lstm",),
+    trials: int = 20,
+    crawl_m: float = 140.0,
+    seed: int = 0,
+    workers: int | None = None,
+    video: bool = False,
+    path_m: float = 4.0,
+    timeout_s: float = 75.0,
+    progress: bool = True,
+    plots: bool = True,
+    log: Callable[[str], None] | None = None,
+) -> dict[str, Any]:
+    """Run the seed 000 §4.2 experiment and write the report folder ``out``
+    (module docstring). Returns the results dictionary written to results.json."""
+    from bioavoid.experiments import trials as T
+
+    for c in (*controllers, *crawl_controllers):
+        if c not in T.CONTROLLERS:
+            raise ValueError(f"controllers: unknown controller {c!r} (expected {T.CONTROLLERS})")
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if workers < 1:
+        raise ValueError(f"workers: must be ≥ 1, got {workers}")
+    T._check_seed(seed)
+    outdir = Path(out)
+    outdir.mkdir(parents=True, exist_ok=True)
+    video_path = str(outdir / "trial_video.mp4") if video else None
+    jobs = plan_jobs(
+        controllers,
+        crawl_controllers,
+        trials=trials,
+        crawl_m=crawl_m,
+        seed=seed,
+        weights=str(weights),
+        path_m=path_m,
+        timeout_s=timeout_s,
+        video=video_path,
+    )
+    recs, wall = _execute(jobs, workers, progress)
+    trial_recs = [r for r in recs if r["kind"] == "trial"]
+    crawl_recs = [r for r in recs if r["kind"] == "crawl"]
+    sim = sum(r["sim_time_s"] for r in recs)
+    busy = sum(r["wall_s"] for r in recs)
+    results: dict[str, Any] = {
+        "trials": {
+            c: _summarise_trials([r for r in trial_recs if r["controller"] == c])
+            for c in controllers
+            if trials > 0
+        },
+        "crawl": {
+            c: _summarise_crawl([r for r in crawl_recs if r["controller"] == c])
+            for c in crawl_controllers
+            if crawl_m > 0
+        },
+        "paper": PAPER,
+        "config": {
+            "seed": seed,
+            "weights": str(weights),
+            "trials_per_controller": trials,
+            "trial_path_m": path_m,
+            "trial_timeout_s": timeout_s,
+            "start_distance_m": list(T.START_DISTANCE_M),
+            "crawl_m": crawl_m,
+            "controllers": list(controllers),
+            "crawl_controllers": list(crawl_controllers),
+            "arena_family": "eval",
+            "frame_dt_s": 0.05,
+            "workers": workers,
+        },
+        "timing": {
+            "wall_s": round(wall, 1),
+            "simulated_s": round(sim, 1),
+            "worker_busy_s": round(busy, 1),
+            "real_time_factor_per_core": round(sim / busy, 2) if busy > 0 else None,
+        },
+        "files": {},
+    }
+    _write_outputs(outdir, results, trial_recs, crawl_recs, plots=plots)
+    if video_path:
+        results["files"]["video"] = video_path
+    with open(outdir / "results.json", "w") as f:
+        json.dump(results, f, indent=2)
+    return results
+
+
+def _write_outputs(
+    outdir: Path,
+    results: dict[str, Any],
+    trial_recs: list[dict[str, Any]],
+    crawl_recs: list[dict[str, Any]],
+    *,
+    plots: bool,
+) -> None:
+    from bioavoid.experiments.trials import FRAME_KEYS
+
+    files = results["files"]
+    trial_recs = sorted(trial_recs, key=lambda r: (r["controller"], r["index"]))
+    crawl_recs = sorted(crawl_recs, key=lambda r: (r["controller"], r["segment"]))
+    if trial_recs:
+        path = outdir / "trials.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(
+                [
+                    "controller", "trial", "arena_seed", "target_kind", "target_geom",
+                    "start_x", "start_y", "start_yaw", "start_distance_m", "outcome",
+                    "success", "path_m", "sim_time_s", "frames", "min_nearest_obstacle_m",
+                    "mean_abs_e_rnn", "mean_abs_e_direct",
+                ]
+            )  # fmt: skip
+            for r in trial_recs:
+                s, fr = r["start"], r["frames"]
+                w.writerow(
+                    [
+                        r["controller"], r["index"], s["arena_seed"], s["target_kind"],
+                        s["target_geom"], f"{s['x']:.4f}", f"{s['y']:.4f}", f"{s['yaw']:.4f}",
+                        f"{s['distance_m']:.3f}", r["outcome"], int(r["success"]),
+                        f"{r['path_m']:.3f}", f"{r['sim_time_s']:.2f}", len(fr),
+                        f"{r['min_nearest_obstacle_m']:.3f}",
+                        f"{np.abs(fr[:, FRAME_KEYS.index('e_rnn')]).mean():.4f}",
+                        f"{np.abs(fr[:, FRAME_KEYS.index('e_direct')]).mean():.4f}",
+                    ]
+                )  # fmt: skip
+        files["trials_csv"] = str(path)
+    if crawl_recs:
+        path = outdir / "crawl.csv"
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(
+                ["controller", "segment", "arena_seed", "distance_m", "collisions", "stuck",
+                 "fallen", "sim_time_s", "completed"]
+            )  # fmt: skip
+            for r in crawl_recs:
+                w.writerow(
+                    [r["controller"], r["segment"], r["arena_seed"], f"{r['distance_m']:.3f}",
+                     r["collisions"], r["stuck"], r["fallen"], f"{r['sim_time_s']:.1f}",
+                     int(r["completed"])]
+                )  # fmt: skip
+        files["crawl_csv"] = str(path)
+    arrays = {f"{r['controller']}_trial{r['index']:02d}": r["frames"] for r in trial_recs}
+    arrays.update({f"{r['controller']}_crawl{r['segment']:02d}": r["frames"] for r in crawl_recs})
+    if arrays:
+        np.savez_compressed(outdir / "frames.npz", columns=np.array(FRAME_KEYS), **arrays)
+        files["frames_npz"] = str(outdir / "frames.npz")
+    if plots:
+        from bioavoid.experiments import plots as P
+
+        for c in sorted({r["controller"] for r in trial_recs}):
+            rs = [r for r in trial_recs if r["controller"] == c]
+            files[f"trajectories_{c}"] = P.plot_trajectories(rs, outdir / f"trajectories_{c}.png")
+            files[f"signals_{c}"] = P.plot_signals(rs, outdir / f"signals_{c}.png")
+        for c in sorted({r["controller"] for r in crawl_recs}):
+            rs = [r for r in crawl_recs if r["controller"] == c]
+            files[f"crawl_{c}"] = P.plot_crawl(rs, outdir / f"crawl_{c}.png")
+
+
+def format_table(results: dict[str, Any]) -> str:
+    """This run's numbers beside seed 000 §4.2's."""
+    rows = [("", "this run (simulation)", "seed 000 (real robot)")]
+    cfg = results["config"]
+    for c, t in results["trials"].items():
+        paper = {"lstm": "17/20", "direct": "unable to cope in clutter"}.get(c, "—")
+        fails = ", ".join(f"{k} {v}" for k, v in sorted(t["outcomes"].items()) if k != "success")
+        rows.append(
+            (f"trials {c}", f"{t['successes']}/{t['n']} succeed" + (f" ({fails})" if fails else ""),
+             paper)
+        )  # fmt: skip
+    for c, cr in results["crawl"].items():
+        per = cr["collisions_per_100m"]
+        per_s = "n/a" if per is None else f"{per:.1f}"
+        paper = "≈140 m, 8 collisions (5.7 / 100 m)" if c == "lstm" else "—"
+        extra = f", {cr['stuck_recoveries']} stuck" if cr["stuck_recoveries"] else ""
+        rows.append(
+            (f"crawl {c}",
+             f"{cr['distance_m']:.1f} m, {cr['collisions']} collisions ({per_s} / 100 m){extra}",
+             paper)
+        )  # fmt: skip
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    lines = [f"{a:<{w0}}  {b:<{w1}}  {c}" for a, b, c in rows]
+    lines.insert(1, "-" * len(lines[0]))
+    tm = results["timing"]
+    lines.append(
+        f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "
+        f"{cfg['start_distance_m'][0]:g}-{cfg['start_distance_m'][1]:g} m from an obstacle; "
+        f"evaluation arenas; seed {cfg['seed']}; {tm['wall_s']:.0f} s wall on "
+        f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
+    )
+    return "\n".join(lines)
