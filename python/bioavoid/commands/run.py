@@ -113,8 +113,8 @@ def _run(args: argparse.Namespace) -> int:
         raise CliError(f"--path-m: must be > 0, got {args.path_m}")
     if not args.timeout_s > 0:
         raise CliError(f"--timeout-s: must be > 0, got {args.timeout_s}")
-    if not 0 <= args.seed < 5000:
-        raise CliError(f"--seed: expected 0 ≤ seed < 5000, got {args.seed}")
+    if not 0 <= args.seed < 1000:
+        raise CliError(f"--seed: expected 0 ≤ seed < 1000, got {args.seed}")
     weights = _resolve_weights(args.weights)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm"]

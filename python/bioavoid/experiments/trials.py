@@ -102,8 +102,12 @@ FRAME_KEYS = (
     "turn_mm",
     "nearest_obstacle",
 )
-#: Arena layouts per --seed: trials use eval arenas base + i, crawl segments base + 100 + k.
-ARENAS_PER_SEED = 200
+#: Arena layouts per --seed (base = seed · ARENAS_PER_SEED): trial i uses eval arena
+#: base + i (or, if it has no clear start, base + 200 + 100·k + i), crawl segment k
+#: uses base + 100 + k.
+ARENAS_PER_SEED = 1000
+#: Fallback layouts tried for a trial whose arena has no clear start.
+FALLBACK_ARENAS = 8
 
 
 def make_env(render: bool = False) -> HexapodArenaEnv:
@@ -117,12 +121,16 @@ def make_env(render: bool = False) -> HexapodArenaEnv:
     )
 
 
-def trial_arena_seed(seed: int, index: int) -> int:
-    """The evaluation layout of trial ``index`` for run ``seed``."""
+def trial_arena_seed(seed: int, index: int, fallback: int = 0) -> int:
+    """The evaluation layout of trial ``index`` for run ``seed`` (``fallback`` k > 0:
+    the k-th alternative when that arena has no clear start)."""
     _check_seed(seed)
     if not 0 <= index < 100:
         raise ValueError(f"index: expected 0 ≤ index < 100, got {index}")
-    return seed * ARENAS_PER_SEED + index
+    if not 0 <= fallback <= FALLBACK_ARENAS:
+        raise ValueError(f"fallback: expected 0 ≤ fallback ≤ {FALLBACK_ARENAS}, got {fallback}")
+    base = seed * ARENAS_PER_SEED
+    return base + index if fallback == 0 else base + 200 + 100 * (fallback - 1) + index
 
 
 def crawl_arena_seed(seed: int, segment: int) -> int:
@@ -382,9 +390,17 @@ def run_trial(
         raise ValueError(f"path_m: must be > 0, got {path_m}")
     if not timeout_s > 0:
         raise ValueError(f"timeout_s: must be > 0, got {timeout_s}")
-    arena_seed = trial_arena_seed(seed, index)
-    env.reset(seed=seed, options={"arena_seed": arena_seed})
-    start = trial_start(env, seed, index)
+    start = None
+    for k in range(FALLBACK_ARENAS + 1):
+        arena_seed = trial_arena_seed(seed, index, fallback=k)
+        env.reset(seed=seed, options={"arena_seed": arena_seed})
+        try:
+            start = trial_start(env, seed, index)
+            break
+        except RuntimeError:
+            continue
+    if start is None:
+        raise RuntimeError(f"trial {index}: no evaluation arena with a clear start")
     set_pose(env, start.x, start.y, start.yaw)
     brain = _Brain(controller, lstm, env)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose

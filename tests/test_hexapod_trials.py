@@ -1,0 +1,185 @@
+"""Seed 000 §4.2 experiment: trial starts, records, the runner and `bioavoid run`."""
+
+import json
+import math
+import subprocess
+import sys
+
+import bioavoid
+import numpy as np
+import pytest
+from bioavoid.cli import main
+from bioavoid.experiments import runner
+from bioavoid.experiments import trials as T
+
+
+@pytest.fixture(scope="module")
+def weights(tmp_path_factory):
+    path = tmp_path_factory.mktemp("w") / "untrained.npz"
+    bioavoid.Lstm(2, 16, 1, seed=0).save(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def env():
+    e = T.make_env()
+    yield e
+    e.close()
+
+
+@pytest.mark.parametrize("index", [0, 3])
+def test_trial_start_faces_an_obstacle(env, index):
+    env.reset(seed=0, options={"arena_seed": T.trial_arena_seed(0, index)})
+    start = T.trial_start(env, 0, index)
+    T.set_pose(env, start.x, start.y, start.yaw)
+    obs, _, _, _, info = env.step(np.array([0.0], np.float32))
+    x, y, yaw = info["pose"]
+    bearing = math.remainder(math.atan2(start.target_y - y, start.target_x - x) - yaw, math.tau)
+    assert abs(bearing) < math.radians(5)
+    gap = math.hypot(start.target_x - x, start.target_y - y) - start.target_radius
+    assert T.START_DISTANCE_M[0] - 0.05 <= gap <= T.START_DISTANCE_M[1] + 0.05
+    assert info["collisions"] == 0
+    # Walking straight on from the start runs into something within ≈ the start distance.
+    for _ in range(int(2.5 / 0.12 / env.frame_dt)):
+        obs, _, _, _, info = env.step(np.array([0.0], np.float32))
+        if info["collision"]:
+            break
+    assert info["collisions"] >= 1
+    assert info["distance_walked"] < start.distance_m + 1.0
+
+
+def test_trial_start_is_deterministic(env):
+    env.reset(seed=0, options={"arena_seed": T.trial_arena_seed(0, 2)})
+    a = T.trial_start(env, 0, 2)
+    b = T.trial_start(env, 0, 2)
+    c = T.trial_start(env, 1, 2)
+    assert a == b
+    assert a != c
+
+
+def test_trial_record_has_documented_keys(env, weights):
+    lstm = bioavoid.Lstm.load(weights)
+    rec = T.run_trial(env, "direct", lstm, seed=0, index=1, path_m=0.3, timeout_s=20.0)
+    for key in ("controller", "index", "seed", "start", "outcome", "success", "path_m",
+                "sim_time_s", "final_pose", "frames", "map"):  # fmt: skip
+        assert key in rec
+    assert rec["outcome"] in ("success", "collision", "fallen", "timeout")
+    assert rec["success"] == (rec["outcome"] == "success")
+    assert rec["outcome"] == "success"  # 0.3 m is shorter than the ≥ 1 m start gap
+    assert rec["path_m"] >= 0.3
+    fr = rec["frames"]
+    assert fr.shape == (len(fr), len(T.FRAME_KEYS)) and len(fr) > 10
+    col = {k: i for i, k in enumerate(T.FRAME_KEYS)}
+    assert np.allclose(fr[:, col["e_direct"]], fr[:, col["u_left"]] - fr[:, col["u_right"]])
+    assert np.all((fr[:, col["u_left"]] >= 0.5) & (fr[:, col["u_left"]] <= 1.0))
+    # The LSTM runs alongside whatever steers: e_rnn is its sigmoid output minus 0.5.
+    assert np.all(np.abs(fr[:, col["e_rnn"]]) <= 0.5)
+    assert np.all(np.diff(fr[:, col["t"]]) > 0)
+    assert np.all(np.abs(fr[:, col["steering"]]) <= 1.0)
+
+
+def test_bad_arguments_name_the_argument(env, weights):
+    with pytest.raises(ValueError, match="seed"):
+        T.trial_arena_seed(-1, 0)
+    with pytest.raises(ValueError, match="yaw"):
+        T.set_pose(env, 0.0, 0.0, float("nan"))
+    with pytest.raises(ValueError, match="controller"):
+        T.run_trial(env, "nope", bioavoid.Lstm.load(weights), seed=0, index=0)
+    with pytest.raises(ValueError, match="path_m"):
+        T.run_trial(env, "lstm", bioavoid.Lstm.load(weights), seed=0, index=0, path_m=0)
+
+
+def test_plan_splits_the_crawl_into_segments():
+    jobs = runner.plan_jobs(["lstm", "direct"], ["lstm"], trials=3, crawl_m=25.0, seed=0,
+                            weights="w.npz", path_m=4.0, timeout_s=75.0)  # fmt: skip
+    crawl = [j for j in jobs if j.kind == "crawl"]
+    assert [j.distance_m for j in crawl] == [10.0, 10.0, 5.0]
+    assert sum(j.kind == "trial" for j in jobs) == 6
+
+
+def _tiny(out, weights, workers):
+    return runner.run_experiment(
+        out,
+        weights=weights,
+        trials=2,
+        crawl_m=0.6,
+        path_m=0.4,
+        timeout_s=10.0,
+        seed=3,
+        workers=workers,
+        progress=False,
+        plots=False,
+    )
+
+
+def _strip(results):
+    return {k: v for k, v in results.items() if k not in ("timing", "files", "config")}
+
+
+def test_results_schema_and_determinism(tmp_path, weights):
+    a = _tiny(tmp_path / "a", weights, workers=1)
+    b = _tiny(tmp_path / "b", weights, workers=2)
+    assert _strip(a) == _strip(b)
+    data = json.loads((tmp_path / "b" / "results.json").read_text())
+    assert set(data["trials"]) == {"lstm", "direct"}
+    for c in ("lstm", "direct"):
+        t = data["trials"][c]
+        assert t["n"] == 2
+        assert isinstance(t["successes"], int) and 0 <= t["successes"] <= 2
+        assert len(t["per_trial"]) == 2
+    cr = data["crawl"]["lstm"]
+    assert cr["distance_m"] >= 0.6
+    assert isinstance(cr["collisions"], int)
+    assert "collisions_per_100m" in cr
+    assert data["paper"]["trials"]["lstm"] == {"n": 20, "successes": 17}
+    table = runner.format_table(data)
+    assert "17/20" in table and "5.7" in table
+
+
+def test_run_help(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    for flag in ("--seed", "--trials", "--no-crawl", "--crawl-m", "--out", "--controller",
+                 "--workers", "--video", "--weights"):  # fmt: skip
+        assert flag in out
+
+
+def test_missing_shipped_weights_is_one_line(tmp_path, monkeypatch, capsys):
+    from bioavoid.commands import run as run_cmd
+
+    monkeypatch.setattr(run_cmd, "shipped_weights", lambda: tmp_path / "absent.npz")
+    assert main(["run", "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert "bioavoid train hexapod" in err[0]
+    assert not (tmp_path / "r" / "results.json").exists()
+
+
+def test_missing_weights_exit_code_subprocess(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "bioavoid", "run", "--weights", str(tmp_path / "no.npz"),
+         "--out", str(tmp_path / "r")],
+        capture_output=True,
+        text=True,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    assert len(proc.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in proc.stderr
+
+
+def test_end_to_end_tiny_run(tmp_path, weights, capsys):
+    out = tmp_path / "report"
+    rc = main(["run", "--trials", "1", "--no-crawl", "--weights", str(weights), "--out",
+               str(out), "--workers", "1", "--path-m", "1.0", "--no-progress"])  # fmt: skip
+    assert rc == 0
+    data = json.loads((out / "results.json").read_text())
+    assert data["trials"]["lstm"]["n"] == 1 and data["trials"]["direct"]["n"] == 1
+    assert data["crawl"] == {}
+    rows = (out / "trials.csv").read_text().strip().splitlines()
+    assert len(rows) == 3 and rows[0].startswith("controller,trial,")
+    for name in ("trajectories_lstm", "signals_lstm", "trajectories_direct", "signals_direct"):
+        png = out / f"{name}.png"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "17/20" in capsys.readouterr().out
