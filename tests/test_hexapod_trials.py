@@ -183,3 +183,12 @@ def test_end_to_end_tiny_run(tmp_path, weights, capsys):
         png = out / f"{name}.png"
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "17/20" in capsys.readouterr().out
+
+
+def test_expert_controller_absent_is_a_clean_error(tmp_path, weights, monkeypatch, capsys):
+    monkeypatch.setattr(T, "expert_available", lambda: False)
+    rc = main(["run", "--controller", "expert", "--weights", str(weights), "--out",
+               str(tmp_path / "r"), "--trials", "1", "--no-crawl"])  # fmt: skip
+    assert rc == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "expert" in err[0]

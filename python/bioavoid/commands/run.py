@@ -123,11 +123,17 @@ def _run(args: argparse.Namespace) -> int:
         if expert_available():
             controllers.append("expert")
         else:
-            print("bioavoid run: bioavoid.experiments.expert not installed; skipping expert",
-                  file=sys.stderr)  # fmt: skip
+            print(
+                "bioavoid run: no bioavoid.experiments.expert with ExpertController(env)"
+                ".step(info) -> turn_mm; skipping expert",
+                file=sys.stderr,
+            )
         crawl = list(controllers)
     elif args.controller == "expert" and not expert_available():
-        raise CliError("--controller expert: bioavoid.experiments.expert is not installed")
+        raise CliError(
+            "--controller expert: no bioavoid.experiments.expert with "
+            "ExpertController(env).step(info) -> turn_mm is installed"
+        )
     else:
         controllers, crawl = [args.controller], [args.controller]
     crawl_m = 0.0 if args.no_crawl else args.crawl_m

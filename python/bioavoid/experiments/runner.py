@@ -183,6 +183,10 @@ def _execute(jobs: list[Job], workers: int, progress: bool) -> tuple[list[dict[s
             bar.update()
     else:
         os.environ.setdefault("MUJOCO_GL", "egl")
+        # One llvmpipe render thread per worker: with as many workers as cores, Mesa's
+        # default thread pool per process oversubscribes them (measured: 7 → 5 ms per
+        # 176×144 frame on a loaded 2-core machine).
+        os.environ.setdefault("LP_NUM_THREADS", "1")
         ctx = mp.get_context("spawn")
         with ctx.Pool(min(workers, len(jobs)), initializer=_init_worker) as pool:
             for rec in pool.imap_unordered(run_job, jobs):
@@ -190,6 +194,13 @@ def _execute(jobs: list[Job], workers: int, progress: bool) -> tuple[list[dict[s
                 bar.update()
     bar.close()
     return results, time.perf_counter() - t0
+
+
+def _frame_dt(recs: list[dict[str, Any]]) -> float | None:
+    for r in recs:
+        if len(r["frames"]) > 1:
+            return round(float(r["frames"][1, 0] - r["frames"][0, 0]), 4)
+    return None
 
 
 def _summarise_trials(recs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -318,7 +329,7 @@ def run_experiment(
             "controllers": list(controllers),
             "crawl_controllers": list(crawl_controllers),
             "arena_family": "eval",
-            "frame_dt_s": 0.05,
+            "frame_dt_s": _frame_dt(recs),
             "workers": workers,
         },
         "timing": {

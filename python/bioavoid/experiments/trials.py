@@ -149,14 +149,16 @@ def _check_seed(seed: int) -> None:
 
 
 def expert_available() -> bool:
-    """Whether :mod:`bioavoid.experiments.expert` (the privileged expert) is installed."""
+    """Whether :mod:`bioavoid.experiments.expert` (the privileged expert) is installed
+    and offers the interface this runner drives: ``ExpertController(env)`` with
+    ``step(info) -> turn_mm`` (and optionally ``reset()``)."""
     try:
-        importlib.import_module("bioavoid.experiments.expert")
+        mod = importlib.import_module("bioavoid.experiments.expert")
     except ModuleNotFoundError as exc:
         if exc.name in ("bioavoid.experiments.expert", "bioavoid.experiments"):
             return False
         raise
-    return True
+    return callable(getattr(getattr(mod, "ExpertController", None), "step", None))
 
 
 # -- poses ------------------------------------------------------------------------
@@ -474,13 +476,13 @@ def run_crawl_segment(
 ) -> dict[str, Any]:
     """One segment of the continuous crawl (module docstring): walk ``distance_m``
     of controlled path on evaluation arena :func:`crawl_arena_seed`, recovering
-    from each collision. ``max_sim_s`` (default distance / 0.03 m/s) caps the
-    simulated time. Returns distance, collisions, stuck and fallen counts,
-    ``sim_time_s``, the frames (FRAME_KEYS) with a ``recovery`` marker list and
-    the arena map."""
+    from each collision. ``max_sim_s`` (default distance / 0.04 m/s, a third of
+    the tripod's speed) caps the simulated time. Returns distance, collisions,
+    stuck and fallen counts, ``sim_time_s``, the frames (FRAME_KEYS) with a
+    ``recovery`` marker list and the arena map."""
     if not distance_m > 0:
         raise ValueError(f"distance_m: must be > 0, got {distance_m}")
-    cap = distance_m / 0.03 if max_sim_s is None else float(max_sim_s)
+    cap = distance_m / 0.04 if max_sim_s is None else float(max_sim_s)
     rng = np.random.default_rng([int(seed), int(segment), 0xC4A])
     env.reset(seed=seed, options={"arena_seed": crawl_arena_seed(seed, segment)})
     brain = _Brain(controller, lstm, env)
