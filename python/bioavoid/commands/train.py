@@ -1,6 +1,7 @@
 """``bioavoid train``: train controllers. ``train lstm DATA.npz --out weights.npz``
 fits the seed 000 LSTM by BPTT; ``train demo-data OUT.npz`` writes a synthetic data
-set in the same format."""
+set in the same format; ``train hexapod`` collects expert-guided trajectories in the
+MuJoCo hexapod arenas and trains the shipped seed 000 weights (§4.1)."""
 
 from __future__ import annotations
 
@@ -57,6 +58,41 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     d.add_argument("--length", type=int, default=2253)
     d.add_argument("--seed", type=int, default=0)
     d.set_defaults(func=_demo_data)
+
+    h = tsub.add_parser(
+        "hexapod",
+        help="collect expert-guided hexapod trajectories and train the seed 000 LSTM",
+        description=(
+            "Seed 000 §4.1 in simulation: walk TRAJECTORIES expert-guided trajectories "
+            "(SAMPLES camera frames in all, 20 Hz) on training arenas of "
+            "bioavoid/HexapodArena-v0, record (u_left, u_right) of the binocular LGMD "
+            "(cizek2017, 10%% overlap) and the expert's e, fit the 2-16-1 LSTM (sigmoid "
+            "head) on e + 0.5, and write the weights, a loss-curve PNG, the data and "
+            "train_report.json."
+        ),
+    )
+    h.add_argument("--out", required=True, metavar="DIR", help="report folder to write")
+    h.add_argument("--seed", type=int, default=0, help="arena and initialisation seed (0)")
+    h.add_argument("--trajectories", type=int, default=10, help="trajectories (10)")
+    h.add_argument("--samples", type=int, default=22530, help="samples in all (22530)")
+    h.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
+    h.add_argument("--iterations", type=int, default=1000, help="Adam steps (1000)")
+    h.add_argument("--hidden", type=int, default=16, help="hidden size (16)")
+    h.add_argument("--lr", type=float, default=1e-2, help="Adam learning rate (0.01)")
+    h.add_argument(
+        "--validation",
+        type=float,
+        default=0.0,
+        help="fraction of trajectories held out for validation (0: train on all, as the seed)",
+    )
+    h.add_argument(
+        "--weights",
+        default=None,
+        metavar="PATH",
+        help="weights file to write (default DIR/lstm_seed000.npz)",
+    )
+    h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+    h.set_defaults(func=_train_hexapod)
 
 
 def load_sequences(path: str) -> tuple[list[np.ndarray], list[np.ndarray]]:
@@ -188,4 +224,131 @@ def _demo_data(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise CliError(f"{args.out}: cannot write ({exc.strerror or exc})") from None
     print(f"wrote {args.out}: {args.sequences} sequences of {args.length} samples")
+    return 0
+
+
+def _train_hexapod(args: argparse.Namespace) -> int:
+    import json
+    import time
+
+    from bioavoid.experiments.collect import arena_seeds, collect, save_trajectories
+    from bioavoid.train import fit_lstm
+
+    for name, val, low in (
+        ("--trajectories", args.trajectories, 1),
+        ("--iterations", args.iterations, 1),
+        ("--hidden", args.hidden, 1),
+    ):
+        if val < low:
+            raise CliError(f"{name}: must be ≥ {low}, got {val}")
+    if args.workers is not None and args.workers < 1:
+        raise CliError(f"--workers: must be ≥ 1, got {args.workers}")
+    if args.samples < 2 * args.trajectories:
+        raise CliError(
+            f"--samples: need at least 2 per trajectory ({2 * args.trajectories}), "
+            f"got {args.samples}"
+        )
+    if args.validation > 0 and args.trajectories < 2:
+        raise CliError("--validation: a held-out split needs --trajectories ≥ 2")
+    try:
+        arenas = arena_seeds(args.seed, args.trajectories)
+    except ValueError as exc:
+        raise CliError(f"--seed/--trajectories: {exc}") from None
+    try:
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as exc:
+        raise CliError(f"--out: cannot create {args.out} ({exc.strerror or exc})") from None
+    weights = args.weights or os.path.join(args.out, "lstm_seed000.npz")
+    t0 = time.perf_counter()
+    trajs = collect(
+        args.trajectories,
+        args.samples,
+        seed=args.seed,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+    t_collect = time.perf_counter() - t0
+    save_trajectories(os.path.join(args.out, "trajectories.npz"), trajs)
+    inputs = [tr.inputs for tr in trajs]
+    targets = [tr.targets for tr in trajs]
+    try:
+        model, history = fit_lstm(
+            inputs,
+            targets,
+            hidden=args.hidden,
+            iterations=args.iterations,
+            lr=args.lr,
+            seed=args.seed,
+            head_activation="sigmoid",
+            validation=args.validation,
+            progress=not args.no_progress,
+        )
+    except (ValueError, TypeError, FloatingPointError) as exc:
+        raise CliError(str(exc)) from None
+    try:
+        folder = os.path.dirname(os.path.abspath(weights))
+        os.makedirs(folder, exist_ok=True)
+        model.save(weights)
+    except OSError as exc:
+        raise CliError(f"--weights: cannot write {weights} ({exc.strerror or exc})") from None
+    n = sum(len(tr) for tr in trajs)
+    plot = os.path.join(args.out, "loss.png")
+    plot_history(
+        history, plot, f"LSTM 2-{args.hidden}-1 (sigmoid), {len(trajs)} trajectories, {n} samples"
+    )
+    e_all = np.concatenate([tr.arrays["e"] for tr in trajs])
+    # The loss of always predicting the mean target, to read the final loss against.
+    baseline = float(np.mean((e_all - e_all.mean()) ** 2))
+    distance = sum(tr.distance_m for tr in trajs)
+    collisions = sum(tr.collisions for tr in trajs)
+    report = {
+        "command": "bioavoid train hexapod",
+        "seed": args.seed,
+        "samples": n,
+        "trajectories": [
+            {
+                "arena_seed": tr.arena_seed,
+                "family": tr.family,
+                "samples": len(tr),
+                "distance_m": round(tr.distance_m, 3),
+                "collisions": tr.collisions,
+                "turning_fraction": round(float(np.mean(tr.arrays["e"] != 0)), 4),
+            }
+            for tr in trajs
+        ],
+        "arenas": arenas,
+        "expert": {
+            "distance_m": round(distance, 3),
+            "collisions": collisions,
+            "collisions_per_100m": round(100.0 * collisions / distance, 3) if distance else None,
+        },
+        "lstm": {
+            "hidden": args.hidden,
+            "iterations": args.iterations,
+            "lr": args.lr,
+            "initial_loss": float(history.loss[0]),
+            "final_loss": float(history.loss[-1]),
+            "best_iteration": history.best_iteration,
+            "validation_loss": (
+                None if history.val_loss is None else float(history.val_loss.min())
+            ),
+            "validation_arenas": [arenas[i] for i in history.val_indices],
+            "mean_target_baseline_loss": baseline,
+        },
+        "weights": os.path.abspath(weights),
+        "seconds": {
+            "collect": round(t_collect, 1),
+            "train": round(history.seconds, 1),
+            "total": round(time.perf_counter() - t0, 1),
+        },
+    }
+    with open(os.path.join(args.out, "train_report.json"), "w") as fh:
+        json.dump(report, fh, indent=2)
+    print(
+        f"collected {n} samples on {len(trajs)} training arenas ({distance:.1f} m, "
+        f"{collisions} expert collisions) in {t_collect:.0f} s; trained 2-{args.hidden}-1 "
+        f"in {history.seconds:.0f} s: loss {history.loss[0]:.4g} -> {history.loss[-1]:.4g} "
+        f"(mean-target baseline {baseline:.4g}); wrote {weights}, {plot} and "
+        f"{os.path.join(args.out, 'train_report.json')}"
+    )
     return 0

@@ -1,0 +1,213 @@
+"""Expert-guided training data for the seed 000 LSTM (§4.1).
+
+Seed 000 guided the robot by hand along 10 trajectories (22530 samples in all) and
+recorded the two LGMD outputs with the error e of the turn it was given. Here
+:class:`~bioavoid.experiments.expert.Expert` does the guiding on *training*
+arenas (``family="train"``; the evaluation family is disjoint), and every camera
+frame (20 Hz) gives one sample: u_left, u_right from a fresh
+``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)`` (§3.2, §4), the
+expert's e for the same instant, the trunk pose and the collision record.
+
+Trajectory k of seed s walks training arena ``s·1000 + k`` from its start for its
+share of the samples (``samples // trajectories``, the remainder to the first
+ones). Collisions: the trajectory is *not* cut; the expert recovers by itself
+(anything inside its radius makes it turn away on the spot, the env has no
+reverse), and the frames stay in the data with their ``collision`` flag, so the
+count is honest. Everything is deterministic for a seed (MuJoCo, the LGMD and the
+expert have no randomness) and independent of ``workers``.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing as mp
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "FIELDS",
+    "Trajectory",
+    "arena_seeds",
+    "collect",
+    "run_expert",
+    "save_trajectories",
+    "split_samples",
+]
+
+#: Per-frame arrays of a :class:`Trajectory` (all of length T).
+FIELDS = ("u_left", "u_right", "e", "x", "y", "yaw", "collision", "nearest", "distance")
+ARENAS_PER_SEED = 1000
+
+
+@dataclass
+class Trajectory:
+    """One expert-guided walk: per-frame arrays (see :data:`FIELDS`) and totals."""
+
+    arena_seed: int
+    family: str
+    arrays: dict[str, npt.NDArray[Any]]
+    collisions: int
+    distance_m: float
+
+    def __len__(self) -> int:
+        return len(self.arrays["e"])
+
+    @property
+    def inputs(self) -> npt.NDArray[np.float64]:
+        """(T, 2) LSTM inputs (u_left, u_right)."""
+        return np.stack([self.arrays["u_left"], self.arrays["u_right"]], axis=1)
+
+    @property
+    def targets(self) -> npt.NDArray[np.float64]:
+        """(T, 1) LSTM targets e + 0.5 (seed 000 §4.1)."""
+        return (self.arrays["e"] + 0.5)[:, None]
+
+
+def arena_seeds(seed: int, trajectories: int) -> list[int]:
+    """The distinct training-arena seeds of a collection: s·1000 + k."""
+    if seed < 0 or seed * ARENAS_PER_SEED + trajectories > 1_000_000:
+        raise ValueError(f"seed: expected 0 ≤ seed < 1000, got {seed}")
+    if not 1 <= trajectories <= ARENAS_PER_SEED:
+        raise ValueError(f"trajectories: expected 1 … {ARENAS_PER_SEED}, got {trajectories}")
+    return [seed * ARENAS_PER_SEED + k for k in range(trajectories)]
+
+
+def split_samples(samples: int, trajectories: int) -> list[int]:
+    """Samples per trajectory: equal shares, the remainder to the first ones."""
+    if trajectories < 1:
+        raise ValueError(f"trajectories: must be ≥ 1, got {trajectories}")
+    if samples < trajectories * 2:
+        raise ValueError(f"samples: need at least 2 per trajectory, got {samples}")
+    base, extra = divmod(samples, trajectories)
+    return [base + (1 if k < extra else 0) for k in range(trajectories)]
+
+
+def run_expert(
+    arena_seed: int,
+    n_samples: int,
+    *,
+    family: str = "train",
+    seed: int = 0,
+    lgmd: bool = True,
+    expert_kwargs: dict[str, Any] | None = None,
+) -> Trajectory:
+    """Walk ``n_samples`` camera frames of one arena under the expert.
+
+    ``lgmd=False`` skips the LGMD (u_left = u_right = NaN), for measuring the
+    expert alone. ``seed`` goes to ``env.reset`` (the env itself is deterministic).
+    """
+    from bioavoid import BinocularLgmd, LgmdParams
+    from bioavoid.envs.hexapod import HexapodArenaEnv
+    from bioavoid.experiments.expert import Expert
+
+    if n_samples < 1:
+        raise ValueError(f"n_samples: must be ≥ 1, got {n_samples}")
+    env = HexapodArenaEnv(family=family, arena_seed=arena_seed, max_episode_steps=n_samples + 1)
+    try:
+        obs, info = env.reset(seed=seed)
+        expert = Expert(**(expert_kwargs or {}))
+        expert.reset()
+        det = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10) if lgmd else None
+        rec = {f: np.zeros(n_samples) for f in FIELDS}
+        rec["collision"] = np.zeros(n_samples, bool)
+        action = np.zeros(1, np.float32)
+        for t in range(n_samples):
+            if det is not None:
+                ul, ur = det.step(obs)
+            else:
+                ul = ur = math.nan
+            e = expert.step(env)
+            x, y, yaw = info["pose"]
+            for f, v in (
+                ("u_left", ul),
+                ("u_right", ur),
+                ("e", e),
+                ("x", x),
+                ("y", y),
+                ("yaw", yaw),
+                ("nearest", info["nearest_obstacle"]),
+                ("distance", info["distance_walked"]),
+            ):
+                rec[f][t] = v
+            action[0] = expert.steering(e)
+            obs, _, terminated, _, info = env.step(action)
+            rec["collision"][t] = bool(info["collision"])
+            if terminated:  # on its back: keep what was walked
+                rec = {f: a[: t + 1] for f, a in rec.items()}
+                break
+        return Trajectory(
+            arena_seed, family, rec, int(info["collisions"]), float(info["distance_walked"])
+        )
+    finally:
+        env.close()
+
+
+def _job(args: tuple[int, int, str, int, bool]) -> tuple[int, Trajectory]:
+    k, arena, family, n, lgmd = args
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    return k, run_expert(arena, n, family=family, lgmd=lgmd)
+
+
+def collect(
+    trajectories: int = 10,
+    samples: int = 22530,
+    *,
+    seed: int = 0,
+    workers: int | None = None,
+    family: str = "train",
+    arenas: Sequence[int] | None = None,
+    lgmd: bool = True,
+    progress: bool = True,
+) -> list[Trajectory]:
+    """Collect ``trajectories`` expert-guided walks with ``samples`` frames in all
+    (seed 000 §4.1: 10 and 22530), one per arena of :func:`arena_seeds` (or the
+    given ``arenas``), in parallel over ``workers`` processes (default: all cores)
+    with a tqdm bar. Returns them in arena order; deterministic for a seed."""
+    from tqdm.auto import tqdm
+
+    if family not in ("train", "eval"):
+        raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
+    seeds = list(arenas) if arenas is not None else arena_seeds(seed, trajectories)
+    if len(seeds) != trajectories or len(set(seeds)) != len(seeds):
+        raise ValueError(f"arenas: expected {trajectories} distinct seeds, got {seeds}")
+    lengths = split_samples(samples, trajectories)
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if workers < 1:
+        raise ValueError(f"workers: must be ≥ 1, got {workers}")
+    jobs = [(k, a, family, n, lgmd) for k, (a, n) in enumerate(zip(seeds, lengths, strict=True))]
+    out: dict[int, Trajectory] = {}
+    bar = tqdm(total=samples, unit="frame", desc="collect", disable=not progress)
+    try:
+        if workers == 1 or len(jobs) == 1:
+            for job in jobs:
+                k, tr = _job(job)
+                out[k] = tr
+                bar.update(len(tr))
+        else:
+            ctx = mp.get_context("spawn")
+            with ctx.Pool(min(workers, len(jobs))) as pool:
+                for k, tr in pool.imap_unordered(_job, jobs):
+                    out[k] = tr
+                    bar.update(len(tr))
+    finally:
+        bar.close()
+    return [out[k] for k in range(len(jobs))]
+
+
+def save_trajectories(path: str | os.PathLike[str], trajs: Sequence[Trajectory]) -> None:
+    """Write ``{field}_{k}`` arrays plus ``arena_seed_k`` / ``collisions_k`` to an
+    .npz (one k per trajectory)."""
+    arrays: dict[str, npt.NDArray[Any]] = {}
+    for k, tr in enumerate(trajs):
+        for f, a in tr.arrays.items():
+            arrays[f"{f}_{k}"] = a
+        arrays[f"arena_seed_{k}"] = np.array(tr.arena_seed)
+        arrays[f"collisions_{k}"] = np.array(tr.collisions)
+    with open(path, "wb") as fh:
+        np.savez_compressed(fh, **arrays)

@@ -1,0 +1,310 @@
+"""A privileged expert for ``bioavoid/HexapodArena-v0``: it stands in for the manual
+guidance of seed 000 §4.1 and outputs the seed's error e ∈ [−0.5, 0.5].
+
+Interface::
+
+    expert = Expert()                 # or Expert(fan_deg=72.0, ...)
+    obs, info = env.reset(...)
+    expert.reset()
+    while ...:
+        e = expert.step(env)          # reads env.unwrapped.model / .data (ground truth)
+        a = expert.steering(e)        # = turn_to_steering(Φ(e)) = 2e, or 0 for |e| < 0.2
+        obs, r, term, trunc, info = env.step(np.array([a], np.float32))
+
+Conventions are the package's and eq. (9)'s: e > 0 means an obstacle on the left,
+so the robot turns right (Φ(e) > 0, steering a > 0); |e| < 0.2 is straight; the
+expert emits either e = 0 (straight) or 0.2 ≤ |e| ≤ 0.5 (a turn of radius
+Φ(e) = 100/(2e) mm, 250 … 100 mm), never anything else.
+
+Perception (ground truth, not the camera): a fan of ``n_rays`` horizontal MuJoCo
+rays (``mujoco.mj_ray``) over ±``fan_deg`` (72°, wider than the camera's ±39°) at
+``ray_height`` (0.06 m above the floor: below chair seats and table tops, so it
+hits table and chair legs, boxes, the barrier and walls). Each ray starts
+``ray_start`` (0.34 m) out from the trunk centre, beyond the feet (≤ 0.26 m), so
+the robot never sees itself; a ray whose nearest hit is a robot geom or a
+non-colliding decoration (posters, door frames) is cast again from just past it.
+
+Memory: hits within 1.5 m are kept in the world frame (3 cm grid) for
+``memory_s`` (10 s), so an obstacle that has left the fan (passed on the side,
+the failure of seed 000 §4.2) still counts.
+
+Decision (a small lookahead over eq. (9)'s turns): for straight and for
+e ∈ {±0.2, ±0.3, ±0.5} the trunk is rolled out for ``horizon`` (4 s) as a
+unicycle with the speed and yaw rate the env's tripod actually has at that
+steering (measured, :data:`MOTION`); a candidate's score is the time until some
+remembered point comes within ``radius`` (0.30 m, the robot's foot circle plus a
+little) of the trunk centre, plus the free straight-line corridor (width
+2·``radius``) from the pose it ends in. The state machine adds hysteresis: it
+walks straight while the corridor ahead is free for ``trigger`` (0.45 m); once
+turning it keeps the direction it chose until the corridor is free for
+``release`` (0.75 m) on three frames in a row, and switches direction only if
+the other side scores clearly better. Touching an obstacle (any point inside
+``radius``) is recovered the same way: the lookahead prefers the turn whose
+clearance grows, and the robot turns away on the spot (the env has no reverse).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from bioavoid.control import turn_radius_from_error
+from bioavoid.envs.hexapod import turn_to_steering
+
+__all__ = ["MOTION", "Expert", "expert_steering"]
+
+FloatArray = npt.NDArray[np.float64]
+
+#: Measured on ``HexapodArenaEnv`` defaults (tripod, CPG step 0.25 s, 5 s runs on
+#: training arena 0): steering |a| → (trunk speed m/s, yaw rate rad/s); a = 2|e|.
+MOTION: dict[float, tuple[float, float]] = {
+    0.0: (0.122, 0.0),
+    0.4: (0.065, math.radians(14.1)),
+    0.5: (0.058, math.radians(15.7)),
+    1.0: (0.039, math.radians(20.4)),
+}
+_CANDIDATES = (0.2, 0.3, 0.5)
+
+
+def _motion(abs_a: float) -> tuple[float, float]:
+    keys = sorted(MOTION)
+    v = float(np.interp(abs_a, keys, [MOTION[k][0] for k in keys]))
+    w = float(np.interp(abs_a, keys, [MOTION[k][1] for k in keys]))
+    return v, w
+
+
+def expert_steering(e: float) -> float:
+    """The env action for error e: turn_to_steering(Φ(e)) (seed 000 eq. (9))."""
+    if not math.isfinite(e):
+        raise ValueError(f"e: must be finite, got {e}")
+    return turn_to_steering(float(turn_radius_from_error(e)))
+
+
+class Expert:
+    """Ground-truth obstacle avoider; see the module docstring for the interface.
+
+    ``step(env)`` returns e ∈ [−0.5, 0.5] for the env's current state and updates
+    the memory and hysteresis; ``reset()`` clears both (call it after
+    ``env.reset``). ``last_clearance`` is the distance (m) from the trunk centre to
+    the nearest remembered obstacle point after the last step. The expert is
+    deterministic: the same env states give the same outputs.
+    """
+
+    def __init__(
+        self,
+        *,
+        n_rays: int = 73,
+        fan_deg: float = 72.0,
+        ray_height: float = 0.06,
+        ray_start: float = 0.34,
+        max_range: float = 2.5,
+        radius: float = 0.30,
+        horizon: float = 4.0,
+        trigger: float = 0.45,
+        release: float = 0.75,
+        memory_s: float = 10.0,
+    ) -> None:
+        if n_rays < 3:
+            raise ValueError(f"n_rays: need at least 3, got {n_rays}")
+        if not 0 < fan_deg <= 180:
+            raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
+        for name, val in (
+            ("ray_height", ray_height),
+            ("ray_start", ray_start),
+            ("max_range", max_range),
+            ("radius", radius),
+            ("horizon", horizon),
+            ("trigger", trigger),
+            ("release", release),
+            ("memory_s", memory_s),
+        ):
+            if not (math.isfinite(val) and val > 0):
+                raise ValueError(f"{name}: must be a positive finite number, got {val}")
+        if release < trigger:
+            raise ValueError(f"release: must be ≥ trigger ({trigger}), got {release}")
+        self.angles = np.radians(np.linspace(-fan_deg, fan_deg, int(n_rays)))
+        self.ray_height = float(ray_height)
+        self.ray_start = float(ray_start)
+        self.max_range = float(max_range)
+        self.radius = float(radius)
+        self.horizon = float(horizon)
+        self.trigger = float(trigger)
+        self.release = float(release)
+        self.memory_s = float(memory_s)
+        self._model_id: int | None = None
+        self._solid: npt.NDArray[np.bool_] = np.zeros(0, bool)
+        self._trunk = 0
+        self._geomid = np.zeros(1, np.int32)
+        self.reset()
+
+    # -- state -------------------------------------------------------------------
+    def reset(self) -> None:
+        """Forget the memory and the turning state (start of an episode)."""
+        self._memory: dict[tuple[int, int], tuple[float, float, float]] = {}
+        self._time = 0.0
+        self._turn = 0  # 0 straight, +1 turning right (e > 0), −1 left
+        self._clear_frames = 0
+        self.last_error = 0.0
+        self.last_clearance = math.inf
+
+    def _bind(self, model: mujoco.MjModel) -> None:
+        if self._model_id == id(model):
+            return
+        trunk = model.body("trunk").id
+        robot = np.zeros(model.nbody, bool)
+        for b in range(model.nbody):
+            c = b
+            while c > 0 and c != trunk:
+                c = int(model.body_parentid[c])
+            robot[b] = c == trunk
+        geom_robot = robot[model.geom_bodyid]
+        solid = ~geom_robot & (model.geom_contype != 0)
+        solid[model.geom("floor").id] = False
+        self._solid = solid
+        self._trunk = trunk
+        self._model_id = id(model)
+
+    # -- perception ----------------------------------------------------------------
+    def scan(self, model: mujoco.MjModel, data: mujoco.MjData) -> tuple[FloatArray, FloatArray]:
+        """Ray distances (m from the trunk centre, ``inf`` if nothing within range)
+        over :attr:`angles` (robot frame, positive = left), and the trunk pose
+        (x, y, yaw)."""
+        self._bind(model)
+        x, y = float(data.qpos[0]), float(data.qpos[1])
+        q = data.qpos[3:7]
+        yaw = math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
+        dist = np.full(len(self.angles), np.inf)
+        pnt = np.zeros(3)
+        vec = np.zeros(3)
+        for i, th in enumerate(self.angles):
+            c, s = math.cos(yaw + th), math.sin(yaw + th)
+            vec[:] = (c, s, 0.0)
+            travelled = self.ray_start
+            for _ in range(6):
+                pnt[:] = (x + travelled * c, y + travelled * s, self.ray_height)
+                r = mujoco.mj_ray(model, data, pnt, vec, None, 1, -1, self._geomid)
+                if r < 0 or travelled + r > self.max_range:
+                    break
+                g = int(self._geomid[0])
+                if self._solid[g]:
+                    dist[i] = travelled + r
+                    break
+                travelled += r + 1e-3
+        return dist, np.array([x, y, yaw])
+
+    def _remember(self, dist: FloatArray, pose: FloatArray, dt: float) -> FloatArray:
+        x, y, yaw = pose
+        self._time += dt
+        near = np.isfinite(dist) & (dist < 1.5)
+        px = x + dist[near] * np.cos(yaw + self.angles[near])
+        py = y + dist[near] * np.sin(yaw + self.angles[near])
+        for a, b in zip(px, py, strict=True):
+            self._memory[(round(a / 0.03), round(b / 0.03))] = (float(a), float(b), self._time)
+        cutoff = self._time - self.memory_s
+        stale = [k for k, v in self._memory.items() if v[2] < cutoff]
+        for k in stale:
+            del self._memory[k]
+        if not self._memory:
+            return np.zeros((0, 2))
+        pts = np.array([(v[0], v[1]) for v in self._memory.values()])
+        # Robot frame: x forward, y left.
+        dx, dy = pts[:, 0] - x, pts[:, 1] - y
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.stack([c * dx + s * dy, -s * dx + c * dy], axis=1)
+
+    # -- decision ------------------------------------------------------------------
+    def _corridor(self, pts: FloatArray, px: float, py: float, th: float) -> float:
+        """Free length ahead of the pose (px, py, th) in a corridor 2·radius wide."""
+        if len(pts) == 0:
+            return self.max_range
+        c, s = math.cos(th), math.sin(th)
+        dx, dy = pts[:, 0] - px, pts[:, 1] - py
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        block = (np.abs(ly) < self.radius) & (lx > 0)
+        if not block.any():
+            return self.max_range
+        return float(max(0.0, lx[block].min() - math.sqrt(max(0.0, self.radius**2))))
+
+    def _rollout(self, pts: FloatArray, e: float) -> tuple[float, float, float]:
+        """(time to contact, min clearance, corridor at the end) for a constant e."""
+        v, w = _motion(2.0 * abs(e))
+        w = -w if e > 0 else w  # e > 0: turn right, yaw decreasing
+        dt = 0.2
+        px = py = th = 0.0
+        t_contact = self.horizon
+        cmin = math.inf
+        for k in range(int(round(self.horizon / dt))):
+            if len(pts):
+                clear = float(np.sqrt(((pts - (px, py)) ** 2).sum(axis=1)).min())
+                cmin = min(cmin, clear)
+                if clear < self.radius and t_contact == self.horizon:
+                    t_contact = k * dt
+            px += v * dt * math.cos(th)
+            py += v * dt * math.sin(th)
+            th += w * dt
+        return t_contact, cmin, self._corridor(pts, px, py, th)
+
+    def _score(self, pts: FloatArray, e: float) -> float:
+        t, cmin, corridor = self._rollout(pts, e)
+        clear_now = self.last_clearance
+        grow = min(cmin, 1.0) - min(clear_now, 1.0) if math.isfinite(clear_now) else 0.0
+        return t / self.horizon + 0.5 * min(corridor, 1.5) / 1.5 + 0.5 * grow - 0.02 * abs(e)
+
+    def _best_turn(self, pts: FloatArray, side: int) -> tuple[float, float]:
+        best = (-math.inf, 0.0)
+        for mag in _CANDIDATES:
+            e = side * mag
+            sc = self._score(pts, e)
+            if sc > best[0]:
+                best = (sc, e)
+        return best
+
+    def step(self, env: Any, dt: float | None = None) -> float:
+        """The expert's e for the env's current state (privileged: reads
+        ``env.unwrapped.model`` / ``.data``). ``dt`` is the time since the last step
+        (default the env's ``frame_dt``)."""
+        raw = getattr(env, "unwrapped", env)
+        model, data = getattr(raw, "model", None), getattr(raw, "data", None)
+        if not isinstance(model, mujoco.MjModel) or not isinstance(data, mujoco.MjData):
+            raise TypeError("env: expected a HexapodArenaEnv (with .model and .data)")
+        step_dt = float(getattr(raw, "frame_dt", 0.05) if dt is None else dt)
+        dist, pose = self.scan(model, data)
+        pts = self._remember(dist, pose, step_dt)
+        self.last_clearance = (
+            float(np.sqrt((pts**2).sum(axis=1)).min()) if len(pts) else math.inf
+        )
+        ahead = self._corridor(pts, 0.0, 0.0, 0.0)
+        if self._turn == 0:
+            if ahead >= self.trigger and self.last_clearance >= self.radius:
+                self.last_error = 0.0
+                return 0.0
+            right, left = self._best_turn(pts, +1), self._best_turn(pts, -1)
+            self._turn = +1 if right[0] >= left[0] else -1
+            self._clear_frames = 0
+            self.last_error = right[1] if self._turn > 0 else left[1]
+            return self.last_error
+        # Turning: release once the corridor is clearly free, on several frames.
+        if ahead >= self.release and self.last_clearance >= self.radius:
+            self._clear_frames += 1
+            if self._clear_frames >= 3:
+                self._turn = 0
+                self.last_error = 0.0
+                return 0.0
+        else:
+            self._clear_frames = 0
+        keep = self._best_turn(pts, self._turn)
+        other = self._best_turn(pts, -self._turn)
+        if other[0] > keep[0] + 0.4:
+            self._turn = -self._turn
+            keep = other
+        self.last_error = float(np.clip(keep[1], -0.5, 0.5))
+        return self.last_error
+
+    @staticmethod
+    def steering(e: float) -> float:
+        """The env action for e (see :func:`expert_steering`)."""
+        return expert_steering(e)
