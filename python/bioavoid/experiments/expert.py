@@ -274,9 +274,7 @@ class Expert:
         step_dt = float(getattr(raw, "frame_dt", 0.05) if dt is None else dt)
         dist, pose = self.scan(model, data)
         pts = self._remember(dist, pose, step_dt)
-        self.last_clearance = (
-            float(np.sqrt((pts**2).sum(axis=1)).min()) if len(pts) else math.inf
-        )
+        self.last_clearance = float(np.sqrt((pts**2).sum(axis=1)).min()) if len(pts) else math.inf
         ahead = self._corridor(pts, 0.0, 0.0, 0.0)
         if self._turn == 0:
             if ahead >= self.trigger and self.last_clearance >= self.radius:

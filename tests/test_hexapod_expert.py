@@ -1,0 +1,147 @@
+"""The seed 000 hexapod expert (§4.1's manual guidance), the expert-guided data
+collection and `bioavoid train hexapod`."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+pytest.importorskip("gymnasium")
+
+from bioavoid import Lstm  # noqa: E402
+from bioavoid.cli import main  # noqa: E402
+from bioavoid.envs.arena import hexapod_xml_path  # noqa: E402
+from bioavoid.experiments.collect import FIELDS, collect, split_samples  # noqa: E402
+from bioavoid.experiments.expert import Expert, expert_steering  # noqa: E402
+from bioavoid.experiments.weights import weights_path  # noqa: E402
+
+
+class _Scene:
+    """The robot standing at the origin facing +x, with boxes at given places."""
+
+    frame_dt = 0.05
+
+    def __init__(self, boxes: list[tuple[float, float]]) -> None:
+        spec = mujoco.MjSpec.from_file(str(hexapod_xml_path()))
+        floor = spec.worldbody.add_geom()
+        floor.name = "floor"
+        floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+        floor.size = [5, 5, 0.1]
+        floor.contype, floor.conaffinity = 1, 2
+        for k, (x, y) in enumerate(boxes):
+            g = spec.worldbody.add_geom()
+            g.name = f"box{k}"
+            g.type = mujoco.mjtGeom.mjGEOM_BOX
+            g.pos = [x, y, 0.15]
+            g.size = [0.12, 0.12, 0.15]
+            g.contype, g.conaffinity = 1, 2
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("stand").id)
+        self.data.qpos[0:3] = [0.0, 0.0, 0.11]
+        self.data.qpos[3:7] = [1.0, 0.0, 0.0, 0.0]
+        mujoco.mj_forward(self.model, self.data)
+
+
+def test_expert_turns_away_from_an_obstacle_on_one_side() -> None:
+    left = Expert()
+    e_left = left.step(_Scene([(0.65, 0.18)]))  # box ahead, a little to the left
+    right = Expert()
+    e_right = right.step(_Scene([(0.65, -0.18)]))
+    assert e_left >= 0.2, f"obstacle on the left must give e ≥ 0.2 (turn right), got {e_left}"
+    assert e_right <= -0.2, f"obstacle on the right must give e ≤ −0.2, got {e_right}"
+    # The steering follows eq. (9): a = turn_to_steering(Φ(e)) = 2e, positive = right.
+    assert expert_steering(e_left) == pytest.approx(2 * e_left)
+    assert expert_steering(e_right) < 0
+    assert expert_steering(0.1) == 0.0
+    # Nothing in the way: straight.
+    assert Expert().step(_Scene([(2.0, 1.5)])) == 0.0
+    # Far to the side, outside the corridor: straight too.
+    assert Expert().step(_Scene([(0.4, 0.9)])) == 0.0
+
+
+def test_expert_sees_the_box_with_its_rays() -> None:
+    scene = _Scene([(0.65, 0.0)])
+    dist, pose = Expert().scan(scene.model, scene.data)
+    ahead = dist[len(dist) // 2]
+    assert ahead == pytest.approx(0.65 - 0.12, abs=0.02)  # front face of the box
+    assert np.isinf(dist[0]) and np.isinf(dist[-1])  # nothing at ±72°, not its own legs
+    assert pose[2] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_expert_outputs_stay_in_eq9_range_in_an_arena() -> None:
+    trajectory = collect(1, 200, seed=3, workers=1, lgmd=False, progress=False)[0]
+    e = trajectory.arrays["e"]
+    assert np.all(np.abs(e) <= 0.5)
+    assert np.all((e == 0.0) | (np.abs(e) >= 0.2))  # straight, or a turn of eq. (9)
+
+
+def test_collector_shapes_keys_and_determinism() -> None:
+    a = collect(2, 80, seed=1, workers=1, progress=False)
+    b = collect(2, 80, seed=1, workers=2, progress=False)
+    assert [t.arena_seed for t in a] == [1000, 1001]
+    assert all(t.family == "train" for t in a)
+    for ta, tb in zip(a, b, strict=True):
+        assert len(ta) == 40
+        assert set(ta.arrays) == set(FIELDS)
+        assert ta.inputs.shape == (40, 2) and ta.targets.shape == (40, 1)
+        for f in FIELDS:
+            np.testing.assert_array_equal(ta.arrays[f], tb.arrays[f], err_msg=f)
+        u = ta.inputs[1:]
+        assert np.all((u >= 0.5) & (u <= 1.0))  # LGMD outputs, eq. (8)
+        np.testing.assert_allclose(ta.targets[:, 0], ta.arrays["e"] + 0.5)
+    assert not np.array_equal(a[0].arrays["x"], a[1].arrays["x"])  # distinct arenas
+    assert split_samples(22530, 10) == [2253] * 10
+    assert split_samples(7, 3) == [3, 2, 2]
+    with pytest.raises(ValueError, match="samples"):
+        split_samples(3, 2)
+    with pytest.raises(ValueError, match="workers"):
+        collect(1, 10, workers=0)
+
+
+def test_train_hexapod_help(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as info:
+        main(["train", "hexapod", "--help"])
+    assert info.value.code == 0
+    out = capsys.readouterr().out
+    for flag in ("--out", "--seed", "--trajectories", "--samples", "--workers", "--iterations"):
+        assert flag in out
+    assert "--weights" in out
+
+
+def test_train_hexapod_tiny_writes_loadable_weights(tmp_path: Path) -> None:
+    out = tmp_path / "report"
+    weights = tmp_path / "w" / "lstm.npz"
+    argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60"]
+    argv += ["--iterations", "3", "--workers", "1", "--weights", str(weights), "--no-progress"]
+    assert main(argv) == 0
+    model = Lstm.load(weights)
+    assert (model.input_size, model.hidden_size, model.output_size) == (2, 16, 1)
+    assert model.head_activation == "sigmoid"
+    report = json.loads((out / "train_report.json").read_text())
+    assert report["samples"] == 60 and report["arenas"] == [0, 1]
+    assert len(report["lstm"]) and math.isfinite(report["lstm"]["final_loss"])
+    assert (out / "loss.png").stat().st_size > 0
+    assert (out / "trajectories.npz").is_file()
+
+
+def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
+    assert "--trajectories" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2
+    assert "--samples" in capsys.readouterr().err
+
+
+def test_shipped_weights_are_found_and_load() -> None:
+    path = weights_path()
+    model = Lstm.load(path)
+    assert (model.input_size, model.hidden_size, model.output_size) == (2, 16, 1)
+    with pytest.raises(FileNotFoundError, match="bioavoid train hexapod"):
+        weights_path("no_such_weights.npz")
+    with pytest.raises(ValueError, match="name"):
+        weights_path("../x.npz")
