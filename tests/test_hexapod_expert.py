@@ -125,7 +125,10 @@ def test_train_hexapod_tiny_writes_loadable_weights(tmp_path: Path) -> None:
     assert model.head_activation == "sigmoid"
     report = json.loads((out / "train_report.json").read_text())
     assert report["samples"] == 60 and report["arenas"] == [0, 1]
-    assert len(report["lstm"]) and math.isfinite(report["lstm"]["final_loss"])
+    assert math.isfinite(report["lstm"]["final_loss"])
+    # Default validation split 0.2 holds out one of the two trajectories.
+    assert len(report["lstm"]["validation_arenas"]) == 1
+    assert math.isfinite(report["lstm"]["validation_loss"])
     assert (out / "loss.png").stat().st_size > 0
     assert (out / "trajectories.npz").is_file()
 

@@ -78,12 +78,20 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     h.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     h.add_argument("--iterations", type=int, default=1000, help="Adam steps (1000)")
     h.add_argument("--hidden", type=int, default=16, help="hidden size (16)")
-    h.add_argument("--lr", type=float, default=1e-2, help="Adam learning rate (0.01)")
+    # Measured on the 22530-sample data (2026-12-12): lr 0.01 leaves the loss within
+    # 4 % of the mean-target baseline after 1000 steps; lr 0.03 without clipping
+    # reaches 24 % below it and then diverges; lr 0.03 with norm clip 0.05 descends
+    # steadily (train 37 %, validation 25 % below the baseline).
+    h.add_argument("--lr", type=float, default=3e-2, help="Adam learning rate (0.03)")
+    h.add_argument("--clip-norm", type=float, default=0.05, help="gradient global-norm clip (0.05)")
     h.add_argument(
         "--validation",
         type=float,
-        default=0.0,
-        help="fraction of trajectories held out for validation (0: train on all, as the seed)",
+        default=0.2,
+        help=(
+            "fraction of trajectories held out; the weights of the best validation loss "
+            "are kept (0.2; 0 trains on all, as the seed did)"
+        ),
     )
     h.add_argument(
         "--weights",
@@ -248,8 +256,10 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             f"--samples: need at least 2 per trajectory ({2 * args.trajectories}), "
             f"got {args.samples}"
         )
+    if not 0.0 <= args.validation < 1.0:
+        raise CliError(f"--validation: expected a fraction in [0, 1), got {args.validation}")
     if args.validation > 0 and args.trajectories < 2:
-        raise CliError("--validation: a held-out split needs --trajectories ≥ 2")
+        raise CliError("--validation: a held-out split needs --trajectories ≥ 2 (or pass 0)")
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
     except ValueError as exc:
@@ -281,6 +291,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             seed=args.seed,
             head_activation="sigmoid",
             validation=args.validation,
+            clip_norm=args.clip_norm if args.clip_norm and args.clip_norm > 0 else None,
             progress=not args.no_progress,
         )
     except (ValueError, TypeError, FloatingPointError) as exc:
@@ -326,6 +337,8 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             "hidden": args.hidden,
             "iterations": args.iterations,
             "lr": args.lr,
+            "clip_norm": args.clip_norm,
+            "validation_fraction": args.validation,
             "initial_loss": float(history.loss[0]),
             "final_loss": float(history.loss[-1]),
             "best_iteration": history.best_iteration,
