@@ -16,7 +16,7 @@ pytest.importorskip("gymnasium")
 from bioavoid import Lstm  # noqa: E402
 from bioavoid.cli import main  # noqa: E402
 from bioavoid.envs.arena import hexapod_xml_path  # noqa: E402
-from bioavoid.experiments.collect import FIELDS, collect, split_samples  # noqa: E402
+from bioavoid.experiments.collect import FIELDS, collect, run_expert, split_samples  # noqa: E402
 from bioavoid.experiments.expert import Expert, expert_steering  # noqa: E402
 from bioavoid.experiments.weights import weights_path  # noqa: E402
 
@@ -148,3 +148,14 @@ def test_shipped_weights_are_found_and_load() -> None:
         weights_path("no_such_weights.npz")
     with pytest.raises(ValueError, match="name"):
         weights_path("../x.npz")
+
+
+def test_learner_in_the_loop_collection_is_deterministic() -> None:
+    # DAgger-style data: the shipped LSTM steers, the expert's e is recorded.
+    a = run_expert(5, 30, seed=2, learner=weights_path(), beta=0.0)
+    b = run_expert(5, 30, seed=2, learner=weights_path(), beta=0.0)
+    assert len(a) == 30 and set(a.arrays) == set(FIELDS)
+    for f in FIELDS:
+        np.testing.assert_array_equal(a.arrays[f], b.arrays[f], err_msg=f)
+    with pytest.raises(ValueError, match="beta"):
+        run_expert(5, 3, learner=weights_path(), beta=1.5)

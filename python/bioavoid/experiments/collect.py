@@ -95,11 +95,18 @@ def run_expert(
     seed: int = 0,
     lgmd: bool = True,
     expert_kwargs: dict[str, Any] | None = None,
+    learner: str | os.PathLike[str] | None = None,
+    beta: float = 0.5,
 ) -> Trajectory:
     """Walk ``n_samples`` camera frames of one arena under the expert.
 
     ``lgmd=False`` skips the LGMD (u_left = u_right = NaN), for measuring the
-    expert alone. ``seed`` goes to ``env.reset`` (the env itself is deterministic).
+    expert alone. ``seed`` goes to ``env.reset`` (the env itself is deterministic)
+    and, with ``learner``, to the mixing draws.
+
+    ``learner`` (an LSTM weights file) collects DAgger-style data (Ross et al.
+    2011): on each frame the expert steers with probability ``beta``, the LSTM
+    controller otherwise, and the expert's e is recorded either way.
     """
     from bioavoid import BinocularLgmd, LgmdParams
     from bioavoid.envs.hexapod import HexapodArenaEnv
@@ -113,6 +120,17 @@ def run_expert(
         expert = Expert(**(expert_kwargs or {}))
         expert.reset()
         det = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10) if lgmd else None
+        ctl = None
+        if learner is not None:
+            from bioavoid.control import LstmController
+            from bioavoid.envs.hexapod import turn_to_steering
+
+            if not 0.0 <= beta <= 1.0:
+                raise ValueError(f"beta: expected a probability in [0, 1], got {beta}")
+            if det is None:
+                raise ValueError("learner: needs the LGMD (lgmd=True)")
+            ctl = LstmController.load(learner)
+            rng = np.random.default_rng([seed, arena_seed])
         rec = {f: np.zeros(n_samples) for f in FIELDS}
         rec["collision"] = np.zeros(n_samples, bool)
         action = np.zeros(1, np.float32)
@@ -135,6 +153,10 @@ def run_expert(
             ):
                 rec[f][t] = v
             action[0] = expert.steering(e)
+            if ctl is not None:
+                learner_a = turn_to_steering(ctl.step(ul, ur))
+                if rng.random() >= beta:
+                    action[0] = learner_a
             obs, _, terminated, _, info = env.step(action)
             rec["collision"][t] = bool(info["collision"])
             if terminated:  # on its back: keep what was walked

@@ -41,6 +41,13 @@ turning it keeps the direction it chose until the corridor is free for
 the other side scores clearly better. Touching an obstacle (any point inside
 ``radius``) is recovered the same way: the lookahead prefers the turn whose
 clearance grows, and the robot turns away on the spot (the env has no reverse).
+
+Measured (2026-12-12, env defaults, from each arena's start): evaluation arenas
+0–9, 120 s each: 126.6 m walked, 0 collisions (0 per 100 m); training arenas 0–9
+during ``bioavoid train hexapod``: 120.2 m, 0 collisions
+(``python -m bioavoid.experiments.quick_check expert --arenas 0 … 9 --seconds 120``).
+In the training data its turns come in 108 bursts (median 1.15 s, 10–90 % 0.25–5.2 s),
+14–26 % of the frames per trajectory.
 """
 
 from __future__ import annotations
