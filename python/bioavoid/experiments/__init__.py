@@ -1,1 +1,2 @@
-"""Experiments: the seed 000 trials, the continuous crawl and their runner."""
+"""Experiments on the seed 000 hexapod: the expert, data collection, the trials,
+the continuous crawl and their runner."""
