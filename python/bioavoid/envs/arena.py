@@ -9,8 +9,8 @@ Training and evaluation layouts come from disjoint seed ranges: ``family="train"
 maps seed k to layout k, ``family="eval"`` to layout EVAL_OFFSET + k, so no
 evaluation layout is ever one used to collect training data.
 
-Status: groundwork for the seed 000 closed-loop issue (the robot stands and the
-camera renders; walking arrives with the gait integration).
+The walker is driven by :class:`bioavoid.HexapodGait` through
+:mod:`bioavoid.envs.hexapod`.
 """
 
 from __future__ import annotations

@@ -21,8 +21,8 @@ contacts between robot and obstacle or wall geoms, a new one only after
 ``COLLISION_GAP`` = 1 s without contact) and the nearest-obstacle
 distance (from the trunk centre to the closest obstacle footprint or wall).
 
-Status: groundwork for the seed 000 closed-loop issue — controllers, expert,
-training and the experiment runner are not here yet.
+The controllers, the expert, training (`bioavoid train hexapod`) and the trial
+runner (`bioavoid run`) live in :mod:`bioavoid.experiments`.
 """
 
 from __future__ import annotations
