@@ -38,6 +38,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 
 from bioavoid._core import HexapodGait
+from bioavoid.control import STRAIGHT_MM
 from bioavoid.envs.arena import Arena, build_arena
 
 __all__ = ["MIN_TURN_MM", "HexapodArenaEnv", "steering_to_turn", "turn_to_steering"]
@@ -45,7 +46,7 @@ __all__ = ["MIN_TURN_MM", "HexapodArenaEnv", "steering_to_turn", "turn_to_steeri
 #: Tightest turn (mm): seed 000 eq. (9) at |e| = 0.5.
 MIN_TURN_MM = 100.0
 #: |turn| at or beyond this is straight walking (seed 000 eq. (9)).
-STRAIGHT_TURN_MM = 10000.0
+STRAIGHT_TURN_MM = STRAIGHT_MM
 HEIGHT, WIDTH = 144, 176
 #: Seconds without robot–obstacle contact before a new contact counts as a new collision.
 COLLISION_GAP = 1.0
