@@ -334,21 +334,11 @@ impl PyLstm {
     ) -> PyResult<f64> {
         let kind = parse_loss(loss)?;
         let (xs, ts) = self.training_data(inputs, targets)?;
-        let (xv, tv): (Vec<_>, Vec<_>) = (
-            xs.iter().map(FloatArg::values).collect(),
-            ts.iter().map(FloatArg::values).collect(),
-        );
-        let seqs: Vec<core::Sequence<'_>> = xv
-            .iter()
-            .zip(&tv)
-            .map(|(x, t)| core::Sequence {
-                inputs: x,
-                targets: t,
-            })
-            .collect();
         let (model, bptt) = (&self.inner, &mut self.bptt);
-        py.detach(|| bptt.loss(model, &seqs, kind, parallel))
-            .map_err(value_error)
+        with_sequences(&xs, &ts, |seqs| {
+            py.detach(|| bptt.loss(model, seqs, kind, parallel))
+                .map_err(value_error)
+        })
     }
 
     /// Mean loss and its gradient (flat, like `parameters()`) by BPTT over whole sequences.
@@ -363,23 +353,12 @@ impl PyLstm {
     ) -> PyResult<(f64, Bound<'py, PyArray1<f64>>)> {
         let kind = parse_loss(loss)?;
         let (xs, ts) = self.training_data(inputs, targets)?;
-        let (xv, tv): (Vec<_>, Vec<_>) = (
-            xs.iter().map(FloatArg::values).collect(),
-            ts.iter().map(FloatArg::values).collect(),
-        );
-        let seqs: Vec<core::Sequence<'_>> = xv
-            .iter()
-            .zip(&tv)
-            .map(|(x, t)| core::Sequence {
-                inputs: x,
-                targets: t,
-            })
-            .collect();
         let mut grad = vec![0.0; self.inner.shape().n_params()];
         let (model, bptt) = (&self.inner, &mut self.bptt);
-        let l = py
-            .detach(|| bptt.loss_and_grad(model, &seqs, kind, &mut grad, parallel))
-            .map_err(value_error)?;
+        let l = with_sequences(&xs, &ts, |seqs| {
+            py.detach(|| bptt.loss_and_grad(model, seqs, kind, &mut grad, parallel))
+                .map_err(value_error)
+        })?;
         Ok((l, grad.into_pyarray(py)))
     }
 
@@ -442,4 +421,25 @@ impl PyLstm {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyLstm>()?;
     Ok(())
+}
+
+/// Pair borrowed input and target arrays into the core's training sequences.
+fn with_sequences<R>(
+    inputs: &[FloatArg<'_>],
+    targets: &[FloatArg<'_>],
+    f: impl FnOnce(&[core::Sequence<'_>]) -> R,
+) -> R {
+    let (xv, tv): (Vec<_>, Vec<_>) = (
+        inputs.iter().map(FloatArg::values).collect(),
+        targets.iter().map(FloatArg::values).collect(),
+    );
+    let seqs: Vec<core::Sequence<'_>> = xv
+        .iter()
+        .zip(&tv)
+        .map(|(x, t)| core::Sequence {
+            inputs: x,
+            targets: t,
+        })
+        .collect();
+    f(&seqs)
 }
