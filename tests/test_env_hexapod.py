@@ -96,3 +96,88 @@ def test_robot_walks_and_positive_steering_turns_right() -> None:
     assert abs(straight) < 0.1
     assert right < 0.5 * yaw_rate * seconds < 0
     assert left > -0.5 * yaw_rate * seconds > 0
+
+
+def test_start_pose_option_places_the_standing_robot() -> None:
+    env = HexapodArenaEnv(arena_seed=2)
+    hx, hy = env.arena.half_size
+    pose = (0.9, -1.1, 2.5)
+    a, info = env.reset(seed=0, options={"start_pose": pose})
+    assert info["pose"] == pytest.approx(pose, abs=1e-12)
+    assert env.data.qpos[2] == pytest.approx(0.11)
+    assert np.all(env.data.qvel == 0.0)
+    b, info_b = env.reset(seed=0, options={"start_pose": np.array(pose)})
+    np.testing.assert_array_equal(a, b)
+    assert info_b == info
+    # Without the option the robot is back at the arena's start.
+    _, info_c = env.reset(seed=0)
+    assert info_c["pose"] == pytest.approx(env.arena.start, abs=1e-12)
+    # The arena_seed option applies first: the pose is checked against the new walls.
+    _, info_d = env.reset(options={"arena_seed": 3, "start_pose": (0.5, 0.5, 0.0)})
+    assert info_d["arena_seed"] == 3 and info_d["pose"][:2] == pytest.approx((0.5, 0.5))
+    for bad in (
+        (1.0, 2.0),
+        (0.0, 0.0, 0.0, 0.0),
+        "xyz",
+        (0.0, math.nan, 0.0),
+        (0.0, 0.0, math.inf),
+        (0.0, "1", 0.0),
+        (True, 0.0, 0.0),
+        (hx + 1.0, 0.0, 0.0),
+        (0.0, -hy, 0.0),  # on the wall's centre plane
+        5.0,
+    ):
+        with pytest.raises(ValueError, match=r"options\['start_pose'\]"):
+            env.reset(options={"start_pose": bad})
+    env.close()
+
+
+def _geom_xy(env: HexapodArenaEnv, name: str) -> tuple[float, float, float]:
+    """Centre (x, y) and yaw of a world geom, from the model's pose."""
+    g = env.model.geom(name)
+    w, _, _, z = g.quat
+    return float(g.pos[0]), float(g.pos[1]), 2 * math.atan2(z, w)
+
+
+def test_nearest_obstacle_is_the_distance_to_a_box_and_a_wall() -> None:
+    env = HexapodArenaEnv(arena_seed=2)
+    box = next(o for o in env.arena.obstacles if o.kind == "box")
+    cx, cy, th = _geom_xy(env, box.geoms[0])
+    half = float(env.model.geom(box.geoms[0]).size[0])
+    assert abs(math.remainder(th, math.pi / 2)) > 0.05  # a genuinely rotated box
+    c, s = math.cos(th), math.sin(th)
+
+    def at(lx: float, ly: float) -> float:
+        x, y = cx + c * lx - s * ly, cy + s * lx + c * ly
+        _, info = env.reset(options={"start_pose": (x, y, 0.3)})
+        # Nothing else is within 0.8 m of the box's bounding circle.
+        others = [o for o in env.arena.obstacles if o is not box]
+        assert min(math.hypot(x - o.x, y - o.y) - o.radius for o in others) > 0.8
+        return info["nearest_obstacle"]
+
+    assert at(half + 0.4, 0.1) == pytest.approx(0.4, abs=1e-9)  # off a face
+    assert at(-0.05, -(half + 0.25)) == pytest.approx(0.25, abs=1e-9)
+    assert at(half + 0.3, half + 0.4) == pytest.approx(0.5, abs=1e-9)  # off a corner
+    assert at(0.02, 0.0) == pytest.approx(-(half - 0.02), abs=1e-9)  # inside: negative
+    # Walls count by their inner face (the east wall is 0.05 m thick each side).
+    hx, _ = env.arena.half_size
+    _, info = env.reset(options={"start_pose": (hx - 0.05 - 0.35, -0.9, 0.0)})
+    far = [math.hypot(hx - 0.4 - o.x, -0.9 - o.y) - o.radius for o in env.arena.obstacles]
+    assert min(far) > 0.35
+    assert info["nearest_obstacle"] == pytest.approx(0.35, abs=1e-9)
+    env.close()
+
+
+def test_nearest_obstacle_under_a_table_is_to_its_nearest_leg() -> None:
+    env = HexapodArenaEnv(arena_seed=2)
+    table = next(o for o in env.arena.obstacles if o.kind == "table")
+    legs = [_geom_xy(env, g)[:2] for g in table.geoms if "_leg" in g]
+    assert len(legs) == 4
+    for dx, dy in ((0.0, 0.0), (0.12, -0.07), (-0.2, 0.1)):
+        x, y = table.x + dx, table.y + dy
+        _, info = env.reset(options={"start_pose": (x, y, 1.0)})
+        expected = min(math.hypot(x - lx, y - ly) for lx, ly in legs) - 0.02  # leg radius
+        # Under the top (inside its footprint), yet the distance is to a leg, not ≤ 0.
+        assert expected > 0.1
+        assert info["nearest_obstacle"] == pytest.approx(expected, abs=1e-9)
+    env.close()

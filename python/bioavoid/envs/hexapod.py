@@ -18,8 +18,23 @@ Reward (the seed defines none; this is for RL users): metres walked this step
 minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the path
 length walked, the collision flag of this step, the collision count (new
 contacts between robot and obstacle or wall geoms, a new one only after
-``COLLISION_GAP`` = 1 s without contact) and the nearest-obstacle
-distance (from the trunk centre to the closest obstacle footprint or wall).
+``COLLISION_GAP`` = 1 s without contact) and ``nearest_obstacle``.
+
+``nearest_obstacle`` (m) is the horizontal (x, y) distance from the trunk centre
+to the closest collidable obstacle or wall geom that reaches below
+``ROBOT_TOP_M`` = 0.2 m, the robot's top height: geoms the walker can pass under
+(table tops at 0.73 m, chair seats and backs) are left out, so under a table the
+distance is to its nearest leg. Each geom counts by its footprint: boxes as
+rectangles rotated by their yaw, cylinders, capsules and spheres as circles of
+their radius (vertical axes assumed, as in :mod:`bioavoid.envs.arena`), any other
+type as its bounding circle. Walls count by their inner faces. The distance is
+negative (minus the depth to the nearest edge) when the centre is inside a
+footprint.
+
+``reset`` options: ``arena_seed`` (rebuild on another layout), ``gait_period``,
+and ``start_pose`` = (x, y, yaw) (m, m, rad) to start there instead of at
+``arena.start``: the standing keyframe at the usual trunk height, the centre
+strictly inside the walls' inner faces.
 
 The controllers, the expert, training (`bioavoid train hexapod`) and the trial
 runner (`bioavoid run`) live in :mod:`bioavoid.experiments`.
@@ -41,7 +56,13 @@ from bioavoid._core import HexapodGait
 from bioavoid.control import STRAIGHT_MM
 from bioavoid.envs.arena import Arena, build_arena
 
-__all__ = ["MIN_TURN_MM", "HexapodArenaEnv", "steering_to_turn", "turn_to_steering"]
+__all__ = [
+    "MIN_TURN_MM",
+    "ROBOT_TOP_M",
+    "HexapodArenaEnv",
+    "steering_to_turn",
+    "turn_to_steering",
+]
 
 #: Tightest turn (mm): seed 000 eq. (9) at |e| = 0.5.
 MIN_TURN_MM = 100.0
@@ -50,6 +71,13 @@ STRAIGHT_TURN_MM = STRAIGHT_MM
 HEIGHT, WIDTH = 144, 176
 #: Seconds without robot–obstacle contact before a new contact counts as a new collision.
 COLLISION_GAP = 1.0
+#: Height (m) of the robot's top (camera mount ≈ 0.17 m standing, plus gait bob):
+#: obstacle geoms entirely above it do not count for ``nearest_obstacle``.
+ROBOT_TOP_M = 0.2
+#: Trunk height (m) at reset (the standing keyframe's feet on the floor).
+START_HEIGHT_M = 0.11
+_G = mujoco.mjtGeom
+_CIRCLES = (int(_G.mjGEOM_CYLINDER), int(_G.mjGEOM_CAPSULE), int(_G.mjGEOM_SPHERE))
 
 
 def turn_to_steering(turn_mm: float) -> float:
@@ -71,6 +99,21 @@ def steering_to_turn(action: float) -> float:
     if abs(action) * STRAIGHT_TURN_MM <= MIN_TURN_MM:
         return STRAIGHT_TURN_MM
     return MIN_TURN_MM / action
+
+
+def _check_pose(pose: Any) -> tuple[float, float, float]:
+    """(x, y, yaw) as three finite floats, else ValueError naming the option."""
+    name = "options['start_pose']"
+    if isinstance(pose, str | bytes) or not hasattr(pose, "__len__") or len(pose) != 3:
+        raise ValueError(f"{name}: expected (x, y, yaw), got {pose!r}")
+    out = []
+    for v in pose:
+        if isinstance(v, bool | np.bool_) or not isinstance(v, int | float | np.number):
+            raise ValueError(f"{name}: expected three numbers, got {pose!r}")
+        if not math.isfinite(float(v)):
+            raise ValueError(f"{name}: must be finite, got {pose!r}")
+        out.append(float(v))
+    return out[0], out[1], out[2]
 
 
 class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
@@ -126,6 +169,12 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         floor = m.geom("floor").id
         self._obstacle_geom = ~self._robot_geom & (m.geom_contype != 0)
         self._obstacle_geom[floor] = False
+        self._near_setup()
+        walls = [m.geom(n) for n in ("wall_e", "wall_n")]
+        self._inner = (
+            self.arena.half_size[0] - float(walls[0].size[0]),
+            self.arena.half_size[1] - float(walls[1].size[1]),
+        )
         self._tick = self.cpg_step / self.substeps
         self._physics_per_tick = max(1, round(self._tick / m.opt.timestep))
         self._ticks_per_frame = max(1, round(1.0 / (self.camera_rate * self._tick)))
@@ -147,11 +196,21 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         options = dict(options or {})
         arena_seed = int(options.pop("arena_seed", self._arena_seed))
         period = int(options.pop("gait_period", self.gait_period))
+        pose = options.pop("start_pose", None)
         if options:
             raise ValueError(f"options: unknown keys {sorted(options)}")
+        if pose is not None:
+            pose = _check_pose(pose)
         if arena_seed != self._arena_seed:
             self._arena_seed = arena_seed
             self._build(arena_seed)
+        if pose is not None:
+            ix, iy = self._inner
+            if not (abs(pose[0]) < ix and abs(pose[1]) < iy):
+                raise ValueError(
+                    f"options['start_pose']: (x, y) must be inside the walls, |x| < {ix:.3f}"
+                    f" and |y| < {iy:.3f} m, got ({pose[0]}, {pose[1]})"
+                )
         if period != self.gait_period:
             self.gait_period = period
         self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
@@ -160,8 +219,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             self._gait.run(self.substeps * 50)
         m, d = self.model, self.data
         mujoco.mj_resetDataKeyframe(m, d, m.key("stand").id)
-        x, y, yaw = self.arena.start
-        d.qpos[0:3] = [x, y, 0.11]
+        x, y, yaw = self.arena.start if pose is None else pose
+        d.qpos[0:3] = [x, y, START_HEIGHT_M]
         d.qpos[3:7] = [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
         d.ctrl[:] = self._gait.joint_angles().reshape(-1)
         mujoco.mj_forward(m, d)
@@ -237,12 +296,55 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
                 return True
         return False
 
+    def _near_setup(self) -> None:
+        """Precompute for ``nearest_obstacle``: the obstacle geoms that reach below
+        ROBOT_TOP_M (the arena's obstacles sit on the world body, so this is fixed per
+        model), their footprint kind, box half sizes and circle radii."""
+        m = self.model
+        scratch = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, scratch)
+        ids = np.flatnonzero(self._obstacle_geom)
+        rot = scratch.geom_xmat[ids].reshape(-1, 3, 3)
+        size, types = m.geom_size[ids], m.geom_type[ids]
+        box = types == int(_G.mjGEOM_BOX)
+        circle = np.isin(types, _CIRCLES)
+        # Vertical half extent: boxes Σ_j |R_zj| size_j; vertical-axis circles by their
+        # half height (capsules plus the cap); any other type by its bounding radius.
+        half_z = np.select(
+            [box, types == int(_G.mjGEOM_CAPSULE), types == int(_G.mjGEOM_SPHERE), circle],
+            [
+                np.einsum("nj,nj->n", np.abs(rot[:, 2, :]), size),
+                size[:, 1] + size[:, 0],
+                size[:, 0],
+                size[:, 1],
+            ],
+            m.geom_rbound[ids],
+        )
+        low = scratch.geom_xpos[ids, 2] - half_z < ROBOT_TOP_M
+        self._near_ids = ids[low]
+        self._near_box = box[low]
+        self._near_half = size[low, :2].copy()  # box half sizes along its x and y
+        radius = np.where(circle, size[:, 0], m.geom_rbound[ids])
+        self._near_radius = radius[low]  # unused for boxes
+
     def _nearest_obstacle(self) -> float:
-        x, y = self.data.qpos[0], self.data.qpos[1]
-        hx, hy = self.arena.half_size
-        walls = min(hx - abs(x), hy - abs(y))
-        footprints = [math.hypot(x - o.x, y - o.y) - o.radius for o in self.arena.obstacles]
-        return float(min([walls, *footprints]))
+        """Horizontal distance from the trunk centre to the nearest low obstacle or wall
+        footprint (class docstring), negative inside one; inf if there is none."""
+        ids = self._near_ids
+        if ids.size == 0:
+            return math.inf
+        d = self.data
+        rel = d.qpos[0:2] - d.geom_xpos[ids, :2]
+        rot = d.geom_xmat[ids].reshape(-1, 3, 3)
+        # Boxes: the point in the box frame (the horizontal parts of its x and y axes).
+        local = np.stack(
+            [np.einsum("ni,ni->n", rel, rot[:, :2, 0]), np.einsum("ni,ni->n", rel, rot[:, :2, 1])],
+            axis=1,
+        )
+        q = np.abs(local) - self._near_half
+        box = np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
+        circle = np.linalg.norm(rel, axis=1) - self._near_radius
+        return float(np.where(self._near_box, box, circle).min())
 
     def _info(self, collided: bool) -> dict[str, Any]:
         q = self.data.qpos

@@ -164,7 +164,9 @@ def expert_available() -> bool:
 # -- poses ------------------------------------------------------------------------
 def set_pose(env: HexapodArenaEnv, x: float, y: float, yaw: float) -> None:
     """Place the trunk at (x, y) with heading ``yaw`` (rad), keeping its height, roll
-    and pitch relative to the heading, the joint angles, and zero velocity."""
+    and pitch relative to the heading, the joint angles, and zero velocity: the crawl's
+    back-off, which moves a walking robot (trials start through ``reset``'s
+    ``start_pose`` option instead)."""
     for name, v in (("x", x), ("y", y), ("yaw", yaw)):
         if not math.isfinite(v):
             raise ValueError(f"{name}: must be finite, got {v}")
@@ -403,7 +405,11 @@ def run_trial(
             continue
     if start is None:
         raise RuntimeError(f"trial {index}: no evaluation arena with a clear start")
-    set_pose(env, start.x, start.y, start.yaw)
+    # Start there from a fresh reset (standing keyframe, zero velocity, new gait).
+    env.reset(
+        seed=seed,
+        options={"arena_seed": arena_seed, "start_pose": (start.x, start.y, start.yaw)},
+    )
     brain = _Brain(controller, lstm, env)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
     brain.reset()
