@@ -65,6 +65,18 @@ def test_expert_turns_away_from_an_obstacle_on_one_side() -> None:
     assert Expert().step(_Scene([(0.4, 0.9)])) == 0.0
 
 
+def test_side_bias_breaks_a_head_on_tie_to_the_right() -> None:
+    # A box dead ahead: without a bias the geometry picks a side; with a large bias
+    # the expert turns right (e > 0); an obstacle clearly on the right still wins.
+    ahead = _Scene([(0.6, 0.0)])
+    assert Expert(side_bias=10.0).step(ahead) >= 0.2
+    assert abs(Expert().step(ahead)) >= 0.2
+    assert Expert(side_bias=0.0).step(_Scene([(0.65, -0.18)])) <= -0.2
+    for bad in (-0.1, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="side_bias"):
+            Expert(side_bias=bad)
+
+
 def test_expert_sees_the_box_with_its_rays() -> None:
     scene = _Scene([(0.65, 0.0)])
     dist, pose = Expert().scan(scene.model, scene.data)
@@ -138,6 +150,10 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2
     assert "--samples" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--camera-hz", "0"]) == 2
+    assert "--camera-hz" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--expert-side-bias", "-1"]) == 2
+    assert "--expert-side-bias" in capsys.readouterr().err
 
 
 def test_shipped_weights_are_found_and_load() -> None:

@@ -192,3 +192,34 @@ def test_expert_controller_absent_is_a_clean_error(tmp_path, weights, monkeypatc
     assert rc == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "expert" in err[0]
+
+
+def test_experiment_camera_rate_reaches_env_and_results(tmp_path, weights):
+    from bioavoid.experiments import CAMERA_HZ
+
+    assert T.make_env().frame_dt == pytest.approx(1.0 / CAMERA_HZ)
+    assert T.make_env(camera_rate=10.0).frame_dt == pytest.approx(0.1)
+    res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
+                                crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
+                                timeout_s=5.0, workers=1, progress=False, plots=False,
+                                camera_rate=10.0)  # fmt: skip
+    assert res["config"]["camera_hz"] == 10.0
+    assert res["config"]["frame_dt_s"] == pytest.approx(0.1)
+    with pytest.raises(ValueError, match="camera_rate"):
+        runner.run_experiment(tmp_path, weights=weights, trials=1, crawl_m=0.0,
+                              camera_rate=0.0, progress=False)  # fmt: skip
+
+
+def test_trial_targets_draw_each_obstacle_equally(env):
+    """A table is one obstacle (aimed at one of its legs), not four targets."""
+    env.reset(seed=0, options={"arena_seed": 0})
+    groups = T._targets(env)
+    assert len(groups) == len(env.arena.obstacles)
+    for group, obstacle in zip(groups, env.arena.obstacles, strict=True):
+        assert len(group) == (4 if obstacle.kind == "table" else 1)
+        assert all(g[1] == obstacle.kind for g in group)
+
+
+def test_run_rejects_a_bad_camera_rate(capsys):
+    assert main(["run", "--camera-hz", "-5", "--no-progress"]) == 2
+    assert "--camera-hz" in capsys.readouterr().err

@@ -11,6 +11,7 @@ to operate" in clutter) and writes the report folder (see
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 from importlib import resources
@@ -68,6 +69,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument(
         "--timeout-s", type=float, default=75.0, help="trial timeout in simulated s (75)"
     )
+    p.add_argument(
+        "--camera-hz",
+        type=float,
+        default=None,
+        help="camera / LGMD / controller rate in Hz (default: the rate the shipped weights "
+        "were trained at, bioavoid.experiments.CAMERA_HZ = 5)",
+    )
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.set_defaults(func=_run)
@@ -113,6 +121,8 @@ def _run(args: argparse.Namespace) -> int:
         raise CliError(f"--path-m: must be > 0, got {args.path_m}")
     if not args.timeout_s > 0:
         raise CliError(f"--timeout-s: must be > 0, got {args.timeout_s}")
+    if args.camera_hz is not None and not (math.isfinite(args.camera_hz) and args.camera_hz > 0):
+        raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
     if not 0 <= args.seed < 1000:
         raise CliError(f"--seed: expected 0 ≤ seed < 1000, got {args.seed}")
     weights = _resolve_weights(args.weights)
@@ -155,6 +165,7 @@ def _run(args: argparse.Namespace) -> int:
             timeout_s=args.timeout_s,
             progress=not args.no_progress,
             plots=not args.no_plots,
+            camera_rate=args.camera_hz,
         )
     except OSError as exc:
         raise CliError(f"--out: {args.out}: {exc.strerror or exc}") from None

@@ -6,6 +6,7 @@ MuJoCo hexapod arenas and trains the shipped seed 000 weights (§4.1)."""
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import re
 from typing import Any
@@ -64,7 +65,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="collect expert-guided hexapod trajectories and train the seed 000 LSTM",
         description=(
             "Seed 000 §4.1 in simulation: walk TRAJECTORIES expert-guided trajectories "
-            "(SAMPLES camera frames in all, 20 Hz) on training arenas of "
+            "(SAMPLES camera frames in all, at --camera-hz) on training arenas of "
             "bioavoid/HexapodArena-v0, record (u_left, u_right) of the binocular LGMD "
             "(cizek2017, 10%% overlap) and the expert's e, fit the 2-16-1 LSTM (sigmoid "
             "head) on e + 0.5, and write the weights, a loss-curve PNG, the data and "
@@ -99,8 +100,28 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="PATH",
         help="weights file to write (default DIR/lstm_seed000.npz)",
     )
+    h.add_argument(
+        "--camera-hz",
+        type=float,
+        default=None,
+        help="camera / LGMD rate in Hz (default bioavoid.experiments.CAMERA_HZ = 5, "
+        "the rate `bioavoid run` uses)",
+    )
+    h.add_argument(
+        "--expert-side-bias",
+        type=float,
+        default=None,
+        help="Expert side_bias: score margin by which a left turn must beat a right one "
+        "(default: the Expert's)",
+    )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     h.set_defaults(func=_train_hexapod)
+
+
+def _default_rate() -> float:
+    from bioavoid.experiments import CAMERA_HZ
+
+    return CAMERA_HZ
 
 
 def load_sequences(path: str) -> tuple[list[np.ndarray], list[np.ndarray]]:
@@ -260,6 +281,12 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         raise CliError(f"--validation: expected a fraction in [0, 1), got {args.validation}")
     if args.validation > 0 and args.trajectories < 2:
         raise CliError("--validation: a held-out split needs --trajectories ≥ 2 (or pass 0)")
+    if args.camera_hz is not None and not (math.isfinite(args.camera_hz) and args.camera_hz > 0):
+        raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
+    if args.expert_side_bias is not None and not (
+        math.isfinite(args.expert_side_bias) and args.expert_side_bias >= 0
+    ):
+        raise CliError(f"--expert-side-bias: must be ≥ 0, got {args.expert_side_bias}")
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
     except ValueError as exc:
@@ -276,6 +303,10 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         seed=args.seed,
         workers=args.workers,
         progress=not args.no_progress,
+        camera_rate=args.camera_hz,
+        expert_kwargs=(
+            None if args.expert_side_bias is None else {"side_bias": args.expert_side_bias}
+        ),
     )
     t_collect = time.perf_counter() - t0
     save_trajectories(os.path.join(args.out, "trajectories.npz"), trajs)
@@ -315,6 +346,8 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     report = {
         "command": "bioavoid train hexapod",
         "seed": args.seed,
+        "camera_hz": args.camera_hz if args.camera_hz is not None else _default_rate(),
+        "expert_side_bias": args.expert_side_bias,
         "samples": n,
         "trajectories": [
             {

@@ -1,2 +1,13 @@
 """Experiments on the seed 000 hexapod: the expert, data collection, the trials,
 the continuous crawl and their runner."""
+
+#: Camera frames per second of the seed 000 experiment (training data, trials and
+#: the crawl): the LGMD and the controllers run once per frame. Seed 000 gives no
+#: rate; 5 Hz was chosen by measurement (``sims/README.md``, "LGMD rate"): at the
+#: PhantomX walking speed (0.12 m/s) an obstacle's edges move well under a pixel
+#: per frame at 20 Hz, and the LGMD (which differences consecutive frames) barely
+#: rises before contact; at 4–5 Hz it rises in 13–14 of the 20 trial approaches
+#: instead of 5. It also matches §4.1's "16 hidden states ... to traverse 0.4 m
+#: given its dimensions, speed and camera frame rate" if one state holds one frame
+#: (16 frames × 0.2 s × 0.12 m/s ≈ 0.4 m).
+CAMERA_HZ = 5.0

@@ -4,7 +4,7 @@ Seed 000 guided the robot by hand along 10 trajectories (22530 samples in all) a
 recorded the two LGMD outputs with the error e of the turn it was given. Here
 :class:`~bioavoid.experiments.expert.Expert` does the guiding on *training*
 arenas (``family="train"``; the evaluation family is disjoint), and every camera
-frame (20 Hz) gives one sample: u_left, u_right from a fresh
+frame (:data:`bioavoid.experiments.CAMERA_HZ`, 5 Hz) gives one sample: u_left, u_right from a fresh
 ``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)`` (§3.2, §4), the
 expert's e for the same instant, the trunk pose and the collision record.
 
@@ -97,6 +97,7 @@ def run_expert(
     expert_kwargs: dict[str, Any] | None = None,
     learner: str | os.PathLike[str] | None = None,
     beta: float = 0.5,
+    camera_rate: float | None = None,
 ) -> Trajectory:
     """Walk ``n_samples`` camera frames of one arena under the expert.
 
@@ -107,6 +108,9 @@ def run_expert(
     ``learner`` (an LSTM weights file) collects DAgger-style data (Ross et al.
     2011): on each frame the expert steers with probability ``beta``, the LSTM
     controller otherwise, and the expert's e is recorded either way.
+
+    ``camera_rate`` (Hz): frames per second, default the experiment's
+    :data:`bioavoid.experiments.CAMERA_HZ` (train at the rate you run at).
     """
     from bioavoid import BinocularLgmd, LgmdParams
     from bioavoid.envs.hexapod import HexapodArenaEnv
@@ -114,7 +118,14 @@ def run_expert(
 
     if n_samples < 1:
         raise ValueError(f"n_samples: must be ≥ 1, got {n_samples}")
-    env = HexapodArenaEnv(family=family, arena_seed=arena_seed, max_episode_steps=n_samples + 1)
+    from bioavoid.experiments import CAMERA_HZ
+
+    env = HexapodArenaEnv(
+        family=family,
+        arena_seed=arena_seed,
+        camera_rate=CAMERA_HZ if camera_rate is None else float(camera_rate),
+        max_episode_steps=n_samples + 1,
+    )
     try:
         obs, info = env.reset(seed=seed)
         expert = Expert(**(expert_kwargs or {}))
@@ -169,10 +180,14 @@ def run_expert(
         env.close()
 
 
-def _job(args: tuple[int, int, str, int, bool]) -> tuple[int, Trajectory]:
-    k, arena, family, n, lgmd = args
+def _job(
+    args: tuple[int, int, str, int, bool, float | None, dict[str, Any] | None],
+) -> tuple[int, Trajectory]:
+    k, arena, family, n, lgmd, rate, expert_kwargs = args
     os.environ.setdefault("MUJOCO_GL", "egl")
-    return k, run_expert(arena, n, family=family, lgmd=lgmd)
+    return k, run_expert(
+        arena, n, family=family, lgmd=lgmd, camera_rate=rate, expert_kwargs=expert_kwargs
+    )
 
 
 def collect(
@@ -185,11 +200,14 @@ def collect(
     arenas: Sequence[int] | None = None,
     lgmd: bool = True,
     progress: bool = True,
+    camera_rate: float | None = None,
+    expert_kwargs: dict[str, Any] | None = None,
 ) -> list[Trajectory]:
     """Collect ``trajectories`` expert-guided walks with ``samples`` frames in all
     (seed 000 §4.1: 10 and 22530), one per arena of :func:`arena_seeds` (or the
     given ``arenas``), in parallel over ``workers`` processes (default: all cores)
-    with a tqdm bar. Returns them in arena order; deterministic for a seed."""
+    with a tqdm bar. Returns them in arena order; deterministic for a seed.
+    ``camera_rate`` and ``expert_kwargs`` go to :func:`run_expert`."""
     from tqdm.auto import tqdm
 
     if family not in ("train", "eval"):
@@ -202,7 +220,10 @@ def collect(
         workers = os.cpu_count() or 1
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
-    jobs = [(k, a, family, n, lgmd) for k, (a, n) in enumerate(zip(seeds, lengths, strict=True))]
+    jobs = [
+        (k, a, family, n, lgmd, camera_rate, expert_kwargs)
+        for k, (a, n) in enumerate(zip(seeds, lengths, strict=True))
+    ]
     out: dict[int, Trajectory] = {}
     bar = tqdm(total=samples, unit="frame", desc="collect", disable=not progress)
     try:

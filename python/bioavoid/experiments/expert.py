@@ -38,7 +38,13 @@ little) of the trunk centre, plus the free straight-line corridor (width
 walks straight while the corridor ahead is free for ``trigger`` (0.45 m); once
 turning it keeps the direction it chose until the corridor is free for
 ``release`` (0.75 m) on three frames in a row, and switches direction only if
-the other side scores clearly better. Touching an obstacle (any point inside
+the other side scores clearly better. ``side_bias`` (default 0) is added to the
+right turn's score when a turn starts: with a positive bias the expert turns right
+unless the left is clearly freer. A teacher for the LSTM needs this: an obstacle
+straight ahead looms the same in both LGMD halves, so if the expert chose the side
+by geometry the camera cannot see, the network would learn the average of left
+and right, i.e. no turn (the human guide of seed 000 §4.1 presumably had habits
+too). Touching an obstacle (any point inside
 ``radius``) is recovered the same way: the lookahead prefers the turn whose
 clearance grows, and the robot turns away on the spot (the env has no reverse).
 
@@ -114,6 +120,7 @@ class Expert:
         trigger: float = 0.45,
         release: float = 0.75,
         memory_s: float = 10.0,
+        side_bias: float = 0.0,
     ) -> None:
         if n_rays < 3:
             raise ValueError(f"n_rays: need at least 3, got {n_rays}")
@@ -131,6 +138,8 @@ class Expert:
         ):
             if not (math.isfinite(val) and val > 0):
                 raise ValueError(f"{name}: must be a positive finite number, got {val}")
+        if not (math.isfinite(side_bias) and side_bias >= 0):
+            raise ValueError(f"side_bias: must be a finite number ≥ 0, got {side_bias}")
         if release < trigger:
             raise ValueError(f"release: must be ≥ trigger ({trigger}), got {release}")
         self.angles = np.radians(np.linspace(-fan_deg, fan_deg, int(n_rays)))
@@ -142,6 +151,7 @@ class Expert:
         self.trigger = float(trigger)
         self.release = float(release)
         self.memory_s = float(memory_s)
+        self.side_bias = float(side_bias)
         self._model_id: int | None = None
         self._solid: npt.NDArray[np.bool_] = np.zeros(0, bool)
         self._trunk = 0
@@ -288,7 +298,7 @@ class Expert:
                 self.last_error = 0.0
                 return 0.0
             right, left = self._best_turn(pts, +1), self._best_turn(pts, -1)
-            self._turn = +1 if right[0] >= left[0] else -1
+            self._turn = +1 if right[0] + self.side_bias >= left[0] else -1
             self._clear_frames = 0
             self.last_error = right[1] if self._turn > 0 else left[1]
             return self.last_error

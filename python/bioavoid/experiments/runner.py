@@ -31,6 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from bioavoid.experiments import CAMERA_HZ
+
 __all__ = ["PAPER", "Job", "format_table", "plan_jobs", "run_experiment", "run_job"]
 
 #: Seed 000 §4.2 figures for the real robot.
@@ -53,6 +55,7 @@ class Job:
     timeout_s: float = 75.0
     distance_m: float = 0.0
     video: str | None = None
+    camera_rate: float = CAMERA_HZ
 
 
 def plan_jobs(
@@ -66,6 +69,7 @@ def plan_jobs(
     path_m: float,
     timeout_s: float,
     video: str | None = None,
+    camera_rate: float = CAMERA_HZ,
 ) -> list[Job]:
     """All jobs, longest first (crawl segments, then trials), for load balance."""
     if trials < 0:
@@ -78,11 +82,25 @@ def plan_jobs(
         for c in crawl_controllers:
             for k in range(n):
                 dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
-                jobs.append(Job("crawl", c, k, seed, weights, distance_m=dist))
+                jobs.append(
+                    Job("crawl", c, k, seed, weights, distance_m=dist, camera_rate=camera_rate)
+                )
     for i in range(trials):
         for c in controllers:
             v = video if (video and i == 0 and c == controllers[0]) else None
-            jobs.append(Job("trial", c, i, seed, weights, path_m, timeout_s, video=v))
+            jobs.append(
+                Job(
+                    "trial",
+                    c,
+                    i,
+                    seed,
+                    weights,
+                    path_m,
+                    timeout_s,
+                    video=v,
+                    camera_rate=camera_rate,
+                )
+            )
     return jobs
 
 
@@ -100,8 +118,9 @@ def run_job(job: Job) -> dict[str, Any]:
     from bioavoid.experiments import trials as T
 
     t0 = time.perf_counter()
-    if "env" not in _WORKER:
-        _WORKER["env"] = T.make_env()
+    if _WORKER.get("camera_rate") != job.camera_rate:
+        _WORKER["env"] = T.make_env(camera_rate=job.camera_rate)
+        _WORKER["camera_rate"] = job.camera_rate
     if _WORKER.get("weights_path") != job.weights:
         _WORKER["lstm"] = Lstm.load(job.weights)
         _WORKER["weights_path"] = job.weights
@@ -140,7 +159,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
 
     from bioavoid.experiments import trials as T
 
-    env = T.make_env(render=True)
+    env = T.make_env(render=True, camera_rate=job.camera_rate)
     writer: list[Any] = []
 
     def frame(rgb: np.ndarray) -> None:
@@ -274,6 +293,7 @@ def run_experiment(
     progress: bool = True,
     plots: bool = True,
     log: Callable[[str], None] | None = None,
+    camera_rate: float | None = None,
 ) -> dict[str, Any]:
     """Run the seed 000 §4.2 experiment and write the report folder ``out``
     (module docstring). Returns the results dictionary written to results.json."""
@@ -287,6 +307,9 @@ def run_experiment(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     T._check_seed(seed)
+    rate = CAMERA_HZ if camera_rate is None else float(camera_rate)
+    if not (math.isfinite(rate) and rate > 0):
+        raise ValueError(f"camera_rate: must be > 0 Hz, got {camera_rate}")
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     video_path = str(outdir / "trial_video.mp4") if video else None
@@ -300,6 +323,7 @@ def run_experiment(
         path_m=path_m,
         timeout_s=timeout_s,
         video=video_path,
+        camera_rate=rate,
     )
     recs, wall = _execute(jobs, workers, progress)
     trial_recs = [r for r in recs if r["kind"] == "trial"]
@@ -329,6 +353,7 @@ def run_experiment(
             "controllers": list(controllers),
             "crawl_controllers": list(crawl_controllers),
             "arena_family": "eval",
+            "camera_hz": rate,
             "frame_dt_s": _frame_dt(recs),
             "workers": workers,
         },

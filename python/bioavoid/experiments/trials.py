@@ -9,9 +9,13 @@ path without touching any obstacle or wall; it **fails** on the first collision
 falls over, or on a **timeout** of :data:`TRIAL_TIMEOUT_S` = 75 s of simulated time
 (4 m at the tripod's 0.12 m/s takes ≈ 33 s straight; turning is slower).
 
-Aim points: boxes, chairs and the wooden barrier are aimed at their footprint
-centre. The walker fits under a 0.73 m table top and can only touch its legs, so
-a table is aimed at one of its legs (chosen by the seed).
+Aim points: the target obstacle is drawn uniformly from the arena's obstacles
+(each table, chair, box and barrier once). Boxes, chairs and the wooden barrier
+are aimed at their footprint centre. The walker fits under a 0.73 m table top and
+can only touch its legs, so a table is aimed at one of its legs (chosen by the
+seed). Until 2026-12-12 every table leg was a target of its own, so tables (four
+legs each) were drawn four times as often as anything else (11 of the 20 trials
+of seed 0).
 
 Every frame records the binocular LGMD outputs (u_left, u_right; §3.2, overlap
 10 %), e_direct = u_left − u_right (eq. (9)'s error, the earlier method [3]) and
@@ -50,9 +54,11 @@ import numpy as np
 from bioavoid._core import BinocularLgmd, LgmdParams, Lstm
 from bioavoid.control import DirectController, LstmController
 from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
+from bioavoid.experiments import CAMERA_HZ
 
 __all__ = [
     "BACKOFF_S",
+    "CAMERA_HZ",
     "CONTROLLERS",
     "FRAME_KEYS",
     "START_DISTANCE_M",
@@ -110,13 +116,15 @@ ARENAS_PER_SEED = 1000
 FALLBACK_ARENAS = 8
 
 
-def make_env(render: bool = False) -> HexapodArenaEnv:
+def make_env(render: bool = False, camera_rate: float | None = None) -> HexapodArenaEnv:
     """The seed 000 hexapod on the evaluation family, without episode truncation
-    (the trials and the crawl apply their own limits). Default env timing: CPG
-    step 0.25 s (tripod ≈ 0.12 m/s), camera 20 Hz."""
+    (the trials and the crawl apply their own limits). Env timing: CPG step 0.25 s
+    (tripod ≈ 0.12 m/s), camera (= LGMD and controller) rate ``camera_rate``,
+    default :data:`CAMERA_HZ`."""
     return HexapodArenaEnv(
         render_mode="rgb_array" if render else None,
         family="eval",
+        camera_rate=CAMERA_HZ if camera_rate is None else float(camera_rate),
         max_episode_steps=2**31 - 1,
     )
 
@@ -205,18 +213,23 @@ class TrialStart:
     distance_m: float  # robot centre to the target footprint
 
 
-def _targets(env: HexapodArenaEnv) -> list[tuple[int, str, str, float, float, float]]:
-    """(obstacle index, kind, geom, x, y, radius) aim points; tables by their legs."""
+def _targets(
+    env: HexapodArenaEnv,
+) -> list[list[tuple[int, str, str, float, float, float]]]:
+    """Aim points per obstacle: [(obstacle index, kind, geom, x, y, radius), ...];
+    one per obstacle, a table's four legs as its four alternatives."""
     out = []
     m = env.model
     for k, o in enumerate(env.arena.obstacles):
         if o.kind == "table":
+            legs = []
             for g in o.geoms:
                 if "_leg" in g:
                     geom = m.geom(g)
-                    out.append((k, o.kind, g, float(geom.pos[0]), float(geom.pos[1]), 0.02))
+                    legs.append((k, o.kind, g, float(geom.pos[0]), float(geom.pos[1]), 0.02))
+            out.append(legs)
         else:
-            out.append((k, o.kind, o.geoms[0], o.x, o.y, o.radius))
+            out.append([(k, o.kind, o.geoms[0], o.x, o.y, o.radius)])
     return out
 
 
@@ -240,7 +253,9 @@ def trial_start(env: HexapodArenaEnv, seed: int, index: int) -> TrialStart:
     if not targets:
         raise RuntimeError(f"arena {env.arena.seed}: no obstacles to aim at")
     for _ in range(2000):
-        k, kind, geom, tx, ty, tr = targets[int(rng.integers(len(targets)))]
+        # Every obstacle is equally likely (a table is not four targets), then a leg.
+        choices = targets[int(rng.integers(len(targets)))]
+        k, kind, geom, tx, ty, tr = choices[int(rng.integers(len(choices)))]
         dist = float(rng.uniform(*START_DISTANCE_M))
         theta = float(rng.uniform(-math.pi, math.pi))
         x = tx + (dist + tr) * math.cos(theta)
