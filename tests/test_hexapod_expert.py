@@ -177,6 +177,23 @@ def test_learner_in_the_loop_collection_is_deterministic() -> None:
         run_expert(5, 3, learner=weights_path(), beta=1.5)
 
 
+def test_perturbed_collection_records_the_expert_and_is_deterministic() -> None:
+    # DART-style disturbances: the executed steering is kicked, the recorded e is
+    # still the expert's (always 0 or an eq. (9) turn), and a seed fixes everything.
+    a = run_expert(3, 40, seed=1, perturb_every_s=0.5, perturb_s=1.0)
+    b = run_expert(3, 40, seed=1, perturb_every_s=0.5, perturb_s=1.0)
+    plain = run_expert(3, 40, seed=1)
+    for f in FIELDS:
+        np.testing.assert_array_equal(a.arrays[f], b.arrays[f], err_msg=f)
+    assert not np.array_equal(a.arrays["yaw"], plain.arrays["yaw"])  # it was kicked
+    e = a.arrays["e"]
+    assert np.all((e == 0) | ((np.abs(e) >= 0.2) & (np.abs(e) <= 0.5)))
+    with pytest.raises(ValueError, match="perturb_every_s"):
+        run_expert(3, 3, perturb_every_s=-1.0)
+    with pytest.raises(ValueError, match="perturb_s"):
+        run_expert(3, 3, perturb_every_s=1.0, perturb_s=0.0)
+
+
 def test_expert_controller_adapter_matches_the_runner_interface() -> None:
     from bioavoid.control import turn_radius_from_error
     from bioavoid.envs.hexapod import HexapodArenaEnv

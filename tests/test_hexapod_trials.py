@@ -127,6 +127,8 @@ def test_results_schema_and_determinism(tmp_path, weights):
         assert t["n"] == 2
         assert isinstance(t["successes"], int) and 0 <= t["successes"] <= 2
         assert len(t["per_trial"]) == 2
+        assert sum(v["n"] for v in t["by_target"].values()) == 2
+        assert sum(v["successes"] for v in t["by_target"].values()) == t["successes"]
     cr = data["crawl"]["lstm"]
     assert cr["distance_m"] >= 0.6
     assert isinstance(cr["collisions"], int)

@@ -51,8 +51,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         choices=CONTROLLER_CHOICES,
         default=None,
         help=(
-            "controller for trials and crawl (default: trials for lstm and direct, "
-            "crawl for lstm; 'all' adds expert if installed)"
+            "controller for trials and crawl (default: lstm and direct, both measured "
+            "the same way; 'all' adds expert if installed)"
         ),
     )
     p.add_argument(
@@ -127,7 +127,7 @@ def _run(args: argparse.Namespace) -> int:
         raise CliError(f"--seed: expected 0 ≤ seed < 1000, got {args.seed}")
     weights = _resolve_weights(args.weights)
     if args.controller is None:
-        controllers, crawl = ["lstm", "direct"], ["lstm"]
+        controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]
     elif args.controller == "all":
         controllers = ["lstm", "direct"]
         if expert_available():

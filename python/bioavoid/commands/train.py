@@ -107,12 +107,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="camera / LGMD rate in Hz (default bioavoid.experiments.CAMERA_HZ = 5, "
         "the rate `bioavoid run` uses)",
     )
+    # A consistent side for head-on obstacles (which loom alike in both LGMD halves)
+    # lets the LSTM learn "looming ahead → turn"; see Expert's docstring.
     h.add_argument(
         "--expert-side-bias",
         type=float,
-        default=None,
+        default=1.0,
         help="Expert side_bias: score margin by which a left turn must beat a right one "
-        "(default: the Expert's)",
+        "(1.0; 0 lets the geometry choose every time)",
     )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     h.set_defaults(func=_train_hexapod)
@@ -283,9 +285,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         raise CliError("--validation: a held-out split needs --trajectories ≥ 2 (or pass 0)")
     if args.camera_hz is not None and not (math.isfinite(args.camera_hz) and args.camera_hz > 0):
         raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
-    if args.expert_side_bias is not None and not (
-        math.isfinite(args.expert_side_bias) and args.expert_side_bias >= 0
-    ):
+    if not (math.isfinite(args.expert_side_bias) and args.expert_side_bias >= 0):
         raise CliError(f"--expert-side-bias: must be ≥ 0, got {args.expert_side_bias}")
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
@@ -304,9 +304,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         workers=args.workers,
         progress=not args.no_progress,
         camera_rate=args.camera_hz,
-        expert_kwargs=(
-            None if args.expert_side_bias is None else {"side_bias": args.expert_side_bias}
-        ),
+        expert_kwargs={"side_bias": args.expert_side_bias},
     )
     t_collect = time.perf_counter() - t0
     save_trajectories(os.path.join(args.out, "trajectories.npz"), trajs)

@@ -98,6 +98,8 @@ def run_expert(
     learner: str | os.PathLike[str] | None = None,
     beta: float = 0.5,
     camera_rate: float | None = None,
+    perturb_every_s: float = 0.0,
+    perturb_s: float = 1.5,
 ) -> Trajectory:
     """Walk ``n_samples`` camera frames of one arena under the expert.
 
@@ -108,6 +110,15 @@ def run_expert(
     ``learner`` (an LSTM weights file) collects DAgger-style data (Ross et al.
     2011): on each frame the expert steers with probability ``beta``, the LSTM
     controller otherwise, and the expert's e is recorded either way.
+
+    ``perturb_every_s`` > 0 injects disturbances into the executed steering (DART,
+    Laskey et al. 2017): on average once per that many seconds (a Poisson process
+    seeded by ``seed`` and the arena) the robot is made to turn at the tightest
+    turn to a random side for ``perturb_s`` seconds, while the expert's own e is
+    recorded as usual. The LGMD saturates while the robot turns, so in unperturbed
+    expert data "LGMD saturated" and "expert turning" always come together and a
+    network can learn to turn *because* it is turning; perturbations in free space
+    show it saturation with e = 0.
 
     ``camera_rate`` (Hz): frames per second, default the experiment's
     :data:`bioavoid.experiments.CAMERA_HZ` (train at the rate you run at).
@@ -142,6 +153,12 @@ def run_expert(
                 raise ValueError("learner: needs the LGMD (lgmd=True)")
             ctl = LstmController.load(learner)
             rng = np.random.default_rng([seed, arena_seed])
+        if not (math.isfinite(perturb_every_s) and perturb_every_s >= 0):
+            raise ValueError(f"perturb_every_s: must be ≥ 0, got {perturb_every_s}")
+        if not (math.isfinite(perturb_s) and perturb_s > 0):
+            raise ValueError(f"perturb_s: must be > 0, got {perturb_s}")
+        kick_rng = np.random.default_rng([seed, arena_seed, 0xDA27])
+        kick_frames, kick_side = 0, 0.0
         rec = {f: np.zeros(n_samples) for f in FIELDS}
         rec["collision"] = np.zeros(n_samples, bool)
         action = np.zeros(1, np.float32)
@@ -164,6 +181,15 @@ def run_expert(
             ):
                 rec[f][t] = v
             action[0] = expert.steering(e)
+            if perturb_every_s > 0:
+                if kick_frames == 0 and kick_rng.random() < 1 - math.exp(
+                    -env.frame_dt / perturb_every_s
+                ):
+                    kick_frames = max(1, round(perturb_s / env.frame_dt))
+                    kick_side = 1.0 if kick_rng.random() < 0.5 else -1.0
+                if kick_frames > 0:
+                    action[0] = kick_side
+                    kick_frames -= 1
             if ctl is not None:
                 learner_a = turn_to_steering(ctl.step(ul, ur))
                 if rng.random() >= beta:
@@ -181,12 +207,18 @@ def run_expert(
 
 
 def _job(
-    args: tuple[int, int, str, int, bool, float | None, dict[str, Any] | None],
+    args: tuple[int, int, str, int, bool, float | None, dict[str, Any] | None, float],
 ) -> tuple[int, Trajectory]:
-    k, arena, family, n, lgmd, rate, expert_kwargs = args
+    k, arena, family, n, lgmd, rate, expert_kwargs, perturb_every_s = args
     os.environ.setdefault("MUJOCO_GL", "egl")
     return k, run_expert(
-        arena, n, family=family, lgmd=lgmd, camera_rate=rate, expert_kwargs=expert_kwargs
+        arena,
+        n,
+        family=family,
+        lgmd=lgmd,
+        camera_rate=rate,
+        expert_kwargs=expert_kwargs,
+        perturb_every_s=perturb_every_s,
     )
 
 
@@ -202,12 +234,14 @@ def collect(
     progress: bool = True,
     camera_rate: float | None = None,
     expert_kwargs: dict[str, Any] | None = None,
+    perturb_every_s: float = 0.0,
 ) -> list[Trajectory]:
     """Collect ``trajectories`` expert-guided walks with ``samples`` frames in all
     (seed 000 §4.1: 10 and 22530), one per arena of :func:`arena_seeds` (or the
     given ``arenas``), in parallel over ``workers`` processes (default: all cores)
     with a tqdm bar. Returns them in arena order; deterministic for a seed.
-    ``camera_rate`` and ``expert_kwargs`` go to :func:`run_expert`."""
+    ``camera_rate``, ``expert_kwargs`` and ``perturb_every_s`` go to
+    :func:`run_expert`."""
     from tqdm.auto import tqdm
 
     if family not in ("train", "eval"):
@@ -221,7 +255,7 @@ def collect(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     jobs = [
-        (k, a, family, n, lgmd, camera_rate, expert_kwargs)
+        (k, a, family, n, lgmd, camera_rate, expert_kwargs, perturb_every_s)
         for k, (a, n) in enumerate(zip(seeds, lengths, strict=True))
     ]
     out: dict[int, Trajectory] = {}

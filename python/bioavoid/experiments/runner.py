@@ -225,12 +225,17 @@ def _frame_dt(recs: list[dict[str, Any]]) -> float | None:
 def _summarise_trials(recs: list[dict[str, Any]]) -> dict[str, Any]:
     recs = sorted(recs, key=lambda r: r["index"])
     outcomes: dict[str, int] = {}
+    by_target: dict[str, dict[str, int]] = {}
     for r in recs:
         outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
+        kind = by_target.setdefault(r["start"]["target_kind"], {"n": 0, "successes": 0})
+        kind["n"] += 1
+        kind["successes"] += int(r["success"])
     return {
         "n": len(recs),
         "successes": sum(r["success"] for r in recs),
         "outcomes": outcomes,
+        "by_target": dict(sorted(by_target.items())),
         "mean_path_m": float(np.mean([r["path_m"] for r in recs])) if recs else 0.0,
         "per_trial": [
             {
@@ -282,7 +287,7 @@ def run_experiment(
     *,
     weights: str | os.PathLike[str],
     controllers: Sequence[str] = ("lstm", "direct"),
-    crawl_controllers: Sequence[str] = ("lstm",),
+    crawl_controllers: Sequence[str] = ("lstm", "direct"),
     trials: int = 20,
     crawl_m: float = 140.0,
     seed: int = 0,
@@ -469,11 +474,17 @@ def format_table(results: dict[str, Any]) -> str:
     w1 = max(len(r[1]) for r in rows)
     lines = [f"{a:<{w0}}  {b:<{w1}}  {c}" for a, b, c in rows]
     lines.insert(1, "-" * len(lines[0]))
+    for c, t in results["trials"].items():
+        per_kind = t.get("by_target", {}).items()
+        kinds = ", ".join(f"{k} {v['successes']}/{v['n']}" for k, v in per_kind)
+        if kinds:
+            lines.append(f"  {c} by aimed obstacle: {kinds}")
     tm = results["timing"]
     lines.append(
         f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "
         f"{cfg['start_distance_m'][0]:g}-{cfg['start_distance_m'][1]:g} m from an obstacle; "
-        f"evaluation arenas; seed {cfg['seed']}; {tm['wall_s']:.0f} s wall on "
+        f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz; "
+        f"{tm['wall_s']:.0f} s wall on "
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
     )
     return "\n".join(lines)

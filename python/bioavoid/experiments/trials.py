@@ -87,9 +87,10 @@ ROBOT_RADIUS = 0.25
 BACKOFF_S = 2.0
 #: Crawl: less than STUCK_M of progress in STUCK_S seconds means stuck.
 STUCK_S, STUCK_M = 5.0, 0.05
-#: Frames the LGMD sees (walking straight) before a controller takes over: its first
-#: difference frame has no inhibition from a previous one (eq. (2) uses P_{f-1}) and
-#: saturates both sides, a start-up transient rather than a stimulus.
+#: Frames walked straight before a controller's output is used (the LGMD and the
+#: controllers run on them): the LGMD's first difference frame has no inhibition
+#: from a previous one (eq. (2) uses P_{f-1}) and saturates both sides, and the LSTM
+#: starts from the zero state — start-up transients rather than stimuli.
 WARMUP_FRAMES = 3
 #: The seed 000 controllers (``expert`` only if its module is installed).
 CONTROLLERS = ("lstm", "direct", "expert")
@@ -367,12 +368,18 @@ class _Brain:
 def _warm_up(
     env: HexapodArenaEnv, brain: _Brain, obs: np.ndarray
 ) -> tuple[np.ndarray, dict[str, Any], int]:
-    """Feed WARMUP_FRAMES frames of straight walking to the LGMD only; also returns
-    the number of new collisions during them."""
+    """Walk WARMUP_FRAMES frames straight while the LGMD and the controllers run
+    (their output is not used); also returns the number of new collisions.
+
+    The controllers run too because a 2-16-1 LSTM started from the zero state on
+    the LGMD's first frames answers e ≈ 0.2–0.3 for a frame or two (measured on the
+    shipped weights): acted on, that start transient sets off a turn, the turn
+    saturates the LGMD, and the LSTM keeps turning — trials were passed that way
+    without any obstacle being seen."""
     info: dict[str, Any] = {}
     hits = 0
     for _ in range(WARMUP_FRAMES):
-        brain.lgmd.step(obs)
+        brain.step(obs, info)
         obs, _, _, _, info = env.step(_act(0.0))
         hits += int(info["collision"])
     return obs, info, hits

@@ -1,0 +1,105 @@
+"""Probe: how much of the seed 000 trial task can (u_left, u_right) support at all?
+
+Not a controller of the package and not the seed's method — a hand-made reference
+that reads the same two LGMD outputs the LSTM gets: when the summed output
+u_left + u_right rises more than THETA above its own slow average (time constants
+0.4 s and 4 s), turn right at the tightest turn (e = 0.5, Φ = 100 mm) for HOLD_S
+seconds. With SIDE = "lgmd" the side is taken from sign(u_left − u_right) instead.
+SIDE = "blind" is the null model: the same right turns, but started at random
+(a Poisson process, one per THETA seconds on average, seeded per trial), without
+looking at the LGMD at all — what turning this much buys by itself.
+It runs the 20 trials of ``bioavoid run`` (seed 0, evaluation arenas, 4 m, 75 s)
+through the trial runner's own code, at CAMERA_HZ frames per second::
+
+    MUJOCO_GL=egl python experiments/lgmd_detector_ceiling.py CAMERA_HZ THETA HOLD_S [right|lgmd]
+
+Measured values are in ``sims/README.md`` ("How much can the LGMD outputs carry?").
+"""
+
+import math
+import multiprocessing as mp
+import os
+import sys
+
+import numpy as np
+from bioavoid import Lstm
+from bioavoid.envs.hexapod import turn_to_steering
+from bioavoid.experiments import trials as T
+
+RATE, THETA, HOLD_S = (float(v) for v in sys.argv[1:4])
+SIDE = sys.argv[4] if len(sys.argv) > 4 else "right"
+
+
+class LoomingSumDetector:
+    def __init__(self, dt: float, seed: int = 0) -> None:
+        self.dt = dt
+        self.rng = np.random.default_rng(seed)
+        self.reset()
+
+    def reset(self) -> None:
+        self.fast = self.slow = math.nan
+        self.frames_left = 0
+        self.side = 1
+        self.last_error = 0.0
+
+    def step(self, ul: float, ur: float) -> float:
+        total = ul + ur
+        if math.isnan(self.fast):
+            self.fast = self.slow = total
+        self.fast += (1 - math.exp(-self.dt / 0.4)) * (total - self.fast)
+        self.slow += (1 - math.exp(-self.dt / 4.0)) * (total - self.slow)
+        if self.frames_left > 0:
+            self.frames_left -= 1
+        elif (SIDE == "blind" and self.rng.random() < 1 - math.exp(-self.dt / THETA)) or (
+            SIDE != "blind" and self.fast - self.slow > THETA
+        ):
+            self.frames_left = int(HOLD_S / self.dt)
+            self.side = 1 if SIDE == "right" else (1 if ul >= ur else -1)
+        self.last_error = 0.5 * self.side if self.frames_left > 0 else 0.0
+        return 50.0 / self.last_error if self.last_error else 10000.0
+
+
+_step, _reset = T._Brain.step, T._Brain.reset
+
+
+def _brain_step(self, obs, info):
+    out = _step(self, obs, info)  # LGMD, e_direct and e_rnn as in every trial
+    if not hasattr(self, "detector"):
+        self.detector = LoomingSumDetector(1.0 / RATE, seed=_INDEX[0])
+    turn = self.detector.step(out["u_left"], out["u_right"])
+    out.update(turn_mm=turn, steering=turn_to_steering(turn))
+    out["e_control"] = self.detector.last_error
+    return out
+
+
+def _brain_reset(self):
+    _reset(self)
+    if hasattr(self, "detector"):
+        self.detector.reset()
+
+
+_INDEX = [0]
+
+
+def job(index: int) -> tuple[str, str, float]:
+    _INDEX[0] = index
+    T._Brain.step, T._Brain.reset = _brain_step, _brain_reset
+    env = T.make_env(camera_rate=RATE)
+    rec = T.run_trial(env, "direct", Lstm(2, 16, 1, seed=0), seed=0, index=index)
+    e = rec["frames"][:, T.FRAME_KEYS.index("e_control")]
+    return rec["start"]["target_kind"], rec["outcome"], rec["path_m"], float(np.mean(e != 0))
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
+        runs = pool.map(job, range(20))
+    ok = sum(r[1] == "success" for r in runs)
+    print(
+        f"{RATE:g} Hz, theta {THETA:g}, hold {HOLD_S:g} s, side {SIDE}: {ok}/20 succeed, "
+        f"mean path {np.mean([r[2] for r in runs]):.2f} m, "
+        f"turning {100 * np.mean([r[3] for r in runs]):.0f} % of frames"
+    )
+    for kind in sorted({r[0] for r in runs}):
+        rs = [r for r in runs if r[0] == kind]
+        print(f"  {kind}: {sum(r[1] == 'success' for r in rs)}/{len(rs)}")
