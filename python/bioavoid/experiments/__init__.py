@@ -6,8 +6,8 @@ the continuous crawl and their runner."""
 #: rate; 5 Hz was chosen by measurement (``sims/README.md``, "LGMD rate"): at the
 #: PhantomX walking speed (0.12 m/s) an obstacle's edges move well under a pixel
 #: per frame at 20 Hz, and the LGMD (which differences consecutive frames) barely
-#: rises before contact; at 4–5 Hz it rises in 13–14 of the 20 trial approaches
-#: instead of 5. It also matches §4.1's "16 hidden states ... to traverse 0.4 m
+#: rises before contact (by > 0.1 in 1 of the 20 trial approaches); at 4–5 Hz it
+#: does in 10 of 20. It also matches §4.1's "16 hidden states ... to traverse 0.4 m
 #: given its dimensions, speed and camera frame rate" if one state holds one frame
 #: (16 frames × 0.2 s × 0.12 m/s ≈ 0.4 m).
 CAMERA_HZ = 5.0
