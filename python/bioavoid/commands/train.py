@@ -67,7 +67,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
             "Seed 000 §4.1 in simulation: walk TRAJECTORIES expert-guided trajectories "
             "(SAMPLES camera frames in all, at --camera-hz) on training arenas of "
             "bioavoid/HexapodArena-v0, record (u_left, u_right) of the binocular LGMD "
-            "(cizek2017, 10%% overlap) and the expert's e, fit the 2-16-1 LSTM (sigmoid "
+            "(cizek2017, 10 percent overlap) and the expert's e, fit the 2-16-1 LSTM (sigmoid "
             "head) on e + 0.5, and write the weights, a loss-curve PNG, the data and "
             "train_report.json."
         ),
