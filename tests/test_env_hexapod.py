@@ -181,3 +181,19 @@ def test_nearest_obstacle_under_a_table_is_to_its_nearest_leg() -> None:
         assert expected > 0.1
         assert info["nearest_obstacle"] == pytest.approx(expected, abs=1e-9)
     env.close()
+
+
+def test_tick_hook_runs_after_every_gait_tick() -> None:
+    env = HexapodArenaEnv(camera_rate=5.0, max_episode_steps=10)
+    env.reset(seed=0)
+    calls: list[float] = []
+    env.tick_hook = lambda: calls.append(float(env.data.time))
+    for _ in range(3):
+        env.step(np.zeros(1, np.float32))
+    ticks_per_frame = round(env.frame_dt / (env.cpg_step / env.substeps))
+    assert len(calls) == 3 * ticks_per_frame == 24
+    assert np.all(np.diff(calls) > 0)  # each call sees the physics advanced
+    env.tick_hook = None
+    env.step(np.zeros(1, np.float32))
+    assert len(calls) == 24
+    env.close()

@@ -225,3 +225,18 @@ def test_trial_targets_draw_each_obstacle_equally(env):
 def test_run_rejects_a_bad_camera_rate(capsys):
     assert main(["run", "--camera-hz", "-5", "--no-progress"]) == 2
     assert "--camera-hz" in capsys.readouterr().err
+
+
+def test_video_runs_at_video_fps_whatever_the_camera_rate(tmp_path, weights):
+    cv2 = pytest.importorskip("cv2")
+    res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
+                                crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
+                                timeout_s=5.0, workers=1, progress=False, plots=False,
+                                video=True, camera_rate=5.0)  # fmt: skip
+    cap = cv2.VideoCapture(res["files"]["video"])
+    fps, n = cap.get(cv2.CAP_PROP_FPS), cap.get(cv2.CAP_PROP_FRAME_COUNT)
+    cap.release()
+    assert fps == pytest.approx(runner.VIDEO_FPS)
+    sim_s = res["trials"]["direct"]["per_trial"][0]["sim_time_s"]
+    # One frame per 2 gait ticks (50 ms), warm-up included.
+    assert n == pytest.approx((sim_s + (1 + T.WARMUP_FRAMES) * 0.2) * runner.VIDEO_FPS, abs=3)

@@ -36,6 +36,10 @@ and ``start_pose`` = (x, y, yaw) (m, m, rad) to start there instead of at
 ``arena.start``: the standing keyframe at the usual trunk height, the centre
 strictly inside the walls' inner faces.
 
+``tick_hook`` (attribute, default None): a callable run after every gait tick
+inside ``step`` — e.g. to render the overview camera for a video smoother than the
+camera rate (``bioavoid run --video`` does this at ≈ 20 fps).
+
 The controllers, the expert, training (`bioavoid train hexapod`) and the trial
 runner (`bioavoid run`) live in :mod:`bioavoid.experiments`.
 """
@@ -43,6 +47,7 @@ runner (`bioavoid run`) live in :mod:`bioavoid.experiments`.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import cv2
@@ -153,6 +158,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         self._arena_seed = int(arena_seed)
         self._build(self._arena_seed)
         self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
+        #: Called with no arguments after every gait tick inside step() (or None).
+        self.tick_hook: Callable[[], None] | None = None
 
     # -- model -----------------------------------------------------------------
     def _build(self, arena_seed: int) -> None:
@@ -258,6 +265,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             pos = d.qpos[0:2]
             self._distance += float(np.hypot(*(pos - before)))
             before = pos.copy()
+            if self.tick_hook is not None:
+                self.tick_hook()
         self._steps += 1
         walked = self._distance
         up = d.xmat[m.body("trunk").id].reshape(3, 3)[2, 2]

@@ -40,6 +40,8 @@ PAPER = {
     "trials": {"lstm": {"n": 20, "successes": 17}, "direct": "unable to operate (no count)"},
     "crawl": {"lstm": {"distance_m": 140.0, "collisions": 8, "collisions_per_100m": 5.7}},
 }
+#: Frames per second of ``--video`` (rendered between camera frames).
+VIDEO_FPS = 20.0
 #: Crawl distance per segment (m); a crawl of D m runs ceil(D / CRAWL_SEGMENT_M) segments.
 CRAWL_SEGMENT_M = 10.0
 
@@ -161,17 +163,28 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
 
     env = T.make_env(render=True, camera_rate=job.camera_rate)
     writer: list[Any] = []
+    # Render between camera frames (every `every` gait ticks) so the video runs at
+    # ≈ VIDEO_FPS whatever the camera rate (5 Hz would be a slide show).
+    tick = env.cpg_step / env.substeps
+    every = max(1, round(1.0 / (VIDEO_FPS * tick)))
+    count = [0]
 
-    def frame(rgb: np.ndarray) -> None:
+    def frame() -> None:
+        count[0] += 1
+        if count[0] % every:
+            return
+        rgb = env.render()
         if not writer:
             h, w = rgb.shape[:2]
-            fps = 1.0 / env.frame_dt
-            vw = cv2.VideoWriter(str(job.video), cv2.VideoWriter_fourcc(*"mp4v"), fps, (w, h))
+            vw = cv2.VideoWriter(
+                str(job.video), cv2.VideoWriter_fourcc(*"mp4v"), 1.0 / (every * tick), (w, h)
+            )
             if not vw.isOpened():
                 raise OSError(f"{job.video}: cannot open an mp4v video writer")
             writer.append(vw)
         writer[0].write(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
 
+    env.tick_hook = frame
     try:
         return T.run_trial(
             env,
@@ -181,7 +194,6 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
             index=job.index,
             path_m=job.path_m,
             timeout_s=job.timeout_s,
-            video=frame,
         )
     finally:
         if writer:
