@@ -26,13 +26,18 @@ from bioavoid import Lstm
 from bioavoid.envs.hexapod import turn_to_steering
 from bioavoid.experiments import trials as T
 
-RATE, THETA, HOLD_S = (float(v) for v in sys.argv[1:4])
-SIDE = sys.argv[4] if len(sys.argv) > 4 else "right"
+#: Set from the command line in __main__ (fork workers inherit it).
+CONFIG = {"rate": 5.0, "theta": 0.05, "hold_s": 2.0, "side": "right"}
 
 
 class LoomingSumDetector:
-    def __init__(self, dt: float, seed: int = 0) -> None:
-        self.dt = dt
+    """The reference rule; ``step(ul, ur)`` returns the turn (mm), ``last_error`` e.
+    Also used by ``experiments/lstm_learnability_probe.py`` to label data."""
+
+    def __init__(
+        self, dt: float, theta: float, hold_s: float, side: str = "right", seed: int = 0
+    ) -> None:
+        self.dt, self.theta, self.hold_s, self.side_mode = dt, theta, hold_s, side
         self.rng = np.random.default_rng(seed)
         self.reset()
 
@@ -50,11 +55,11 @@ class LoomingSumDetector:
         self.slow += (1 - math.exp(-self.dt / 4.0)) * (total - self.slow)
         if self.frames_left > 0:
             self.frames_left -= 1
-        elif (SIDE == "blind" and self.rng.random() < 1 - math.exp(-self.dt / THETA)) or (
-            SIDE != "blind" and self.fast - self.slow > THETA
-        ):
-            self.frames_left = int(HOLD_S / self.dt)
-            self.side = 1 if SIDE == "right" else (1 if ul >= ur else -1)
+        elif (
+            self.side_mode == "blind" and self.rng.random() < 1 - math.exp(-self.dt / self.theta)
+        ) or (self.side_mode != "blind" and self.fast - self.slow > self.theta):
+            self.frames_left = int(self.hold_s / self.dt)
+            self.side = 1 if self.side_mode == "right" else (1 if ul >= ur else -1)
         self.last_error = 0.5 * self.side if self.frames_left > 0 else 0.0
         return 50.0 / self.last_error if self.last_error else 10000.0
 
@@ -65,7 +70,10 @@ _step, _reset = T._Brain.step, T._Brain.reset
 def _brain_step(self, obs, info):
     out = _step(self, obs, info)  # LGMD, e_direct and e_rnn as in every trial
     if not hasattr(self, "detector"):
-        self.detector = LoomingSumDetector(1.0 / RATE, seed=_INDEX[0])
+        c = CONFIG
+        self.detector = LoomingSumDetector(
+            1.0 / c["rate"], c["theta"], c["hold_s"], c["side"], seed=_INDEX[0]
+        )
     turn = self.detector.step(out["u_left"], out["u_right"])
     out.update(turn_mm=turn, steering=turn_to_steering(turn))
     out["e_control"] = self.detector.last_error
@@ -84,13 +92,16 @@ _INDEX = [0]
 def job(index: int) -> tuple[str, str, float]:
     _INDEX[0] = index
     T._Brain.step, T._Brain.reset = _brain_step, _brain_reset
-    env = T.make_env(camera_rate=RATE)
+    env = T.make_env(camera_rate=CONFIG["rate"])
     rec = T.run_trial(env, "direct", Lstm(2, 16, 1, seed=0), seed=0, index=index)
     e = rec["frames"][:, T.FRAME_KEYS.index("e_control")]
     return rec["start"]["target_kind"], rec["outcome"], rec["path_m"], float(np.mean(e != 0))
 
 
 if __name__ == "__main__":
+    RATE, THETA, HOLD_S = (float(v) for v in sys.argv[1:4])
+    SIDE = sys.argv[4] if len(sys.argv) > 4 else "right"
+    CONFIG.update(rate=RATE, theta=THETA, hold_s=HOLD_S, side=SIDE)
     os.environ.setdefault("MUJOCO_GL", "egl")
     with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
         runs = pool.map(job, range(20))

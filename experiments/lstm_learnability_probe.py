@@ -15,28 +15,23 @@ the inputs carry::
 Measured values are in ``sims/README.md``.
 """
 
-import math
 import multiprocessing as mp
 import os
 import sys
 import tempfile
 
 import numpy as np
+from lgmd_detector_ceiling import LoomingSumDetector
 
 DT, THETA, HOLD_S = 0.2, 0.05, 2.0
 
 
 def reference_labels(u: np.ndarray) -> np.ndarray:
-    fast = slow = u[0].sum()
-    left, out = 0, np.zeros(len(u))
+    rule = LoomingSumDetector(DT, THETA, HOLD_S, side="right")
+    out = np.zeros(len(u))
     for t, (ul, ur) in enumerate(u):
-        fast += (1 - math.exp(-DT / 0.4)) * (ul + ur - fast)
-        slow += (1 - math.exp(-DT / 4.0)) * (ul + ur - slow)
-        if left > 0:
-            left -= 1
-        elif fast - slow > THETA:
-            left = int(HOLD_S / DT)
-        out[t] = 0.5 if left > 0 else 0.0
+        rule.step(float(ul), float(ur))
+        out[t] = rule.last_error
     return out
 
 

@@ -120,12 +120,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     h.set_defaults(func=_train_hexapod)
 
 
-def _default_rate() -> float:
-    from bioavoid.experiments import CAMERA_HZ
-
-    return CAMERA_HZ
-
-
 def load_sequences(path: str) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """The inputs_k / targets_k arrays of a data file, in k order (CliError if invalid)."""
     if not os.path.isfile(path):
@@ -283,8 +277,11 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         raise CliError(f"--validation: expected a fraction in [0, 1), got {args.validation}")
     if args.validation > 0 and args.trajectories < 2:
         raise CliError("--validation: a held-out split needs --trajectories ≥ 2 (or pass 0)")
-    if args.camera_hz is not None and not (math.isfinite(args.camera_hz) and args.camera_hz > 0):
-        raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
+    from bioavoid.experiments import CAMERA_HZ
+
+    camera_hz = CAMERA_HZ if args.camera_hz is None else args.camera_hz
+    if not (math.isfinite(camera_hz) and camera_hz > 0):
+        raise CliError(f"--camera-hz: must be > 0, got {camera_hz}")
     if not (math.isfinite(args.expert_side_bias) and args.expert_side_bias >= 0):
         raise CliError(f"--expert-side-bias: must be ≥ 0, got {args.expert_side_bias}")
     try:
@@ -303,7 +300,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         seed=args.seed,
         workers=args.workers,
         progress=not args.no_progress,
-        camera_rate=args.camera_hz,
+        camera_rate=camera_hz,
         expert_kwargs={"side_bias": args.expert_side_bias},
     )
     t_collect = time.perf_counter() - t0
@@ -344,7 +341,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     report = {
         "command": "bioavoid train hexapod",
         "seed": args.seed,
-        "camera_hz": args.camera_hz if args.camera_hz is not None else _default_rate(),
+        "camera_hz": camera_hz,
         "expert_side_bias": args.expert_side_bias,
         "samples": n,
         "trajectories": [

@@ -406,12 +406,11 @@ def run_trial(
     index: int,
     path_m: float = TRIAL_PATH_M,
     timeout_s: float = TRIAL_TIMEOUT_S,
-    video: Any = None,
 ) -> dict[str, Any]:
     """One seed 000 §4.2 trial (see the module docstring). Returns a record with
     the start, ``outcome`` ("success" | "collision" | "fallen" | "timeout"),
     ``success``, ``path_m``, ``sim_time_s``, ``frames`` (FRAME_KEYS columns) and the
-    arena map. ``video`` (optional) is called with each overview RGB frame."""
+    arena map. For a video, set ``env.tick_hook`` (the runner's ``--video`` does)."""
     if not path_m > 0:
         raise ValueError(f"path_m: must be > 0, got {path_m}")
     if not timeout_s > 0:
@@ -445,8 +444,6 @@ def run_trial(
         frames.append(_frame(t, info, out))
         obs, _, terminated, _, info = env.step(_act(out["steering"]))
         t += env.frame_dt
-        if video is not None:
-            video(env.render())
         if info["collision"]:
             outcome = "collision"
             break
