@@ -67,3 +67,53 @@ def test_forward_camera_renders_the_seed_resolution() -> None:
         img = renderer.render()
     assert img.shape == (144, 176, 3) and img.dtype == np.uint8
     assert img.std() > 5
+
+
+def _texture_luminance(model, material: str) -> np.ndarray:
+    tex = int(model.mat_texid[model.material(material).id][mujoco.mjtTextureRole.mjTEXROLE_RGB])
+    h, w, c = model.tex_height[tex], model.tex_width[tex], model.tex_nchannel[tex]
+    adr = model.tex_adr[tex]
+    rgb = model.tex_data[adr : adr + h * w * c].reshape(h, w, c).astype(np.float64)
+    return rgb[..., :3] @ np.array([0.299, 0.587, 0.114])
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_furniture_is_textured_at_natural_contrast(seed: int) -> None:
+    from bioavoid.envs.arena import SURFACE_RMS_CONTRAST
+
+    arena = build_arena(seed, "eval")
+    model = arena.compile()
+    furniture = {
+        model.material(int(model.geom(g).matid[0])).name
+        for o in arena.obstacles
+        if o.kind in ("table", "chair", "box")
+        for g in o.geoms
+    }
+    assert furniture
+    for name in sorted(furniture):
+        lum = _texture_luminance(model, name)
+        # Measured 0.30-0.40 on eval arenas 0-2 (printed cartons' blocks add some);
+        # before 2026-12-12 the 1/f textures had 0.02-0.08 and the checkers, in
+        # 0.25 m squares, 0.12-0.23.
+        assert lum.std() / lum.mean() >= 0.6 * SURFACE_RMS_CONTRAST, name
+    if any(o.kind == "barrier" for o in arena.obstacles):
+        lum = _texture_luminance(model, "barrier_mat")  # seed 000's low-textured barrier
+        assert lum.std() / max(lum.mean(), 1e-9) < 0.05
+
+
+def test_room_has_a_ceiling_the_camera_sees() -> None:
+    from bioavoid.envs.arena import WALL_HEIGHT
+
+    model = build_arena(0, "eval").compile()
+    ceiling = model.geom("ceiling")
+    assert ceiling.contype[0] == 0 and ceiling.conaffinity[0] == 0
+    assert ceiling.pos[2] - ceiling.size[2] >= WALL_HEIGHT - 1e-9
+    assert model.geom("wall_n").size[2] * 2 == pytest.approx(WALL_HEIGHT)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_forward(model, data)
+    with mujoco.Renderer(model, 144, 176) as renderer:
+        renderer.update_scene(data, "forward")
+        img = renderer.render()
+    # No black void above the walls: the top rows show wall or ceiling.
+    assert img[:10].mean() > 40

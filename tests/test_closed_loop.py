@@ -14,7 +14,9 @@ arenas 0–11 the direct controller turned away by more than 3° in 7, towards t
 wall in 4, and every run still touched the wall. So this test pins one approach in
 which the loop works as the issue describes (the LGMD on the wall's side fires
 and the robot turns away from it); it does not show that the robot avoids walls,
-and it does not: here too it touches the wall after ≈ 8 s.
+and it does not: here too it touches the wall after ≈ 7.5 s. (The sweep was run
+before the arenas got a ceiling and textured furniture; this start was re-measured
+after that change, the sweep was not.)
 """
 
 from __future__ import annotations
@@ -85,17 +87,18 @@ def test_lgmd_rises_as_the_wall_approaches(runs) -> None:
     n = 20  # one second at the default 20 Hz camera
     # Walking straight (no feedback): the robot really walks up to the wall (contact
     # when the centre is ≈ 0.26 m from it) and the wall-side (left) LGMD rises while
-    # the other falls, so e turns positive. Measured: u_left 0.556 → 0.694 and
-    # u_right 0.637 → 0.506 from the first to the last second, e −0.081 → +0.188;
-    # the mean of the two eyes stays flat (0.596 → 0.600).
+    # the other falls, so e turns positive. Measured (arenas with a ceiling and
+    # textured furniture, 2026-12-12): u_left 0.557 → 0.707 and u_right 0.629 → 0.506
+    # from the first to the last second, e −0.072 → +0.201; the mean of the two eyes
+    # stays flat (0.593 → 0.607).
     s = runs["straight"]
     assert s["wall_m"][0] > 0.9 and s["wall_m"].min() < 0.3 and len(s["e"]) > 5 * n
     assert s["u_left"][-n:].mean() > s["u_left"][:n].mean() + 0.1
     assert s["e"][:n].mean() < 0.0
     assert s["e"][-n:].mean() > 0.1
-    # In the direct loop the mean output rises too (measured 0.596 → 0.696), partly
+    # In the direct loop the mean output rises too (measured 0.593 → 0.647), partly
     # from the turning itself; large errors with the wall's sign (e ≥ 0.2) dominate
-    # (measured 23 frames against 10 with e ≤ −0.2).
+    # (measured 19 frames against 0 with e ≤ −0.2).
     r = runs["direct"]
     u = (r["u_left"] + r["u_right"]) / 2
     assert r["wall_m"][0] > 0.9 and len(u) > 5 * n
@@ -106,12 +109,12 @@ def test_lgmd_rises_as_the_wall_approaches(runs) -> None:
 def test_direct_controller_turns_away_from_the_wall(runs) -> None:
     r, s = runs["direct"], runs["straight"]
     peak = int(np.argmax(r["away_deg"]))
-    # Measured: up to 17.3° away (yaw from 150° towards 133°; 12.5° at the contact),
+    # Measured: up to 14.2° away (yaw from 150° towards 136°; 13.5° at the contact),
     # against at most 0.8° walking straight from the same start.
     assert r["away_deg"][peak] > 10.0
     assert np.abs(s["away_deg"]).max() < 2.0
     # The turn is the controller's: it steered right (away, positive) before the peak
-    # (measured: steering summed over those frames 11.8).
+    # (measured: steering summed over those frames 13.9).
     assert r["steering"][: peak + 1].sum() > 3.0
     # Walking straight hits the wall, and the turn happens before the direct run's
     # first contact (the last frame, if there is one).

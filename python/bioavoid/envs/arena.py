@@ -5,6 +5,18 @@ chairs, boxes, a low-textured wooden barrier, and far-background clutter
 (shelves, posters, door frames) so distant edges reach the LGMD as they did on
 the real robot. Textures, colours and lights vary with the seed.
 
+The room is :data:`WALL_HEIGHT` = 2.6 m high under a plain ceiling, and the
+furniture (tables, chairs, boxes; not the barrier) is textured at a natural
+image's RMS contrast (:data:`SURFACE_RMS_CONTRAST`), boxes like printed cartons.
+Until 2026-12-12 the walls were 1.2 m high with nothing above them, so the
+camera, looking up to 33° above the horizon, saw the wall tops against a black
+void — the strongest edge in every frame, shaken by the gait — and the furniture
+carried 1/f noise at a few per cent contrast, i.e. was nearly plain. The change
+doubled the LGMD's rise on the approach to an aimed obstacle at 5 Hz (+0.083 →
++0.19, ``experiments/lgmd_rise_probe.py``); layouts are unchanged (the new detail
+draws from its own generator). See ``sims/README.md``, "Ceiling and furniture
+texture".
+
 Training and evaluation layouts come from disjoint seed ranges: ``family="train"``
 maps seed k to layout k, ``family="eval"`` to layout EVAL_OFFSET + k, so no
 evaluation layout is ever one used to collect training data.
@@ -25,7 +37,16 @@ import numpy as np
 
 from bioavoid.stimuli import pink_noise
 
-__all__ = ["EVAL_OFFSET", "Arena", "Obstacle", "build_arena", "hexapod_xml_path"]
+__all__ = [
+    "EVAL_OFFSET",
+    "SURFACE_RMS_CONTRAST",
+    "TEXTURE_KINDS",
+    "WALL_HEIGHT",
+    "Arena",
+    "Obstacle",
+    "build_arena",
+    "hexapod_xml_path",
+]
 
 #: Layout seeds of the evaluation family start here; training seeds stay below it.
 EVAL_OFFSET = 1_000_000
@@ -34,6 +55,16 @@ EVAL_OFFSET = 1_000_000
 WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
 #: Radius around the start kept free of obstacles (m).
 START_CLEARANCE = 0.6
+#: Wall height (m); the room has a ceiling on top, as a lab does.
+WALL_HEIGHT = 2.6
+#: RMS contrast (std / mean of luminance) of the furniture's 'rich' and 'print'
+#: surfaces, that of natural images.
+SURFACE_RMS_CONTRAST = 0.3
+#: Material kinds of :func:`_texture`: 'photo' (1/f noise at low contrast, like
+#: painted plaster or posters seen from afar), 'rich' (1/f noise at natural contrast:
+#: wood, fabric), 'print' ('rich' plus dark and bright blocks, like a printed
+#: carton), 'checker', 'flat' (low texture, like the wooden barrier), 'gradient'.
+TEXTURE_KINDS = ("photo", "rich", "print", "checker", "flat", "gradient")
 
 
 def hexapod_xml_path() -> Path:
@@ -82,10 +113,16 @@ PALETTES = {
 
 
 def _texture(
-    spec: mujoco.MjSpec, name: str, rng: np.random.Generator, kind: str, palette: str = "object"
+    spec: mujoco.MjSpec,
+    name: str,
+    rng: np.random.Generator,
+    kind: str,
+    palette: str = "object",
+    detail_rng: np.random.Generator | None = None,
 ) -> str:
-    """A named material: 'photo' (1/f noise, photo-like statistics), 'checker',
-    'flat' (low texture, like the wooden barrier) or 'gradient'."""
+    """A named material of one of :data:`TEXTURE_KINDS`. Colours come from ``rng``;
+    the noise seed of 'photo', 'rich' and 'print' from ``detail_rng`` if given,
+    else from ``rng``."""
     tex = spec.add_texture()
     tex.name = f"{name}_tex"
     tex.type = mujoco.mjtTexture.mjTEXTURE_2D
@@ -96,8 +133,25 @@ def _texture(
     other = np.clip(base * rng.uniform(0.6, 0.9), 0, 1)
     if kind == "photo":
         size = 64
-        noise = pink_noise(size, size, int(rng.integers(2**31)))
+        noise = pink_noise(size, size, int((detail_rng or rng).integers(2**31)))
         img = (noise[..., None] * base + (1 - noise[..., None]) * other) * 255
+        tex.width, tex.height, tex.nchannel = size, size, 3
+        tex.data = np.clip(img, 0, 255).astype(np.uint8).tobytes()
+    elif kind in ("rich", "print"):
+        size = 128
+        noise_seed = int((detail_rng or rng).integers(2**31))
+        noise = pink_noise(size, size, noise_seed)
+        # Natural images have an RMS contrast of ≈ 0.3 (std / mean of luminance).
+        noise = np.clip(0.5 + (noise - noise.mean()) * (SURFACE_RMS_CONTRAST / noise.std()), 0, 1)
+        shade = 0.35 + 0.9 * noise
+        if kind == "print":  # labels, tape and print on a carton: dark and bright blocks
+            blocks = np.random.default_rng([noise_seed, 1])
+            for _ in range(int(blocks.integers(4, 9))):
+                y0, x0 = (int(v) for v in blocks.integers(0, size - 8, 2))
+                h, w = (int(v) for v in blocks.integers(4, 40, 2))
+                level = float(blocks.choice([0.15, 1.3]) * blocks.uniform(0.8, 1.0))
+                shade[y0 : y0 + h, x0 : x0 + w] = level
+        img = shade[..., None] * base * 255
         tex.width, tex.height, tex.nchannel = size, size, 3
         tex.data = np.clip(img, 0, 255).astype(np.uint8).tobytes()
     else:
@@ -111,7 +165,8 @@ def _texture(
     mat = spec.add_material()
     mat.name = name
     mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
-    mat.texrepeat = [2.0, 2.0] if kind != "flat" else [1.0, 1.0]
+    # A carton's print is stretched once over each face; the rest repeats.
+    mat.texrepeat = [1.0, 1.0] if kind in ("flat", "print") else [2.0, 2.0]
     mat.texuniform = kind == "checker"
     return name
 
@@ -147,6 +202,9 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         raise ValueError(f"seed: expected 0 ≤ seed < {EVAL_OFFSET}, got {seed}")
     layout = seed if family == "train" else EVAL_OFFSET + seed
     rng = np.random.default_rng(layout)
+    # Surface detail added on 2026-12-12 (ceiling, furniture texture) draws from its
+    # own generator, so the layouts — and every trial start measured before — stay.
+    detail = np.random.default_rng([layout, 0x1007])
     spec = mujoco.MjSpec.from_file(str(hexapod_xml_path()))
     spec.modelname = f"hexapod_arena_{family}_{seed}"
     world = spec.worldbody
@@ -174,7 +232,14 @@ def build_arena(seed: int, family: str = "train") -> Arena:
     wall_mat = _texture(
         spec, "wall_mat", rng, str(rng.choice(["photo", "gradient", "flat"])), "wall"
     )
-    height = 1.2
+    height = WALL_HEIGHT
+    ceiling = world.add_geom()
+    ceiling.name = "ceiling"
+    ceiling.type = mujoco.mjtGeom.mjGEOM_BOX
+    ceiling.pos = [0.0, 0.0, height + 0.02]
+    ceiling.size = [hx + 0.1, hy + 0.1, 0.02]
+    ceiling.material = _texture(spec, "ceiling_mat", detail, "flat", "wall")
+    ceiling.contype = ceiling.conaffinity = 0
     for name, pos, half in (
         ("wall_n", (0, hy, height / 2), (hx, 0.05, height / 2)),
         ("wall_s", (0, -hy, height / 2), (hx, 0.05, height / 2)),
@@ -233,7 +298,7 @@ def build_arena(seed: int, family: str = "train") -> Arena:
                 return x, y
         return None
 
-    wood = _texture(spec, "table_mat", rng, "photo", "wood")
+    wood = _texture(spec, "table_mat", rng, "rich", "wood")
     for k in range(int(rng.integers(1, 3))):
         half_x, half_y = rng.uniform(0.35, 0.6), rng.uniform(0.3, 0.4)
         where = spot(math.hypot(half_x, half_y))
@@ -254,7 +319,7 @@ def build_arena(seed: int, family: str = "train") -> Arena:
             )
             names.append(leg)
         arena.obstacles.append(Obstacle("table", x, y, math.hypot(half_x, half_y), tuple(names)))
-    chair_mat = _texture(spec, "chair_mat", rng, "checker")
+    chair_mat = _texture(spec, "chair_mat", rng, "rich", detail_rng=detail)
     for k in range(int(rng.integers(1, 4))):
         where = spot(0.32)
         if where is None:
@@ -274,7 +339,10 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         if where is None:
             continue
         x, y = where
-        mat = _texture(spec, f"box{k}_mat", rng, str(rng.choice(["photo", "checker"])))
+        printed = str(rng.choice(["print", "rich"])) == "print"
+        mat = _texture(
+            spec, f"box{k}_mat", rng, *(("print",) if printed else ("rich", "object", detail))
+        )
         name = f"box{k}"
         _box(world, name, (x, y, half), (half, half, half), mat, yaw=float(rng.uniform(0, math.pi)))
         arena.obstacles.append(Obstacle("box", x, y, half * 1.42, (name,)))
