@@ -97,6 +97,22 @@ def test_plan_splits_the_crawl_into_segments():
     assert sum(j.kind == "trial" for j in jobs) == 6
 
 
+def test_crawl_topup_makes_up_a_capped_segment_within_its_budget():
+    nxt, budget = {"lstm": 14, "direct": 14}, {"lstm": 1, "direct": 1}
+    walked = {"lstm": 138.66, "direct": 140.11}  # lstm: one segment stopped at 8.5 m
+    jobs = runner.crawl_topup(walked, nxt, budget, crawl_m=140.0, seed=0, weights="w.npz")
+    assert [(j.controller, j.index, j.kind) for j in jobs] == [("lstm", 14, "crawl")]
+    assert jobs[0].distance_m == pytest.approx(1.34)
+    assert nxt == {"lstm": 15, "direct": 14} and budget == {"lstm": 0, "direct": 1}
+    # Budget spent: no more segments, whatever is still missing.
+    assert runner.crawl_topup({"lstm": 139.0}, nxt, budget, crawl_m=140.0, seed=0,
+                              weights="w.npz") == []  # fmt: skip
+    # Never past the last crawl arena of a seed.
+    last = {"lstm": runner.MAX_CRAWL_SEGMENTS}
+    assert runner.crawl_topup({"lstm": 0.0}, last, {"lstm": 5}, crawl_m=10.0, seed=0,
+                              weights="w.npz") == []  # fmt: skip
+
+
 def _tiny(out, weights, workers):
     return runner.run_experiment(
         out,

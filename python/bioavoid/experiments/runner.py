@@ -14,6 +14,10 @@ not depend on ``workers`` or on scheduling. The report folder gets:
 - ``trajectories_<ctrl>.png`` (like seed 000 Fig. 6), ``signals_<ctrl>.png``
   (like Fig. 7), ``crawl_<ctrl>.png``;
 - ``trial_video.mp4`` with ``video=True`` (overview camera of the first trial).
+
+The crawl is split into segments of CRAWL_SEGMENT_M; one that reaches its
+simulated-time cap is made up by extra segments on further arenas
+(:func:`crawl_topup`), so the crawl covers its distance.
 """
 
 from __future__ import annotations
@@ -33,7 +37,15 @@ import numpy as np
 
 from bioavoid.experiments import CAMERA_HZ
 
-__all__ = ["PAPER", "Job", "format_table", "plan_jobs", "run_experiment", "run_job"]
+__all__ = [
+    "PAPER",
+    "Job",
+    "crawl_topup",
+    "format_table",
+    "plan_jobs",
+    "run_experiment",
+    "run_job",
+]
 
 #: Seed 000 §4.2 figures for the real robot.
 PAPER = {
@@ -44,6 +56,13 @@ PAPER = {
 VIDEO_FPS = 20.0
 #: Crawl distance per segment (m); a crawl of D m runs ceil(D / CRAWL_SEGMENT_M) segments.
 CRAWL_SEGMENT_M = 10.0
+#: A segment that reaches its simulated-time cap walks less than its distance; the
+#: crawl is then topped up with extra segments on further arenas, at most this share
+#: of the planned ones (rounded up) per controller, so a crawl covers its distance
+#: unless the controller keeps failing to make progress.
+CRAWL_TOPUP_SHARE = 0.5
+#: Crawl segments per seed (``trials.crawl_arena_seed`` accepts 0 … 99).
+MAX_CRAWL_SEGMENTS = 100
 
 
 @dataclass(frozen=True)
@@ -103,6 +122,33 @@ def plan_jobs(
                     camera_rate=camera_rate,
                 )
             )
+    return jobs
+
+
+def crawl_topup(
+    walked_m: dict[str, float],
+    next_segment: dict[str, int],
+    budget: dict[str, int],
+    *,
+    crawl_m: float,
+    seed: int,
+    weights: str,
+    camera_rate: float = CAMERA_HZ,
+) -> list[Job]:
+    """One extra crawl segment per controller whose crawl has walked less than
+    ``crawl_m`` (``walked_m``), while its ``budget`` of extra segments lasts and the
+    segment index stays below MAX_CRAWL_SEGMENTS; it covers the shortfall (at most
+    CRAWL_SEGMENT_M). Updates ``next_segment`` and ``budget``."""
+    jobs = []
+    for c, walked in walked_m.items():
+        short = crawl_m - walked
+        if short <= 1e-9 or budget.get(c, 0) <= 0 or next_segment[c] >= MAX_CRAWL_SEGMENTS:
+            continue
+        dist = min(CRAWL_SEGMENT_M, short)
+        index = next_segment[c]
+        jobs.append(Job("crawl", c, index, seed, weights, distance_m=dist, camera_rate=camera_rate))
+        next_segment[c] += 1
+        budget[c] -= 1
     return jobs
 
 
@@ -286,10 +332,12 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
             }
             for r in recs
         ],
+        "capped_segments": sum(not r["completed"] for r in recs),
         "note": (
             f"split into {len(recs)} independent segments of ≤ {CRAWL_SEGMENT_M:g} m on "
-            "different evaluation arenas (run in parallel); kinematic back-off + turn "
-            "after each collision"
+            "different evaluation arenas (run in parallel); a segment that reaches its "
+            "simulated-time cap is made up by an extra segment; kinematic back-off + "
+            "turn after each collision"
         ),
     }
 
@@ -343,6 +391,28 @@ def run_experiment(
         camera_rate=rate,
     )
     recs, wall = _execute(jobs, workers, progress)
+    planned = max(1, math.ceil(crawl_m / CRAWL_SEGMENT_M - 1e-9)) if crawl_m > 0 else 0
+    next_segment = {c: planned for c in crawl_controllers}
+    budget = {c: math.ceil(planned * CRAWL_TOPUP_SHARE) for c in crawl_controllers}
+    while crawl_m > 0 and crawl_controllers:
+        walked = {
+            c: sum(r["distance_m"] for r in recs if r["kind"] == "crawl" and r["controller"] == c)
+            for c in crawl_controllers
+        }
+        extra = crawl_topup(
+            walked,
+            next_segment,
+            budget,
+            crawl_m=crawl_m,
+            seed=seed,
+            weights=str(weights),
+            camera_rate=rate,
+        )
+        if not extra:
+            break
+        more, more_wall = _execute(extra, workers, progress)
+        recs += more
+        wall += more_wall
     trial_recs = [r for r in recs if r["kind"] == "trial"]
     crawl_recs = [r for r in recs if r["kind"] == "crawl"]
     sim = sum(r["sim_time_s"] for r in recs)
