@@ -1,0 +1,160 @@
+"""Probe: what do (u_left, u_right) tell about the obstacles around the walker?
+
+The expert (``Expert(side_bias=1.0)``, as in ``bioavoid train hexapod``) walks
+training arenas 0–5 for 2253 frames each at CAMERA_HZ (default 5) while the
+binocular LGMD runs, and every frame records (u_left, u_right), the expert's e and
+its ray scan (73 rays over ±72° at 0.06 m). Targets derived from the scan:
+
+- ``front20`` / ``front39``: distance (m, capped at 2.5) to the nearest hit within
+  ±20° / ±39° (the camera's half field) of the heading;
+- ``side``: which half of the camera's field holds the nearer hit;
+- ``turning``: the expert turns (|e| ≥ 0.2); ``e``: the expert's e.
+
+Two read-outs, both scored on arenas not used to fit them (R² = 1 − SSE/SST on
+the held-out arena; ≤ 0 means no better than that arena's mean):
+
+1. ridge regression on the last 16 frames (the LSTM's 16 states ≈ 3.2 s at
+   5 Hz) of u_left + u_right and u_left − u_right, leave-one-arena-out; also on
+   frames walked straight for those 16 frames only;
+2. the 2-16-1 LSTM itself (sigmoid head, ``fit_lstm`` as ``bioavoid train
+   hexapod``: 1000 iterations, lr 0.03, clip 0.05), trained on four arenas and
+   tested on the other two, three splits; targets scaled to [0, 1].
+
+Exploratory (not a test; ≈ 3 min on 2 cores)::
+
+    MUJOCO_GL=egl python experiments/lgmd_information_probe.py [CAMERA_HZ]
+
+Measured values are in ``sims/README.md`` ("What the LGMD outputs encode").
+"""
+
+import multiprocessing as mp
+import os
+import sys
+
+import numpy as np
+
+RATE = float(sys.argv[1]) if len(sys.argv) > 1 else 5.0
+ARENAS = range(6)
+FRAMES = 2253
+HISTORY = 16
+CAP_M = 2.5
+
+
+def walk(arena: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    from bioavoid import BinocularLgmd, LgmdParams
+    from bioavoid.envs.hexapod import HexapodArenaEnv
+    from bioavoid.experiments.expert import Expert
+
+    env = HexapodArenaEnv(
+        family="train", arena_seed=arena, camera_rate=RATE, max_episode_steps=10**6
+    )
+    obs, _ = env.reset(seed=0)
+    expert = Expert(side_bias=1.0)
+    expert.reset()
+    scans: list[np.ndarray] = []
+    scan = expert.scan
+
+    def recording_scan(model, data):  # the expert's own perception, kept per frame
+        out = scan(model, data)
+        scans.append(out[0].copy())
+        return out
+
+    expert.scan = recording_scan  # type: ignore[method-assign]
+    lgmd = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)
+    u, e = [], []
+    for _ in range(FRAMES):
+        u.append(lgmd.step(obs))
+        e.append(expert.step(env))
+        obs, _, terminated, _, _ = env.step(np.array([expert.steering(e[-1])], np.float32))
+        if terminated:
+            break
+    env.close()
+    return np.array(u), np.array(e), np.array(scans), np.degrees(expert.angles)
+
+
+def targets(e: np.ndarray, scan: np.ndarray, angles: np.ndarray) -> dict[str, np.ndarray]:
+    d = np.minimum(np.where(np.isfinite(scan), scan, CAP_M), CAP_M)
+    half = np.abs(angles) <= 39
+    left = d[:, (angles > 0) & half].min(1)
+    right = d[:, (angles < 0) & half].min(1)
+    return {
+        "front20": d[:, np.abs(angles) <= 20].min(1) / CAP_M,
+        "front39": d[:, half].min(1) / CAP_M,
+        "side": 0.5 + 0.5 * np.sign(right - left),  # 1: the left half holds the nearer hit
+        "turning": (np.abs(e) >= 0.2).astype(float),
+        "e": e + 0.5,
+    }
+
+
+def lagged(u: np.ndarray) -> np.ndarray:
+    s, d = u[:, 0] + u[:, 1], u[:, 0] - u[:, 1]
+    cols = [np.roll(v, lag) for lag in range(HISTORY) for v in (s, d)]
+    x = np.stack(cols, 1)[HISTORY:]
+    return np.hstack([x, np.ones((len(x), 1))])
+
+
+def r2(y: np.ndarray, pred: np.ndarray) -> float:
+    return float(1 - ((y - pred) ** 2).sum() / ((y - y.mean()) ** 2).sum())
+
+
+def ridge_scores(xs: list[np.ndarray], ys: list[np.ndarray]) -> list[float]:
+    out = []
+    for hold in range(len(xs)):
+        xtr = np.vstack([x for i, x in enumerate(xs) if i != hold])
+        ytr = np.concatenate([y for i, y in enumerate(ys) if i != hold])
+        w = np.linalg.solve(xtr.T @ xtr + np.eye(xtr.shape[1]), xtr.T @ ytr)
+        out.append(r2(ys[hold], xs[hold] @ w))
+    return out
+
+
+def show(name: str, scores: list[float]) -> None:
+    per_arena = " ".join(f"{v:+.2f}" for v in scores)
+    print(f"  {name:9s} {per_arena}   mean {np.mean(scores):+.3f}")
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
+        runs = pool.map(walk, ARENAS)
+    tgts = [targets(e, scan, ang) for _, e, scan, ang in runs]
+    xs = [lagged(u) for u, *_ in runs]
+    print(f"{RATE:g} Hz, training arenas {list(ARENAS)}; held-out R^2 per arena")
+    print("ridge on 16 frames of (sum, difference):")
+    for key in tgts[0]:
+        show(key, ridge_scores(xs, [t[key][HISTORY:] for t in tgts]))
+    straight = []
+    for _, e, _, _ in runs:
+        turned = np.convolve((np.abs(e) >= 0.2).astype(float), np.ones(HISTORY))[: len(e)] > 0
+        straight.append(~turned[HISTORY:])
+    print("ridge, frames walked straight for the 16 frames before:")
+    for key in ("front20", "front39"):
+        show(
+            key,
+            ridge_scores(
+                [x[k] for x, k in zip(xs, straight, strict=True)],
+                [t[key][HISTORY:][k] for t, k in zip(tgts, straight, strict=True)],
+            ),
+        )
+    from bioavoid.train import fit_lstm
+
+    print("2-16-1 LSTM, trained on 4 arenas, tested on 2:")
+    for key in tgts[0]:
+        scores = []
+        for test in ((0, 1), (2, 3), (4, 5)):
+            train = [i for i in ARENAS if i not in test]
+            model, _ = fit_lstm(
+                [runs[i][0] for i in train],
+                [tgts[i][key][:, None] for i in train],
+                hidden=16,
+                iterations=1000,
+                lr=0.03,
+                seed=0,
+                head_activation="sigmoid",
+                clip_norm=0.05,
+                progress=False,
+            )
+            for i in test:
+                model.reset()
+                pred = np.asarray(model.forward(np.asarray(runs[i][0], np.float64))).reshape(-1)
+                scores.append(r2(tgts[i][key], pred))
+        show(key, scores)
