@@ -11,12 +11,11 @@ after the trial runner's 3-frame straight warm-up, until the first contact.
 The geometry was chosen by measuring (``experiments/closed_loop_wall_probe.py``),
 not by tuning anything: over 41 clear ±30° approaches from 1.0 m on evaluation
 arenas 0–11 the direct controller turned away by more than 3° in 7, towards the
-wall in 4, and every run still touched the wall. So this test pins one approach in
-which the loop works as the issue describes (the LGMD on the wall's side fires
-and the robot turns away from it); it does not show that the robot avoids walls,
-and it does not: here too it touches the wall after ≈ 7.5 s. (The sweep was run
-before the arenas got a ceiling and textured furniture; this start was re-measured
-after that change, the sweep was not.)
+wall in 4, and every run still touched the wall (re-measured after the arenas got
+a ceiling and textured furniture: 8 away, 6 towards, 41 touched). So this test
+pins one approach in which the loop works as the issue describes (the LGMD on the
+wall's side fires and the robot turns away from it); it does not show that the
+robot avoids walls, and it does not: here too it touches the wall after ≈ 7.5 s.
 """
 
 from __future__ import annotations

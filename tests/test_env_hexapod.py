@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -43,6 +44,21 @@ def test_check_env_passes() -> None:
     env.reset(seed=0)
     frame = env.render()
     assert frame is not None and frame.shape == (480, 640, 3)
+    env.close()
+
+
+def test_overview_looks_into_the_room_under_the_ceiling() -> None:
+    """The overview camera is above the 2.6 m room: render() leaves the ceiling out.
+    With it drawn, the image centre is the ceiling's plain top (std of the values
+    measured 5-8 on eval arenas 0-2); without, the floor and furniture (23-29)."""
+    env = HexapodArenaEnv(render_mode="rgb_array", family="eval")
+    env.reset(seed=0, options={"arena_seed": 0})
+    centre = (slice(120, 360), slice(160, 480))
+    seen = env.render()
+    assert seen is not None and seen[centre].std() > 15
+    with mujoco.Renderer(env.model, 480, 640) as plain:  # every geom group drawn
+        plain.update_scene(env.data, "overview")
+        assert plain.render()[centre].std() < 10
     env.close()
 
 

@@ -39,6 +39,7 @@ from bioavoid.stimuli import pink_noise
 
 __all__ = [
     "EVAL_OFFSET",
+    "OVERVIEW_HIDDEN_GROUP",
     "SURFACE_RMS_CONTRAST",
     "TEXTURE_KINDS",
     "WALL_HEIGHT",
@@ -57,6 +58,10 @@ WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
 START_CLEARANCE = 0.6
 #: Wall height (m); the room has a ceiling on top, as a lab does.
 WALL_HEIGHT = 2.6
+#: Geom group of the ceiling (visible by default, as groups 0-2 are in MuJoCo), which
+#: ``HexapodArenaEnv.render`` (the overview camera above the room) leaves out; the
+#: robot's camera sees it. No other geom uses this group.
+OVERVIEW_HIDDEN_GROUP = 2
 #: RMS contrast (std / mean of luminance) of the furniture's 'rich' and 'print'
 #: surfaces, that of natural images.
 SURFACE_RMS_CONTRAST = 0.3
@@ -240,6 +245,7 @@ def build_arena(seed: int, family: str = "train") -> Arena:
     ceiling.size = [hx + 0.1, hy + 0.1, 0.02]
     ceiling.material = _texture(spec, "ceiling_mat", detail, "flat", "wall")
     ceiling.contype = ceiling.conaffinity = 0
+    ceiling.group = OVERVIEW_HIDDEN_GROUP  # the overview camera looks in from above
     for name, pos, half in (
         ("wall_n", (0, hy, height / 2), (hx, 0.05, height / 2)),
         ("wall_s", (0, -hy, height / 2), (hx, 0.05, height / 2)),

@@ -59,7 +59,7 @@ from gymnasium import spaces
 
 from bioavoid._core import HexapodGait
 from bioavoid.control import STRAIGHT_MM
-from bioavoid.envs.arena import Arena, build_arena
+from bioavoid.envs.arena import OVERVIEW_HIDDEN_GROUP, Arena, build_arena
 
 __all__ = [
     "MIN_TURN_MM",
@@ -281,7 +281,10 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             return None
         if self._overview is None:
             self._overview = mujoco.Renderer(self.model, 480, 640)
-        self._overview.update_scene(self.data, "overview")
+            # Seen from above the room, the ceiling would hide everything.
+            self._overview_option = mujoco.MjvOption()
+            self._overview_option.geomgroup[OVERVIEW_HIDDEN_GROUP] = 0
+        self._overview.update_scene(self.data, "overview", scene_option=self._overview_option)
         return self._overview.render()
 
     def close(self) -> None:

@@ -395,8 +395,14 @@ def run_experiment(
     next_segment = {c: planned for c in crawl_controllers}
     budget = {c: math.ceil(planned * CRAWL_TOPUP_SHARE) for c in crawl_controllers}
     while crawl_m > 0 and crawl_controllers:
+        # Summed in segment order, so the shortfall does not depend on which worker
+        # finished first.
         walked = {
-            c: sum(r["distance_m"] for r in recs if r["kind"] == "crawl" and r["controller"] == c)
+            c: math.fsum(
+                r["distance_m"]
+                for r in sorted(recs, key=lambda r: r.get("segment", -1))
+                if r["kind"] == "crawl" and r["controller"] == c
+            )
             for c in crawl_controllers
         }
         extra = crawl_topup(
