@@ -37,8 +37,10 @@ from bioavoid.experiments import trials as T
 from bioavoid.experiments.expert import Expert
 
 RANGE_M = 1.0
-EXPERT_KWARGS = json.loads(sys.argv[1]) if len(sys.argv) > 1 else {"side_bias": 1.0}
-ITERATIONS = int(sys.argv[2]) if len(sys.argv) > 2 else 1000
+# Read only when run as a script (other probes import RangeEyes from here).
+_ARGS = sys.argv[1:] if os.path.basename(sys.argv[0]) == "range_input_probe.py" else []
+EXPERT_KWARGS = json.loads(_ARGS[0]) if _ARGS else {"side_bias": 1.0}
+ITERATIONS = int(_ARGS[1]) if len(_ARGS) > 1 else 1000
 _CURRENT: list[H.HexapodArenaEnv] = []
 _observe = H.HexapodArenaEnv._observe
 

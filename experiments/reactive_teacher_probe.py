@@ -1,0 +1,138 @@
+"""Probe: a teacher a reactive network can follow, on range eyes and on the LGMD.
+
+``ReactiveGuide`` steers only from what lies in the camera's field: the nearest
+ray hit (the expert's ray caster, 0.06 m up) in each camera half, +3…+39° and
+−39…−3°. When either is nearer than TRIGGER_M (trunk centre) it turns at the
+tightest turn (e = ±0.5) away from the nearer half — to the right when the two
+are within MARGIN_M of each other, as a guide with a habit would — and keeps
+that direction until both halves are clear beyond RELEASE_M. No memory beyond
+that, no lookahead, nothing outside the camera's ±39°.
+
+Modes (all with seed 000's pipeline otherwise: 10 walks × 2253 frames on training
+arenas 0–9 at 5 Hz, 2-16-1 LSTM, BPTT as ``bioavoid train hexapod``, eq. (9),
+the 20 trials of ``bioavoid run``):
+
+- ``guide``: the guide itself steers the 20 trials;
+- ``range``: the LSTM learns the guide from range eyes
+  (``experiments/range_input_probe.py``'s inputs) and steers from them;
+- ``lgmd``: the LSTM learns the guide from the LGMD outputs, as shipped.
+
+Exploratory (not a test)::
+
+    MUJOCO_GL=egl python experiments/reactive_teacher_probe.py guide|range|lgmd
+
+Measured values are in ``sims/README.md`` ("What the LGMD outputs encode").
+"""
+
+import math
+import multiprocessing as mp
+import os
+import sys
+
+import numpy as np
+from bioavoid.experiments import expert as X
+
+TRIGGER_M, RELEASE_M, MARGIN_M = 0.75, 0.9, 0.1
+MODE = sys.argv[1] if len(sys.argv) > 1 else "guide"
+
+
+class ReactiveGuide(X.Expert):
+    def __init__(self, **_: object) -> None:
+        super().__init__(n_rays=37, fan_deg=39.0)
+        self.left = self.angles > math.radians(2.9)
+        self.right = self.angles < -math.radians(2.9)
+
+    def step(self, env, dt=None):  # type: ignore[override]
+        raw = getattr(env, "unwrapped", env)
+        dist, _ = self.scan(raw.model, raw.data)
+        d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
+        self.last_clearance = min(d_left, d_right)
+        if self._turn == 0:
+            if min(d_left, d_right) >= TRIGGER_M:
+                self.last_error = 0.0
+                return 0.0
+            self._turn = -1 if d_right < d_left - MARGIN_M else +1  # +1: right
+        elif min(d_left, d_right) >= RELEASE_M:
+            self._turn = 0
+            self.last_error = 0.0
+            return 0.0
+        self.last_error = 0.5 * self._turn
+        return self.last_error
+
+
+def _patch() -> None:
+    X.Expert = ReactiveGuide  # type: ignore[misc]  (collect and ExpertController look it up)
+    if MODE == "range":
+        sys.path.insert(0, os.path.dirname(__file__))
+        import range_input_probe as R
+
+        R._patch()
+
+
+def collect_one(arena: int):
+    _patch()
+    from bioavoid.experiments import collect as C
+
+    return C.run_expert(arena, 2253, camera_rate=5.0)
+
+
+def trial(args: tuple[str, str, int]) -> tuple[str, str, float]:
+    _patch()
+    from bioavoid import Lstm
+    from bioavoid.experiments import trials as T
+
+    controller, weights, index = args
+    env = T.make_env(camera_rate=5.0)
+    lstm = Lstm.load(weights) if weights else Lstm(2, 16, 1, seed=0)
+    rec = T.run_trial(env, controller, lstm, seed=0, index=index)
+    return rec["start"]["target_kind"], rec["outcome"], rec["path_m"]
+
+
+def report(name: str, runs: list[tuple[str, str, float]]) -> None:
+    ok = sum(r[1] == "success" for r in runs)
+    kinds = ", ".join(
+        f"{k} {sum(r[1] == 'success' for r in runs if r[0] == k)}/{sum(r[0] == k for r in runs)}"
+        for k in sorted({r[0] for r in runs})
+    )
+    print(f"{name}: {ok}/20 trials ({kinds}), mean path {np.mean([r[2] for r in runs]):.2f} m")
+
+
+if __name__ == "__main__":
+    import tempfile
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    ctx = mp.get_context("fork")
+    if MODE == "guide":
+        with ctx.Pool(os.cpu_count() or 1) as pool:
+            report("guide", pool.map(trial, [("expert", "", i) for i in range(20)]))
+        sys.exit(0)
+    from bioavoid.train import fit_lstm
+
+    with ctx.Pool(os.cpu_count() or 1) as pool:
+        trajs = pool.map(collect_one, range(10))
+    e = np.concatenate([t.arrays["e"] for t in trajs])
+    print(
+        f"collected {len(e)} samples, {sum(t.distance_m for t in trajs):.1f} m, "
+        f"{sum(t.collisions for t in trajs)} guide collisions, turning {np.mean(e != 0):.0%}"
+    )
+    model, history = fit_lstm(
+        [t.inputs for t in trajs],
+        [t.targets for t in trajs],
+        hidden=16,
+        iterations=1000,
+        lr=0.03,
+        seed=0,
+        head_activation="sigmoid",
+        validation=0.2,
+        clip_norm=0.05,
+        progress=False,
+    )
+    print(
+        f"training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
+        f"mean-target baseline {np.mean((e - e.mean()) ** 2):.4f}"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "lstm.npz")
+        model.save(path)
+        with ctx.Pool(os.cpu_count() or 1) as pool:
+            report(f"{MODE} -> LSTM", pool.map(trial, [("lstm", path, i) for i in range(20)]))
