@@ -32,13 +32,7 @@ CROP_ROWS = int(sys.argv[3]) if len(sys.argv) > 3 else 0
 def job(args: tuple[int, int]) -> tuple[str, int, float, float]:
     index, side = args  # side +1: the obstacle passes on the left
     env = T.make_env(camera_rate=RATE)
-    for k in range(T.FALLBACK_ARENAS + 1):
-        env.reset(seed=0, options={"arena_seed": T.trial_arena_seed(0, index, fallback=k)})
-        try:
-            st = T.trial_start(env, 0, index)
-            break
-        except RuntimeError:
-            continue
+    st = T.find_trial_start(env, 0, index)
     offset = st.target_radius + CLEAR_M
     left_x, left_y = -math.sin(st.yaw), math.cos(st.yaw)
     x, y = st.x - side * offset * left_x, st.y - side * offset * left_y

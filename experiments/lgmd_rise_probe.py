@@ -25,13 +25,7 @@ RATE = float(sys.argv[1])
 
 def job(index: int) -> tuple[str, float]:
     env = T.make_env(camera_rate=RATE)
-    for k in range(T.FALLBACK_ARENAS + 1):
-        env.reset(seed=0, options={"arena_seed": T.trial_arena_seed(0, index, fallback=k)})
-        try:
-            st = T.trial_start(env, 0, index)
-            break
-        except RuntimeError:
-            continue
+    st = T.find_trial_start(env, 0, index)
     obs, info = env.reset(
         seed=0, options={"arena_seed": st.arena_seed, "start_pose": (st.x, st.y, st.yaw)}
     )

@@ -82,6 +82,27 @@ def collect_one(arena: int) -> C.Trajectory:
     return C.run_expert(arena, 2253, camera_rate=5.0, expert_kwargs=EXPERT_KWARGS)
 
 
+def fit_as_shipped(trajs: list[C.Trajectory], iterations: int = 1000):
+    """The 2-16-1 LSTM fitted as ``bioavoid train hexapod`` does (lr 0.03, clip
+    0.05, 20 % of the walks held out); returns (model, history, mean-target loss)."""
+    from bioavoid.train import fit_lstm
+
+    model, history = fit_lstm(
+        [t.inputs for t in trajs],
+        [t.targets for t in trajs],
+        hidden=16,
+        iterations=iterations,
+        lr=0.03,
+        seed=0,
+        head_activation="sigmoid",
+        validation=0.2,
+        clip_norm=0.05,
+        progress=False,
+    )
+    e = np.concatenate([t.arrays["e"] for t in trajs])
+    return model, history, float(np.mean((e - e.mean()) ** 2))
+
+
 def trial(args: tuple[str, int]) -> tuple[str, str, float]:
     _patch()
     from bioavoid import Lstm
@@ -95,8 +116,6 @@ def trial(args: tuple[str, int]) -> tuple[str, str, float]:
 if __name__ == "__main__":
     import tempfile
 
-    from bioavoid.train import fit_lstm
-
     os.environ.setdefault("MUJOCO_GL", "egl")
     ctx = mp.get_context("fork")
     with ctx.Pool(os.cpu_count() or 1) as pool:
@@ -105,23 +124,11 @@ if __name__ == "__main__":
         f"collected {sum(len(t) for t in trajs)} samples, "
         f"{sum(t.distance_m for t in trajs):.1f} m, {sum(t.collisions for t in trajs)} collisions"
     )
-    model, history = fit_lstm(
-        [t.inputs for t in trajs],
-        [t.targets for t in trajs],
-        hidden=16,
-        iterations=ITERATIONS,
-        lr=0.03,
-        seed=0,
-        head_activation="sigmoid",
-        validation=0.2,
-        clip_norm=0.05,
-        progress=False,
-    )
-    e = np.concatenate([t.arrays["e"] for t in trajs])
+    model, history, baseline = fit_as_shipped(trajs, ITERATIONS)
     print(
         f"expert {EXPERT_KWARGS}, {ITERATIONS} iterations: training loss "
         f"{history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
-        f"mean-target baseline {np.mean((e - e.mean()) ** 2):.4f}"
+        f"mean-target baseline {baseline:.4f}"
     )
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "range_lstm.npz")

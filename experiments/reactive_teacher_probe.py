@@ -106,7 +106,8 @@ if __name__ == "__main__":
         with ctx.Pool(os.cpu_count() or 1) as pool:
             report("guide", pool.map(trial, [("expert", "", i) for i in range(20)]))
         sys.exit(0)
-    from bioavoid.train import fit_lstm
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import range_input_probe as R
 
     with ctx.Pool(os.cpu_count() or 1) as pool:
         trajs = pool.map(collect_one, range(10))
@@ -115,21 +116,10 @@ if __name__ == "__main__":
         f"collected {len(e)} samples, {sum(t.distance_m for t in trajs):.1f} m, "
         f"{sum(t.collisions for t in trajs)} guide collisions, turning {np.mean(e != 0):.0%}"
     )
-    model, history = fit_lstm(
-        [t.inputs for t in trajs],
-        [t.targets for t in trajs],
-        hidden=16,
-        iterations=1000,
-        lr=0.03,
-        seed=0,
-        head_activation="sigmoid",
-        validation=0.2,
-        clip_norm=0.05,
-        progress=False,
-    )
+    model, history, baseline = R.fit_as_shipped(trajs)
     print(
         f"training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
-        f"mean-target baseline {np.mean((e - e.mean()) ** 2):.4f}"
+        f"mean-target baseline {baseline:.4f}"
     )
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "lstm.npz")

@@ -57,6 +57,13 @@ def test_trial_start_is_deterministic(env):
     assert a != c
 
 
+def test_find_trial_start_uses_the_trial_arena_and_leaves_the_env_there(env):
+    env.reset(seed=0, options={"arena_seed": 7})  # somewhere else first
+    found = T.find_trial_start(env, 0, 4)
+    assert found.arena_seed == T.trial_arena_seed(0, 4) == env.arena.seed
+    assert found == T.trial_start(env, 0, 4)
+
+
 def test_trial_record_has_documented_keys(env, weights):
     lstm = bioavoid.Lstm.load(weights)
     rec = T.run_trial(env, "direct", lstm, seed=0, index=1, path_m=0.3, timeout_s=20.0)

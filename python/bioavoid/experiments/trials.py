@@ -67,6 +67,7 @@ __all__ = [
     "TrialStart",
     "arena_map",
     "expert_available",
+    "find_trial_start",
     "make_env",
     "run_crawl_segment",
     "run_trial",
@@ -277,6 +278,19 @@ def trial_start(env: HexapodArenaEnv, seed: int, index: int) -> TrialStart:
     raise RuntimeError(f"arena {env.arena.seed}: no clear start facing an obstacle")
 
 
+def find_trial_start(env: HexapodArenaEnv, seed: int, index: int) -> TrialStart:
+    """Trial ``index``'s start: :func:`trial_start` on its evaluation arena, or on
+    the first of FALLBACK_ARENAS alternatives that has a clear start (the env is
+    left reset on that arena). ``RuntimeError`` if none has."""
+    for k in range(FALLBACK_ARENAS + 1):
+        env.reset(seed=seed, options={"arena_seed": trial_arena_seed(seed, index, fallback=k)})
+        try:
+            return trial_start(env, seed, index)
+        except RuntimeError:
+            continue
+    raise RuntimeError(f"trial {index}: no evaluation arena with a clear start")
+
+
 def arena_map(env: HexapodArenaEnv) -> dict[str, Any]:
     """The arena's collision footprints for plots: walls' half size and, per
     obstacle geom, a rotated rectangle (boxes) or a circle (cylinders)."""
@@ -415,21 +429,11 @@ def run_trial(
         raise ValueError(f"path_m: must be > 0, got {path_m}")
     if not timeout_s > 0:
         raise ValueError(f"timeout_s: must be > 0, got {timeout_s}")
-    start = None
-    for k in range(FALLBACK_ARENAS + 1):
-        arena_seed = trial_arena_seed(seed, index, fallback=k)
-        env.reset(seed=seed, options={"arena_seed": arena_seed})
-        try:
-            start = trial_start(env, seed, index)
-            break
-        except RuntimeError:
-            continue
-    if start is None:
-        raise RuntimeError(f"trial {index}: no evaluation arena with a clear start")
+    start = find_trial_start(env, seed, index)
     # Start there from a fresh reset (standing keyframe, zero velocity, new gait).
     env.reset(
         seed=seed,
-        options={"arena_seed": arena_seed, "start_pose": (start.x, start.y, start.yaw)},
+        options={"arena_seed": start.arena_seed, "start_pose": (start.x, start.y, start.yaw)},
     )
     brain = _Brain(controller, lstm, env)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
