@@ -277,11 +277,12 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         raise CliError(f"--validation: expected a fraction in [0, 1), got {args.validation}")
     if args.validation > 0 and args.trajectories < 2:
         raise CliError("--validation: a held-out split needs --trajectories ≥ 2 (or pass 0)")
-    from bioavoid.experiments import CAMERA_HZ
+    from bioavoid.experiments import camera_rate_or_default
 
-    camera_hz = CAMERA_HZ if args.camera_hz is None else args.camera_hz
-    if not (math.isfinite(camera_hz) and camera_hz > 0):
-        raise CliError(f"--camera-hz: must be > 0, got {camera_hz}")
+    try:
+        camera_hz = camera_rate_or_default(args.camera_hz)
+    except ValueError:
+        raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}") from None
     if not (math.isfinite(args.expert_side_bias) and args.expert_side_bias >= 0):
         raise CliError(f"--expert-side-bias: must be ≥ 0, got {args.expert_side_bias}")
     try:

@@ -1,6 +1,8 @@
 """Experiments on the seed 000 hexapod: the expert, data collection, the trials,
 the continuous crawl and their runner."""
 
+import math
+
 #: Camera frames per second of the seed 000 experiment (training data, trials and
 #: the crawl): the LGMD and the controllers run once per frame. Seed 000 gives no
 #: rate; 5 Hz was chosen by measurement (``sims/README.md``, "LGMD rate"): at the
@@ -11,3 +13,12 @@ the continuous crawl and their runner."""
 #: given its dimensions, speed and camera frame rate" if one state holds one frame
 #: (16 frames × 0.2 s × 0.12 m/s ≈ 0.4 m).
 CAMERA_HZ = 5.0
+
+
+def camera_rate_or_default(camera_rate: float | None) -> float:
+    """``camera_rate`` (Hz) as a float, :data:`CAMERA_HZ` for None; ValueError
+    naming it unless it is finite and > 0."""
+    rate = CAMERA_HZ if camera_rate is None else float(camera_rate)
+    if not (math.isfinite(rate) and rate > 0):
+        raise ValueError(f"camera_rate: must be > 0 Hz, got {camera_rate}")
+    return rate

@@ -129,12 +129,12 @@ def run_expert(
 
     if n_samples < 1:
         raise ValueError(f"n_samples: must be ≥ 1, got {n_samples}")
-    from bioavoid.experiments import CAMERA_HZ
+    from bioavoid.experiments import camera_rate_or_default
 
     env = HexapodArenaEnv(
         family=family,
         arena_seed=arena_seed,
-        camera_rate=CAMERA_HZ if camera_rate is None else float(camera_rate),
+        camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=n_samples + 1,
     )
     try:

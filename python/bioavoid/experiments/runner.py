@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from bioavoid.experiments import CAMERA_HZ
+from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
 
 __all__ = [
     "PAPER",
@@ -79,6 +79,12 @@ class Job:
     camera_rate: float = CAMERA_HZ
 
 
+def crawl_segments(crawl_m: float) -> int:
+    """Segments a crawl of ``crawl_m`` (> 0) m is planned in: ceil(crawl_m /
+    CRAWL_SEGMENT_M), at least one."""
+    return max(1, math.ceil(crawl_m / CRAWL_SEGMENT_M - 1e-9))
+
+
 def plan_jobs(
     controllers: Sequence[str],
     crawl_controllers: Sequence[str],
@@ -99,7 +105,7 @@ def plan_jobs(
         raise ValueError(f"crawl_m: must be ≥ 0, got {crawl_m}")
     jobs: list[Job] = []
     if crawl_m > 0:
-        n = max(1, math.ceil(crawl_m / CRAWL_SEGMENT_M - 1e-9))
+        n = crawl_segments(crawl_m)
         for c in crawl_controllers:
             for k in range(n):
                 dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
@@ -372,9 +378,7 @@ def run_experiment(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     T._check_seed(seed)
-    rate = CAMERA_HZ if camera_rate is None else float(camera_rate)
-    if not (math.isfinite(rate) and rate > 0):
-        raise ValueError(f"camera_rate: must be > 0 Hz, got {camera_rate}")
+    rate = camera_rate_or_default(camera_rate)
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     video_path = str(outdir / "trial_video.mp4") if video else None
@@ -391,18 +395,15 @@ def run_experiment(
         camera_rate=rate,
     )
     recs, wall = _execute(jobs, workers, progress)
-    planned = max(1, math.ceil(crawl_m / CRAWL_SEGMENT_M - 1e-9)) if crawl_m > 0 else 0
+    planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
     next_segment = {c: planned for c in crawl_controllers}
     budget = {c: math.ceil(planned * CRAWL_TOPUP_SHARE) for c in crawl_controllers}
     while crawl_m > 0 and crawl_controllers:
         # Summed in segment order, so the shortfall does not depend on which worker
         # finished first.
+        segments = sorted((r for r in recs if r["kind"] == "crawl"), key=lambda r: r["segment"])
         walked = {
-            c: math.fsum(
-                r["distance_m"]
-                for r in sorted(recs, key=lambda r: r.get("segment", -1))
-                if r["kind"] == "crawl" and r["controller"] == c
-            )
+            c: math.fsum(r["distance_m"] for r in segments if r["controller"] == c)
             for c in crawl_controllers
         }
         extra = crawl_topup(

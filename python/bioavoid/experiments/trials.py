@@ -54,7 +54,7 @@ import numpy as np
 from bioavoid._core import BinocularLgmd, LgmdParams, Lstm
 from bioavoid.control import DirectController, LstmController
 from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
-from bioavoid.experiments import CAMERA_HZ
+from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
 
 __all__ = [
     "BACKOFF_S",
@@ -126,7 +126,7 @@ def make_env(render: bool = False, camera_rate: float | None = None) -> HexapodA
     return HexapodArenaEnv(
         render_mode="rgb_array" if render else None,
         family="eval",
-        camera_rate=CAMERA_HZ if camera_rate is None else float(camera_rate),
+        camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=2**31 - 1,
     )
 
