@@ -24,6 +24,8 @@ Exploratory (not a test; ≈ 3 min on 2 cores)::
 
     MUJOCO_GL=egl python experiments/lgmd_information_probe.py [CAMERA_HZ]
 
+(``INFO_RIDGE_ONLY=1`` stops after the ridge read-outs.)
+
 Measured values are in ``sims/README.md`` ("What the LGMD outputs encode").
 """
 
@@ -38,6 +40,9 @@ ARENAS = range(6)
 FRAMES = 2253
 HISTORY = 16
 CAP_M = 2.5
+#: The side is only worth knowing when something is near: ``side, near`` scores it
+#: on frames with a hit within this range in the camera's field, walked straight.
+NEAR_SIDE_M = 1.0
 
 
 def walk(arena: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -81,6 +86,7 @@ def targets(e: np.ndarray, scan: np.ndarray, angles: np.ndarray) -> dict[str, np
         "front20": d[:, np.abs(angles) <= 20].min(1) / CAP_M,
         "front39": d[:, half].min(1) / CAP_M,
         "side": 0.5 + 0.5 * np.sign(right - left),  # 1: the left half holds the nearer hit
+        "near": np.minimum(left, right) < NEAR_SIDE_M,
         "turning": (np.abs(e) >= 0.2).astype(float),
         "e": e + 0.5,
     }
@@ -121,7 +127,8 @@ if __name__ == "__main__":
     print(f"{RATE:g} Hz, training arenas {list(ARENAS)}; held-out R^2 per arena")
     print("ridge on 16 frames of (sum, difference):")
     for key in tgts[0]:
-        show(key, ridge_scores(xs, [t[key][HISTORY:] for t in tgts]))
+        if key != "near":
+            show(key, ridge_scores(xs, [t[key][HISTORY:] for t in tgts]))
     straight = []
     for _, e, _, _ in runs:
         turned = np.convolve((np.abs(e) >= 0.2).astype(float), np.ones(HISTORY))[: len(e)] > 0
@@ -135,10 +142,33 @@ if __name__ == "__main__":
                 [t[key][HISTORY:][k] for t, k in zip(tgts, straight, strict=True)],
             ),
         )
+    # Side of a near hit, frames walked straight: how often the sign of the present
+    # difference, and of the held-out ridge read-out, name the nearer half.
+    agree, ridge_agree, counts, left_share = [], [], [], []
+    near = [t["near"][HISTORY:] & k for t, k in zip(tgts, straight, strict=True)]
+    for hold in range(len(xs)):
+        others = [i for i in range(len(xs)) if i != hold]
+        xtr = np.vstack([xs[i][near[i]] for i in others])
+        ytr = np.concatenate([tgts[i]["side"][HISTORY:][near[i]] for i in others])
+        w = np.linalg.solve(xtr.T @ xtr + np.eye(xtr.shape[1]), xtr.T @ (ytr - 0.5))
+        k, side = near[hold], tgts[hold]["side"][HISTORY:][near[hold]]
+        diff = xs[hold][k][:, 1]  # u_left − u_right of the present frame
+        agree.append(float(np.mean((diff > 0) == (side > 0.5))))
+        ridge_agree.append(float(np.mean(((xs[hold][k] @ w) > 0) == (side > 0.5))))
+        counts.append(int(k.sum()))
+        left_share.append(float(np.mean(side > 0.5)))
+    print(
+        f"side of a hit within {NEAR_SIDE_M:g} m, frames walked straight ({sum(counts)}; "
+        f"left nearer in {np.mean(left_share):.0%}): share named right"
+    )
+    show("sign(e)", agree)
+    show("ridge", ridge_agree)
+    if os.environ.get("INFO_RIDGE_ONLY") == "1":
+        sys.exit(0)
     from bioavoid.train import fit_lstm
 
     print("2-16-1 LSTM, trained on 4 arenas, tested on 2:")
-    for key in tgts[0]:
+    for key in [k for k in tgts[0] if k != "near"]:
         scores = []
         for test in ((0, 1), (2, 3), (4, 5)):
             train = [i for i in ARENAS if i not in test]
