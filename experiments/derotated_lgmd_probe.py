@@ -88,14 +88,7 @@ def _observe_and_remember(self: H.HexapodArenaEnv) -> np.ndarray:
     else:
         frame = _observe(self)
     if INPUT == "nearmask":
-        r = self._renderer
-        r.update_scene(self.data, "forward")
-        r.enable_depth_rendering()
-        depth = r.render().copy()
-        r.disable_depth_rendering()
-        r.enable_segmentation_rendering()
-        seg = r.render()[..., 0].copy()
-        r.disable_segmentation_rendering()
+        depth, seg = _depth_and_geoms(self)
         floor = self.model.geom("floor").id
         _MASK[:] = [(depth < NEAR_MASK_M) & (seg != floor) & (seg >= 0)]
     cam = self.model.camera("forward").id
@@ -104,15 +97,21 @@ def _observe_and_remember(self: H.HexapodArenaEnv) -> np.ndarray:
 
 
 def _correlate(image: np.ndarray, kernel: np.ndarray) -> np.ndarray:
-    n = kernel.shape[0] // 2
-    h, w = image.shape
-    padded = np.pad(image, n)
-    out = np.zeros_like(image)
-    for i in range(kernel.shape[0]):
-        for j in range(kernel.shape[1]):
-            if kernel[i, j] != 0.0:
-                out += kernel[i, j] * padded[i : i + h, j : j + w]
-    return out
+    """Eq. (2)'s sum with zero padding (cv2.filter2D correlates, it does not flip)."""
+    return cv2.filter2D(image, -1, kernel, borderType=cv2.BORDER_CONSTANT)
+
+
+def _depth_and_geoms(env: H.HexapodArenaEnv) -> tuple[np.ndarray, np.ndarray]:
+    """The forward camera's depth (m) and geom id per pixel (−1: nothing)."""
+    r = env._renderer
+    r.update_scene(env.data, "forward")
+    r.enable_depth_rendering()
+    depth = r.render().copy()
+    r.disable_depth_rendering()
+    r.enable_segmentation_rendering()
+    geoms = r.render()[..., 0].copy()
+    r.disable_segmentation_rendering()
+    return depth, geoms
 
 
 class DerotatedBinocularLgmd:
@@ -316,14 +315,8 @@ def _depth_check() -> None:
                 lgmd.step(obs)
                 s = np.abs(lgmd.p_prev)
                 s = np.where(s >= lgmd.t_r, s, 0.0)
-                r = raw._renderer
-                r.update_scene(raw.data, "forward")
-                r.enable_depth_rendering()
-                depth = r.render().copy()
-                r.disable_depth_rendering()
-                r.enable_segmentation_rendering()
-                depth[r.render()[..., 0] == floor] = -1.0  # the floor is left out
-                r.disable_segmentation_rendering()
+                depth, geoms = _depth_and_geoms(raw)
+                depth[geoms == floor] = -1.0  # the floor is left out
                 for k in range(4):
                     band = (depth >= bands[k]) & (depth < bands[k + 1])
                     excitation[k] += s[band].sum()
