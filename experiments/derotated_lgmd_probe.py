@@ -37,6 +37,10 @@ normalisation), ``DEROT_TR`` (T_r, 10), ``DEROT_INTERP=linear|cubic``,
 - ``expert``: the 2-16-1 LSTM trained on the shipped expert, as ``bioavoid train
   hexapod`` does.
 
+Known small effect, left as measured: with ``DEROT_NORM`` the warped previous
+frame is 0 outside the seen pixels, so the gradient there has a false edge that
+suppresses P within about 2 px of that border.
+
 Trial reports add, for the successes, the mean start-to-end distance and the
 share of frames turning (|steering| ≥ 0.5), so a success by circling shows.
 Exploratory; measured values are in ``sims/README.md`` ("Removing the camera's
@@ -174,12 +178,15 @@ class DerotatedBinocularLgmd:
             p_prev = sample(self.p_prev)
         else:
             p, p_prev = lum - self.prev, self.p_prev
+            ok = np.ones(lum.shape, dtype=bool)
+        #: Pixels the previous frame saw (P is 0 elsewhere); the checks average over them.
+        self.valid = ok
         if NORM_G0 > 0:
             both = 0.5 * (lum + (sample(self.prev) if self.derotate else self.prev))
             gy, gx = np.gradient(cv2.blur(both, (3, 3)))
             p = 10.0 * p / np.maximum(np.hypot(gx, gy), NORM_G0)
         self.prev, self.p_prev, self.rot_prev = lum, p, rot
-        self.mean_abs_p = float(np.abs(p).mean())
+        self.mean_abs_p = float(np.abs(p[ok]).mean())
         out = []
         for cols in (slice(0, self.hw), slice(self.w - self.hw, self.w)):
             inh = _correlate(p_prev[:, cols], self.kernel)
@@ -271,10 +278,12 @@ def _warp_check() -> None:
     cam = m.camera("forward").id
     mount = m.cam_quat[cam].copy()
 
-    def render(yaw_deg: float) -> tuple[np.ndarray, np.ndarray]:
-        half = math.radians(yaw_deg) / 2
+    def render(axis: tuple[float, float, float], deg: float) -> tuple[np.ndarray, np.ndarray]:
+        """The frame with the camera turned about a trunk axis through its own centre."""
+        half = math.radians(deg) / 2
+        turn = np.array([math.cos(half), *(math.sin(half) * np.asarray(axis))])
         turned = np.zeros(4)
-        mujoco.mju_mulQuat(turned, np.array([math.cos(half), 0, 0, math.sin(half)]), mount)
+        mujoco.mju_mulQuat(turned, turn, mount)
         m.cam_quat[cam] = turned
         mujoco.mj_kinematics(m, d)
         mujoco.mj_camlight(m, d)
@@ -282,13 +291,15 @@ def _warp_check() -> None:
         m.cam_quat[cam] = mount
         return frame, _CAM[0].copy()
 
-    for yaw_deg in (1.0, 4.0):
-        f0, r0 = render(0.0)
-        f1, r1 = render(yaw_deg)
+    cases = [("yaw", (0, 0, 1), 1.0), ("yaw", (0, 0, 1), 4.0), ("pitch", (0, 1, 0), 2.0)]
+    cases += [("roll", (1, 0, 0), 2.0), ("yaw+pitch+roll", tuple(np.ones(3) / 3**0.5), 4.0)]
+    for name, axis, deg in cases:
+        f0, r0 = render((0, 0, 1), 0.0)
+        f1, r1 = render(axis, deg)
         sample, ok = DerotatedBinocularLgmd(144, 176)._sampler(r1, r0)
         raw, derotated = np.abs(f1 - f0), np.abs(f1 - sample(f0))[ok]
         print(
-            f"camera turned {yaw_deg:.0f}° about its centre: mean |P| {raw.mean():.2f} -> "
+            f"camera turned {deg:.0f}° ({name}) about its centre: mean |P| {raw.mean():.2f} -> "
             f"{derotated.mean():.2f}; cells >= 10 grey levels {np.mean(raw >= 10):.2%} -> "
             f"{np.mean(derotated >= 10):.2%}"
         )
@@ -316,7 +327,7 @@ def _depth_check() -> None:
                 s = np.abs(lgmd.p_prev)
                 s = np.where(s >= lgmd.t_r, s, 0.0)
                 depth, geoms = _depth_and_geoms(raw)
-                depth[geoms == floor] = -1.0  # the floor is left out
+                depth[(geoms == floor) | ~lgmd.valid] = -1.0  # no floor, nothing unseen
                 for k in range(4):
                     band = (depth >= bands[k]) & (depth < bands[k + 1])
                     excitation[k] += s[band].sum()

@@ -10,6 +10,11 @@ its ray scan (73 rays over ±72° at 0.06 m). Targets derived from the scan:
 - ``side``: which half of the camera's field holds the nearer hit;
 - ``turning``: the expert turns (|e| ≥ 0.2); ``e``: the expert's e.
 
+Also, on frames walked straight with a hit within NEAR_SIDE_M (1 m) in the
+scan's ±39°: how often u_left > u_right when the left or the right holds the
+nearer hit, and the balanced accuracy of that sign and of a held-out ridge
+read-out (ties dropped).
+
 Two read-outs, both scored on arenas not used to fit them (R² = 1 − SSE/SST on
 the held-out arena; ≤ 0 means no better than that arena's mean):
 
@@ -142,27 +147,37 @@ if __name__ == "__main__":
                 [t[key][HISTORY:][k] for t, k in zip(tgts, straight, strict=True)],
             ),
         )
-    # Side of a near hit, frames walked straight: how often the sign of the present
-    # difference, and of the held-out ridge read-out, name the nearer half.
-    agree, ridge_agree, counts, left_share = [], [], [], []
+    # Side of a near hit, frames walked straight: does the present difference, or a
+    # held-out ridge read-out of 16 frames, tell which half is nearer? Balanced
+    # accuracy (0.5 = chance whatever the share of each side); tied frames dropped.
     near = [t["near"][HISTORY:] & k for t, k in zip(tgts, straight, strict=True)]
+    near = [
+        k & (t["side"][HISTORY:] != 0.5) & (x[:, 1] != 0)
+        for k, t, x in zip(near, tgts, xs, strict=True)
+    ]
+    left_nearer, diff_pos, ridge_pos = [], [], []
     for hold in range(len(xs)):
         others = [i for i in range(len(xs)) if i != hold]
         xtr = np.vstack([xs[i][near[i]] for i in others])
         ytr = np.concatenate([tgts[i]["side"][HISTORY:][near[i]] for i in others])
         w = np.linalg.solve(xtr.T @ xtr + np.eye(xtr.shape[1]), xtr.T @ (ytr - 0.5))
-        k, side = near[hold], tgts[hold]["side"][HISTORY:][near[hold]]
-        diff = xs[hold][k][:, 1]  # u_left − u_right of the present frame
-        agree.append(float(np.mean((diff > 0) == (side > 0.5))))
-        ridge_agree.append(float(np.mean(((xs[hold][k] @ w) > 0) == (side > 0.5))))
-        counts.append(int(k.sum()))
-        left_share.append(float(np.mean(side > 0.5)))
+        k = near[hold]
+        left_nearer.append(tgts[hold]["side"][HISTORY:][k] > 0.5)
+        diff_pos.append(xs[hold][k][:, 1] > 0)  # column 1: u_left − u_right, lag 0
+        ridge_pos.append(xs[hold][k] @ w > 0)
+    left = np.concatenate(left_nearer)
+
+    def balanced(says_left: np.ndarray) -> float:
+        return 0.5 * (says_left[left].mean() + (~says_left[~left]).mean())
+
+    d = np.concatenate(diff_pos)
     print(
-        f"side of a hit within {NEAR_SIDE_M:g} m, frames walked straight ({sum(counts)}; "
-        f"left nearer in {np.mean(left_share):.0%}): share named right"
+        f"side of a hit within {NEAR_SIDE_M:g} m, frames walked straight ({len(left)}; left "
+        f"nearer in {left.mean():.0%}): P(u_left > u_right | left nearer) {d[left].mean():.2f}, "
+        f"| right nearer) {d[~left].mean():.2f}; balanced accuracy (0.5: chance) of "
+        f"sign(u_left − u_right) {balanced(d):.2f}, of the held-out ridge read-out "
+        f"{balanced(np.concatenate(ridge_pos)):.2f}"
     )
-    show("sign(e)", agree)
-    show("ridge", ridge_agree)
     if os.environ.get("INFO_RIDGE_ONLY") == "1":
         sys.exit(0)
     from bioavoid.train import fit_lstm
