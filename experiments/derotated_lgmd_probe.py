@@ -33,6 +33,8 @@ normalisation), ``DEROT_TR`` (T_r, 10), ``DEROT_INTERP=linear|cubic``,
 - ``direct``: eq. (9) on this LGMD, the 20 trials of ``bioavoid run``;
 - ``rule THETA HOLD_S right|lgmd``: the sum-rise reference rule of
   ``experiments/lgmd_detector_ceiling.py`` on this LGMD;
+- ``rulelabels``: the expert's walks relabelled with that rule, the 2-16-1 LSTM
+  fitted on them (``experiments/lstm_learnability_probe.py`` on this LGMD);
 - ``lstm``: the 2-16-1 LSTM trained on ``ReactiveGuide`` (reactive_teacher_probe);
 - ``expert``: the 2-16-1 LSTM trained on the shipped expert, as ``bioavoid train
   hexapod`` does.
@@ -339,6 +341,42 @@ def _depth_check() -> None:
         )
 
 
+def _rule_labels() -> None:
+    """``experiments/lstm_learnability_probe.py`` on this LGMD: the expert's 10 walks,
+    relabelled with the sum-rise rule computed from their own (u_left, u_right),
+    the 2-16-1 LSTM fitted as shipped on those labels, then the 20 trials."""
+    from bioavoid.train import fit_lstm
+    from lstm_learnability_probe import reference_labels
+
+    ctx = mp.get_context("fork")
+    with ctx.Pool(os.cpu_count() or 1) as pool:
+        trajs = pool.map(_collect_expert, range(10))
+    inputs = [np.asarray(t.inputs, np.float64) for t in trajs]
+    labels = [reference_labels(u) for u in inputs]
+    model, history = fit_lstm(
+        inputs,
+        [(y + 0.5)[:, None] for y in labels],
+        hidden=16,
+        iterations=1000,
+        lr=0.03,
+        seed=0,
+        head_activation="sigmoid",
+        validation=0.2,
+        clip_norm=0.05,
+        progress=False,
+    )
+    y = np.concatenate(labels)
+    print(
+        f"rule labels: turning in {np.mean(y > 0):.0%} of frames; training loss "
+        f"{history.loss[0]:.4f} -> {history.loss[-1]:.4f}, label variance {np.var(y):.4f}"
+    )
+    path = os.environ.get("DEROT_SAVE", f"/tmp/derotated_{INPUT}_rulelabels.npz")
+    model.save(path)
+    with ctx.Pool(os.cpu_count() or 1) as pool:
+        runs = pool.map(_trial, [("lstm", path, i) for i in range(20)])
+    _report(f"{INPUT} LGMD, derotated {DEROTATE} -> LSTM (rule labels); weights {path}", runs)
+
+
 def _check() -> None:
     env = T.make_env(camera_rate=5.0)
     for steering in (0.0, 1.0):
@@ -381,6 +419,8 @@ if __name__ == "__main__":
     elif MODE == "rule":  # rule THETA HOLD_S right|lgmd: lgmd_detector_ceiling.py's rule
         sys.argv = [os.path.join(here, "lgmd_detector_ceiling.py"), "5", *sys.argv[2:]]
         runpy.run_path(sys.argv[0], run_name="__main__")
+    elif MODE == "rulelabels":
+        _rule_labels()
     elif MODE in ("lstm", "expert"):
         _train_and_trial(MODE)
     else:
