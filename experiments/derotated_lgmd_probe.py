@@ -251,15 +251,25 @@ def _report(name: str, runs: list[dict]) -> None:
 
 def _train_and_trial(mode: str) -> None:
     """Collect 10 guided walks (ReactiveGuide for ``lstm``, the shipped expert for
-    ``expert``), fit the 2-16-1 LSTM as shipped, save it, run the 20 trials."""
+    ``expert`` and ``rulelabels``), fit the 2-16-1 LSTM as shipped (for
+    ``rulelabels`` on the sum-rise rule's labels computed from the walks' own
+    u_left, u_right), save it, run the 20 trials."""
+    import dataclasses
+
     import range_input_probe as R
     import reactive_teacher_probe as RT
+    from lstm_learnability_probe import reference_labels
 
     if "DEROT_GUIDE_MARGIN" in os.environ:  # inf: the guide always turns right
         RT.MARGIN_M = float(os.environ["DEROT_GUIDE_MARGIN"])
     ctx = mp.get_context("fork")
     with ctx.Pool(os.cpu_count() or 1) as pool:
         trajs = pool.map(RT.collect_one if mode == "lstm" else _collect_expert, range(10))
+    if mode == "rulelabels":
+        trajs = [
+            dataclasses.replace(t, arrays={**t.arrays, "e": reference_labels(t.inputs)})
+            for t in trajs
+        ]
     model, history, baseline = R.fit_as_shipped(trajs)
     print(
         f"{mode}: {sum(len(t) for t in trajs)} samples, {sum(t.collisions for t in trajs)} "
@@ -341,42 +351,6 @@ def _depth_check() -> None:
         )
 
 
-def _rule_labels() -> None:
-    """``experiments/lstm_learnability_probe.py`` on this LGMD: the expert's 10 walks,
-    relabelled with the sum-rise rule computed from their own (u_left, u_right),
-    the 2-16-1 LSTM fitted as shipped on those labels, then the 20 trials."""
-    from bioavoid.train import fit_lstm
-    from lstm_learnability_probe import reference_labels
-
-    ctx = mp.get_context("fork")
-    with ctx.Pool(os.cpu_count() or 1) as pool:
-        trajs = pool.map(_collect_expert, range(10))
-    inputs = [np.asarray(t.inputs, np.float64) for t in trajs]
-    labels = [reference_labels(u) for u in inputs]
-    model, history = fit_lstm(
-        inputs,
-        [(y + 0.5)[:, None] for y in labels],
-        hidden=16,
-        iterations=1000,
-        lr=0.03,
-        seed=0,
-        head_activation="sigmoid",
-        validation=0.2,
-        clip_norm=0.05,
-        progress=False,
-    )
-    y = np.concatenate(labels)
-    print(
-        f"rule labels: turning in {np.mean(y > 0):.0%} of frames; training loss "
-        f"{history.loss[0]:.4f} -> {history.loss[-1]:.4f}, label variance {np.var(y):.4f}"
-    )
-    path = os.environ.get("DEROT_SAVE", f"/tmp/derotated_{INPUT}_rulelabels.npz")
-    model.save(path)
-    with ctx.Pool(os.cpu_count() or 1) as pool:
-        runs = pool.map(_trial, [("lstm", path, i) for i in range(20)])
-    _report(f"{INPUT} LGMD, derotated {DEROTATE} -> LSTM (rule labels); weights {path}", runs)
-
-
 def _check() -> None:
     env = T.make_env(camera_rate=5.0)
     for steering in (0.0, 1.0):
@@ -419,9 +393,7 @@ if __name__ == "__main__":
     elif MODE == "rule":  # rule THETA HOLD_S right|lgmd: lgmd_detector_ceiling.py's rule
         sys.argv = [os.path.join(here, "lgmd_detector_ceiling.py"), "5", *sys.argv[2:]]
         runpy.run_path(sys.argv[0], run_name="__main__")
-    elif MODE == "rulelabels":
-        _rule_labels()
-    elif MODE in ("lstm", "expert"):
+    elif MODE in ("lstm", "expert", "rulelabels"):
         _train_and_trial(MODE)
     else:
         raise SystemExit(f"mode: expected one of the modes in the docstring, got {MODE!r}")
