@@ -63,6 +63,7 @@ import numpy as np
 from bioavoid import LgmdParams
 from bioavoid.envs import hexapod as H
 from bioavoid.experiments import trials as T
+from nearness_lgmd_probe import _nearness_observe, depth_and_geoms
 
 MODE = sys.argv[1] if len(sys.argv) > 1 else "check"
 FOVY_DEG = 67.0  # hexapod.xml, camera "forward"
@@ -87,14 +88,9 @@ _observe = H.HexapodArenaEnv._observe
 
 
 def _observe_and_remember(self: H.HexapodArenaEnv) -> np.ndarray:
-    if INPUT == "nearness":
-        import nearness_lgmd_probe
-
-        frame = nearness_lgmd_probe._nearness_observe(self)
-    else:
-        frame = _observe(self)
+    frame = _nearness_observe(self) if INPUT == "nearness" else _observe(self)
     if INPUT == "nearmask":
-        depth, seg = _depth_and_geoms(self)
+        depth, seg = depth_and_geoms(self)
         floor = self.model.geom("floor").id
         _MASK[:] = [(depth < NEAR_MASK_M) & (seg != floor) & (seg >= 0)]
     cam = self.model.camera("forward").id
@@ -105,19 +101,6 @@ def _observe_and_remember(self: H.HexapodArenaEnv) -> np.ndarray:
 def _correlate(image: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     """Eq. (2)'s sum with zero padding (cv2.filter2D correlates, it does not flip)."""
     return cv2.filter2D(image, -1, kernel, borderType=cv2.BORDER_CONSTANT)
-
-
-def _depth_and_geoms(env: H.HexapodArenaEnv) -> tuple[np.ndarray, np.ndarray]:
-    """The forward camera's depth (m) and geom id per pixel (−1: nothing)."""
-    r = env._renderer
-    r.update_scene(env.data, "forward")
-    r.enable_depth_rendering()
-    depth = r.render().copy()
-    r.disable_depth_rendering()
-    r.enable_segmentation_rendering()
-    geoms = r.render()[..., 0].copy()
-    r.disable_segmentation_rendering()
-    return depth, geoms
 
 
 class DerotatedBinocularLgmd:
@@ -147,6 +130,8 @@ class DerotatedBinocularLgmd:
         self.prev: np.ndarray | None = None
         self.p_prev = np.zeros((self.h, self.w))
         self.rot_prev: np.ndarray | None = None
+        #: Pixels the previous frame saw (P is 0 elsewhere); the checks average over them.
+        self.valid = np.ones((self.h, self.w), dtype=bool)
 
     def _sampler(self, rot: np.ndarray, rot_prev: np.ndarray):
         d = rot_prev.T @ (rot @ self.rays)  # current pixel's ray in the previous camera
@@ -176,15 +161,16 @@ class DerotatedBinocularLgmd:
         assert self.rot_prev is not None
         if self.derotate:
             sample, ok = self._sampler(rot, self.rot_prev)
-            p = np.where(ok, lum - sample(self.prev), 0.0)
+            prev = sample(self.prev)
+            p = np.where(ok, lum - prev, 0.0)
             p_prev = sample(self.p_prev)
         else:
-            p, p_prev = lum - self.prev, self.p_prev
+            prev, p_prev = self.prev, self.p_prev
+            p = lum - prev
             ok = np.ones(lum.shape, dtype=bool)
-        #: Pixels the previous frame saw (P is 0 elsewhere); the checks average over them.
         self.valid = ok
         if NORM_G0 > 0:
-            both = 0.5 * (lum + (sample(self.prev) if self.derotate else self.prev))
+            both = 0.5 * (lum + prev)
             gy, gx = np.gradient(cv2.blur(both, (3, 3)))
             p = 10.0 * p / np.maximum(np.hypot(gx, gy), NORM_G0)
         self.prev, self.p_prev, self.rot_prev = lum, p, rot
@@ -338,7 +324,7 @@ def _depth_check() -> None:
                 lgmd.step(obs)
                 s = np.abs(lgmd.p_prev)
                 s = np.where(s >= lgmd.t_r, s, 0.0)
-                depth, geoms = _depth_and_geoms(raw)
+                depth, geoms = depth_and_geoms(raw)
                 depth[(geoms == floor) | ~lgmd.valid] = -1.0  # no floor, nothing unseen
                 for k in range(4):
                     band = (depth >= bands[k]) & (depth < bands[k + 1])

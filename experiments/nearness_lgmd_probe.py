@@ -28,15 +28,21 @@ NEAR_M = 0.25
 MODE = sys.argv[1] if len(sys.argv) > 1 else "lstm"
 
 
-def _nearness_observe(self: H.HexapodArenaEnv) -> np.ndarray:
-    r = self._renderer
-    r.update_scene(self.data, "forward")
+def depth_and_geoms(env: H.HexapodArenaEnv) -> tuple[np.ndarray, np.ndarray]:
+    """The forward camera's depth (m) and geom id per pixel (−1: nothing)."""
+    r = env._renderer
+    r.update_scene(env.data, "forward")
     r.enable_depth_rendering()
     depth = r.render().copy()
     r.disable_depth_rendering()
     r.enable_segmentation_rendering()
-    seg = r.render()[..., 0].copy()  # geom id per pixel (−1: nothing)
+    geoms = r.render()[..., 0].copy()
     r.disable_segmentation_rendering()
+    return depth, geoms
+
+
+def _nearness_observe(self: H.HexapodArenaEnv) -> np.ndarray:
+    depth, seg = depth_and_geoms(self)
     near = np.minimum(1.0, NEAR_M / np.maximum(depth, 1e-6))
     near[(seg == self.model.geom("floor").id) | (seg < 0)] = 0.0
     return np.rint(255.0 * near).astype(np.uint8)
