@@ -1,6 +1,10 @@
 """Probe: does the binocular LGMD rise, and does a controller turn away, when the
 walker approaches a wall at an oblique angle?
 
+Since the furniture ring (``bioavoid.envs.arena.RING_TO_WALL_M``) the arena's wall
+is that ring: boxes and chairs whose inner faces stand where the room's walls'
+inner faces stood, with the room's wall 1 m behind them.
+
 For evaluation arenas 0–N, the east and west walls, approach angles ±α off the wall
 normal and start distances D (trunk centre to the wall's inner face), with a clear
 path (no obstacle bounding circle within 0.45 m of the straight line to the wall):
@@ -48,6 +52,8 @@ def run(arena, wall, alpha, dist, controller):
         hit = x + sgn * dist, y + dist * math.tan(alpha) * sgn
         ok = abs(hit[1]) < hy - 0.5
         for o in env.arena.obstacles:
+            if o.boundary:  # the furniture ring is the arena's wall here
+                continue
             ax, ay, bx, by = x, y, *hit
             dx, dy = bx - ax, by - ay
             s = max(0, min(1, ((o.x - ax) * dx + (o.y - ay) * dy) / (dx * dx + dy * dy)))

@@ -10,7 +10,13 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
-from bioavoid.envs.arena import EVAL_OFFSET, START_CLEARANCE, build_arena  # noqa: E402
+from bioavoid.envs.arena import (  # noqa: E402
+    EVAL_OFFSET,
+    RING_GAP_M,
+    RING_TO_WALL_M,
+    START_CLEARANCE,
+    build_arena,
+)
 
 
 def fingerprint(model) -> list[np.ndarray]:
@@ -27,6 +33,54 @@ def test_arena_is_deterministic_and_families_differ() -> None:
         build_arena(0, "test")
     with pytest.raises(ValueError, match="seed"):
         build_arena(EVAL_OFFSET)
+
+
+def _footprint_covers(model, obstacle, x: float, y: float) -> bool:
+    """Is (x, y) inside the footprint of a ring piece (a box, or a chair's square)?"""
+    name = obstacle.geoms[0]
+    g = model.geom(name)
+    if obstacle.kind == "chair":  # its seat: the square the four legs stand on
+        half = (0.22, 0.22)
+    else:
+        half = (float(g.size[0]), float(g.size[1]))
+    w, _, _, z = g.quat
+    yaw = 2 * math.atan2(z, w)
+    dx, dy = x - float(g.pos[0]), y - float(g.pos[1])
+    lx = math.cos(yaw) * dx + math.sin(yaw) * dy
+    ly = -math.sin(yaw) * dx + math.cos(yaw) * dy
+    return abs(lx) <= half[0] and abs(ly) <= half[1]
+
+
+@pytest.mark.parametrize(("seed", "family"), [(0, "train"), (3, "train"), (1, "eval"), (5, "eval")])
+def test_furniture_ring_closes_the_floor(seed: int, family: str) -> None:
+    """Seed 000 §4: the arena is surrounded by boxes and chairs. Just behind the
+    floor's edge every gap between ring pieces is narrower than RING_GAP_M's upper
+    end, all the way round, and the room's walls stand RING_TO_WALL_M further out."""
+    arena = build_arena(seed, family)
+    model = arena.compile()
+    ring = [o for o in arena.obstacles if o.boundary]
+    inner = [o for o in arena.obstacles if not o.boundary]
+    assert len(ring) > 20 and inner and {o.kind for o in ring} <= {"box", "chair"}
+    hx, hy = arena.half_size
+    assert arena.room_half_size == pytest.approx((hx + RING_TO_WALL_M, hy + RING_TO_WALL_M))
+    assert float(model.geom("wall_e").pos[0]) == pytest.approx(hx + RING_TO_WALL_M)
+    step = 0.005
+    for along_x, line in ((True, hy), (True, -hy), (False, hx), (False, -hx)):
+        run = longest = 0.0
+        # 0.1 m outside the inner line (inner faces at |line| − 0.05), corner to corner.
+        depth = math.copysign(abs(line) + 0.05, line)
+        span = hx if along_x else hy
+        for t in np.arange(-span + 0.05, span - 0.05, step):
+            x, y = (t, depth) if along_x else (depth, t)
+            if any(_footprint_covers(model, o, x, y) for o in ring):
+                run = 0.0
+            else:
+                run += step
+                longest = max(longest, run)
+        assert longest <= RING_GAP_M[1] + 0.03, (along_x, line, longest)
+    # Interior furniture stays inside the floor, clear of the ring's inner line.
+    for o in inner:
+        assert abs(o.x) + o.radius < hx and abs(o.y) + o.radius < hy
 
 
 @pytest.mark.parametrize("seed", range(5))

@@ -116,7 +116,7 @@ def test_robot_walks_and_positive_steering_turns_right() -> None:
 
 def test_start_pose_option_places_the_standing_robot() -> None:
     env = HexapodArenaEnv(arena_seed=2)
-    hx, hy = env.arena.half_size
+    hx, hy = env.arena.room_half_size  # the walls (the furniture ring is inside)
     pose = (0.9, -1.1, 2.5)
     a, info = env.reset(seed=0, options={"start_pose": pose})
     assert info["pose"] == pytest.approx(pose, abs=1e-12)
@@ -175,12 +175,14 @@ def test_nearest_obstacle_is_the_distance_to_a_box_and_a_wall() -> None:
     assert at(-0.05, -(half + 0.25)) == pytest.approx(0.25, abs=1e-9)
     assert at(half + 0.3, half + 0.4) == pytest.approx(0.5, abs=1e-9)  # off a corner
     assert at(0.02, 0.0) == pytest.approx(-(half - 0.02), abs=1e-9)  # inside: negative
-    # Walls count by their inner face (the east wall is 0.05 m thick each side).
-    hx, _ = env.arena.half_size
-    _, info = env.reset(options={"start_pose": (hx - 0.05 - 0.35, -0.9, 0.0)})
-    far = [math.hypot(hx - 0.4 - o.x, -0.9 - o.y) - o.radius for o in env.arena.obstacles]
-    assert min(far) > 0.35
-    assert info["nearest_obstacle"] == pytest.approx(0.35, abs=1e-9)
+    # Walls count by their inner face (the east wall is 0.05 m thick each side). The
+    # room's wall stands behind the furniture ring; between the two is a free strip.
+    rx, _ = env.arena.room_half_size
+    x = rx - 0.05 - 0.2
+    _, info = env.reset(options={"start_pose": (x, -0.9, 0.0)})
+    far = [math.hypot(x - o.x, -0.9 - o.y) - o.radius for o in env.arena.obstacles]
+    assert min(far) > 0.2
+    assert info["nearest_obstacle"] == pytest.approx(0.2, abs=1e-9)
     env.close()
 
 

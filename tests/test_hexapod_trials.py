@@ -236,11 +236,14 @@ def test_experiment_camera_rate_reaches_env_and_results(tmp_path, weights):
 
 
 def test_trial_targets_draw_each_obstacle_equally(env):
-    """A table is one obstacle (aimed at one of its legs), not four targets."""
+    """A table is one obstacle (aimed at one of its legs), not four targets; the
+    furniture ring around the floor is never aimed at."""
     env.reset(seed=0, options={"arena_seed": 0})
     groups = T._targets(env)
-    assert len(groups) == len(env.arena.obstacles)
-    for group, obstacle in zip(groups, env.arena.obstacles, strict=True):
+    inside = [o for o in env.arena.obstacles if not o.boundary]
+    assert len(inside) < len(env.arena.obstacles)
+    assert len(groups) == len(inside)
+    for group, obstacle in zip(groups, inside, strict=True):
         assert len(group) == (4 if obstacle.kind == "table" else 1)
         assert all(g[1] == obstacle.kind for g in group)
 

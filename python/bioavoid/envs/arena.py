@@ -17,6 +17,20 @@ doubled the LGMD's rise on the approach to an aimed obstacle at 5 Hz (+0.083 →
 draws from its own generator). See ``sims/README.md``, "Ceiling and furniture
 texture".
 
+The walker's floor is ringed by boxes and chairs (:data:`RING_TO_WALL_M`,
+:func:`_furniture_ring`), as seed 000 §4 describes its arena ("surrounded by
+obstacles, which are formed by tables, chairs and boxes"), and the room's walls
+with their posters, shelves and door stand 1 m behind that ring. Until the fifth
+session (2026-12-12) the walls themselves bounded the floor. A plain wall close
+on one side hides the busy room from that half of the camera, so the near side's
+LGMD was the *less* excited one: on frames walked straight with a hit within 1 m,
+sign(u_left − u_right) named the near side with a balanced accuracy of 0.32 when
+the nearest thing in view was a wall (3877 frames) against 0.68 when it was
+furniture (1061), 0.44 over all; with the ring it is 0.62 over all
+(``experiments/scene_source_probe.py``). The ring draws from its own generator
+and its inner faces stand where the walls' inner faces stood, so the floor's
+layout, and every trial start, are unchanged.
+
 Training and evaluation layouts come from disjoint seed ranges: ``family="train"``
 maps seed k to layout k, ``family="eval"`` to layout EVAL_OFFSET + k, so no
 evaluation layout is ever one used to collect training data.
@@ -65,6 +79,14 @@ OVERVIEW_HIDDEN_GROUP = 2
 #: RMS contrast (std / mean of luminance) of the furniture's 'rich' and 'print'
 #: surfaces, that of natural images.
 SURFACE_RMS_CONTRAST = 0.3
+#: Seed 000 §4: "an arena surrounded by obstacles, which are formed by tables,
+#: chairs and boxes". The walker's floor (``Arena.half_size``) is ringed by boxes
+#: and chairs, and the room's walls, with the posters, shelves and door, stand this
+#: far (m) behind the ring's inner line, so they are background, never reached.
+RING_TO_WALL_M = 1.0
+#: Gaps between neighbouring ring pieces (m): narrower than the walker (0.5 m
+#: across its feet), so the ring is closed to it but the background shows through.
+RING_GAP_M = (0.02, 0.2)
 #: Material kinds of :func:`_texture`: 'photo' (1/f noise at low contrast, like
 #: painted plaster or posters seen from afar), 'rich' (1/f noise at natural contrast:
 #: wood, fabric), 'print' ('rich' plus dark and bright blocks, like a printed
@@ -86,6 +108,8 @@ class Obstacle:
     y: float
     radius: float  # bounding circle of the footprint (m)
     geoms: tuple[str, ...]
+    #: Part of the furniture ring around the walker's floor (never a trial's target).
+    boundary: bool = False
 
 
 @dataclass
@@ -93,7 +117,8 @@ class Arena:
     spec: mujoco.MjSpec
     seed: int
     family: str
-    half_size: tuple[float, float]
+    half_size: tuple[float, float]  # the walker's floor, inside the furniture ring
+    room_half_size: tuple[float, float]  # inner faces of the room's walls
     obstacles: list[Obstacle] = field(default_factory=list)
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)  # x, y, yaw
 
@@ -199,6 +224,68 @@ def _cylinder(body, name: str, pos, radius: float, half_height: float, material:
     return g
 
 
+def _chair(body, name: str, x: float, y: float, yaw: float, material: str) -> list[str]:
+    """A chair of seat, back and four legs, its back towards yaw + π; geom names."""
+    c, s = math.cos(yaw), math.sin(yaw)
+
+    def at(dx: float, dy: float) -> tuple[float, float]:
+        return x + c * dx - s * dy, y + s * dx + c * dy
+
+    names = [f"{name}_seat", f"{name}_back"]
+    _box(body, names[0], (*at(0.0, 0.0), 0.45), (0.22, 0.22, 0.02), material, yaw=yaw)
+    _box(body, names[1], (*at(-0.21, 0.0), 0.7), (0.015, 0.22, 0.23), material, yaw=yaw)
+    for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
+        leg = f"{name}_leg{i}"
+        _cylinder(body, leg, (*at(sx * 0.19, sy * 0.19), 0.22), 0.015, 0.22, material)
+        names.append(leg)
+    return names
+
+
+def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator) -> None:
+    """Boxes and (one in four) chairs side by side along the floor's edge, their inner
+    faces on the line the walls' inner faces had before the ring (``half_size``
+    less 0.05 m), gaps of RING_GAP_M; the north and south rows run past the corners
+    to close them. Appended to ``arena.obstacles`` with ``boundary=True``."""
+    hx, hy = arena.half_size
+    mats = [
+        _texture(spec, f"ring{k}_mat", rng, str(rng.choice(["print", "rich"]))) for k in range(6)
+    ]
+    world = spec.worldbody
+    count = 0
+    # (inner line, run from, run to, outward unit normal, along unit vector)
+    rows = (
+        (hy - 0.05, -hx - 0.5, hx + 0.5, (0.0, 1.0), (1.0, 0.0)),
+        (hy - 0.05, -hx - 0.5, hx + 0.5, (0.0, -1.0), (1.0, 0.0)),
+        (hx - 0.05, -hy + 0.05, hy - 0.05, (1.0, 0.0), (0.0, 1.0)),
+        (hx - 0.05, -hy + 0.05, hy - 0.05, (-1.0, 0.0), (0.0, 1.0)),
+    )
+    for line, start, end, (nx, ny), (ax, ay) in rows:
+        along = start
+        while along < end:
+            name = f"ring{count}"
+            count += 1
+            mat = mats[int(rng.integers(len(mats)))]
+            if rng.random() < 0.25:
+                half = 0.22
+                mid = along + half
+                depth = line + half
+                x, y = ax * mid + nx * depth, ay * mid + ny * depth
+                # Seat towards the floor or towards the wall, either way.
+                yaw = math.atan2(-ny, -nx) + (math.pi if rng.random() < 0.5 else 0.0)
+                geoms = _chair(world, name, x, y, yaw, mat)
+                arena.obstacles.append(Obstacle("chair", x, y, 0.32, tuple(geoms), True))
+            else:
+                half = float(rng.uniform(0.12, 0.25))
+                height = float(rng.uniform(0.1, 0.3))
+                mid = along + half
+                depth = line + half
+                x, y = ax * mid + nx * depth, ay * mid + ny * depth
+                yaw = float(rng.uniform(-0.15, 0.15))
+                _box(world, name, (x, y, height), (half, half, height), mat, yaw=yaw)
+                arena.obstacles.append(Obstacle("box", x, y, half * 1.42, (name,), True))
+            along = mid + half + float(rng.uniform(*RING_GAP_M))
+
+
 def build_arena(seed: int, family: str = "train") -> Arena:
     """A room with furniture and background clutter, deterministic in (seed, family)."""
     if family not in ("train", "eval"):
@@ -214,12 +301,15 @@ def build_arena(seed: int, family: str = "train") -> Arena:
     spec.modelname = f"hexapod_arena_{family}_{seed}"
     world = spec.worldbody
     hx, hy = rng.uniform(2.5, 3.5), rng.uniform(2.5, 3.5)
-    arena = Arena(spec, seed, family, (hx, hy))
+    # The walls stand RING_TO_WALL_M behind the furniture ring (drawn from its own
+    # generator, so the floor's layout and every draw of ``rng`` stay as they were).
+    rx, ry = hx + RING_TO_WALL_M, hy + RING_TO_WALL_M
+    arena = Arena(spec, seed, family, (hx, hy), (rx, ry))
 
     floor = world.add_geom()
     floor.name = "floor"
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
-    floor.size = [hx + 0.5, hy + 0.5, 0.1]
+    floor.size = [rx + 0.5, ry + 0.5, 0.1]
     floor.material = _texture(
         spec, "floor_mat", rng, str(rng.choice(["checker", "photo"])), "floor"
     )
@@ -242,15 +332,15 @@ def build_arena(seed: int, family: str = "train") -> Arena:
     ceiling.name = "ceiling"
     ceiling.type = mujoco.mjtGeom.mjGEOM_BOX
     ceiling.pos = [0.0, 0.0, height + 0.02]
-    ceiling.size = [hx + 0.1, hy + 0.1, 0.02]
+    ceiling.size = [rx + 0.1, ry + 0.1, 0.02]
     ceiling.material = _texture(spec, "ceiling_mat", detail, "flat", "wall")
     ceiling.contype = ceiling.conaffinity = 0
     ceiling.group = OVERVIEW_HIDDEN_GROUP  # the overview camera looks in from above
     for name, pos, half in (
-        ("wall_n", (0, hy, height / 2), (hx, 0.05, height / 2)),
-        ("wall_s", (0, -hy, height / 2), (hx, 0.05, height / 2)),
-        ("wall_e", (hx, 0, height / 2), (0.05, hy, height / 2)),
-        ("wall_w", (-hx, 0, height / 2), (0.05, hy, height / 2)),
+        ("wall_n", (0, ry, height / 2), (rx, 0.05, height / 2)),
+        ("wall_s", (0, -ry, height / 2), (rx, 0.05, height / 2)),
+        ("wall_e", (rx, 0, height / 2), (0.05, ry, height / 2)),
+        ("wall_w", (-rx, 0, height / 2), (0.05, ry, height / 2)),
     ):
         _box(world, name, pos, half, wall_mat)
 
@@ -262,15 +352,15 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         z = rng.uniform(0.3, 1.0)
         mat = _texture(spec, f"poster{k}_mat", rng, "photo")
         if side < 2:
-            y = hy - 0.06 if side == 0 else -hy + 0.06
-            _box(world, f"poster{k}", (along * hx, y, z), (w, 0.005, h), mat, collide=False)
+            y = ry - 0.06 if side == 0 else -ry + 0.06
+            _box(world, f"poster{k}", (along * rx, y, z), (w, 0.005, h), mat, collide=False)
         else:
-            x = hx - 0.06 if side == 2 else -hx + 0.06
-            _box(world, f"poster{k}", (x, along * hy, z), (0.005, w, h), mat, collide=False)
+            x = rx - 0.06 if side == 2 else -rx + 0.06
+            _box(world, f"poster{k}", (x, along * ry, z), (0.005, w, h), mat, collide=False)
     shelf_mat = _texture(spec, "shelf_mat", rng, "photo", "wood")
     for k in range(int(rng.integers(1, 3))):
-        x = rng.uniform(-0.7, 0.7) * hx
-        y = hy - 0.25
+        x = rng.uniform(-0.7, 0.7) * rx
+        y = ry - 0.25
         for level in range(4):
             _box(
                 world,
@@ -282,11 +372,11 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         _box(world, f"shelf{k}_side_l", (x - 0.4, y, 0.5), (0.01, 0.15, 0.5), shelf_mat)
         _box(world, f"shelf{k}_side_r", (x + 0.4, y, 0.5), (0.01, 0.15, 0.5), shelf_mat)
     door_mat = _texture(spec, "door_mat", rng, "flat", "wood")
-    x = rng.uniform(-0.5, 0.5) * hx
+    x = rng.uniform(-0.5, 0.5) * rx
     for name, pos, half in (
-        ("door_post_l", (x - 0.45, -hy + 0.07, 1.0), (0.04, 0.02, 1.0)),
-        ("door_post_r", (x + 0.45, -hy + 0.07, 1.0), (0.04, 0.02, 1.0)),
-        ("door_lintel", (x, -hy + 0.07, 2.0), (0.49, 0.02, 0.04)),
+        ("door_post_l", (x - 0.45, -ry + 0.07, 1.0), (0.04, 0.02, 1.0)),
+        ("door_post_r", (x + 0.45, -ry + 0.07, 1.0), (0.04, 0.02, 1.0)),
+        ("door_lintel", (x, -ry + 0.07, 2.0), (0.49, 0.02, 0.04)),
     ):
         _box(world, name, pos, half, door_mat, collide=False)
 
@@ -331,13 +421,7 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         if where is None:
             continue
         x, y = where
-        names = [f"chair{k}_seat", f"chair{k}_back"]
-        _box(world, names[0], (x, y, 0.45), (0.22, 0.22, 0.02), chair_mat)
-        _box(world, names[1], (x - 0.21, y, 0.7), (0.015, 0.22, 0.23), chair_mat)
-        for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
-            leg = f"chair{k}_leg{i}"
-            _cylinder(world, leg, (x + sx * 0.19, y + sy * 0.19, 0.22), 0.015, 0.22, chair_mat)
-            names.append(leg)
+        names = _chair(world, f"chair{k}", x, y, 0.0, chair_mat)
         arena.obstacles.append(Obstacle("chair", x, y, 0.32, tuple(names)))
     for k in range(int(rng.integers(2, 6))):
         half = rng.uniform(0.1, 0.25)
@@ -364,9 +448,10 @@ def build_arena(seed: int, family: str = "train") -> Arena:
 
     spec.visual.headlight.ambient = [float(rng.uniform(0.25, 0.4))] * 3
     spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
+    _furniture_ring(spec, arena, np.random.default_rng([layout, 0x41A6]))
     overview = world.add_camera()
     overview.name = "overview"
-    overview.pos = [0.0, -1.2 * hy, 2.8 * max(hx, hy) / 3.0 + 2.0]
+    overview.pos = [0.0, -1.2 * ry, 2.8 * max(rx, ry) / 3.0 + 2.0]
     overview.quat = [math.cos(0.35), math.sin(0.35), 0.0, 0.0]
     overview.fovy = 60.0
     arena.start = (0.0, 0.0, float(rng.uniform(-math.pi, math.pi)))

@@ -178,9 +178,9 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         self._obstacle_geom[floor] = False
         self._near_setup()
         walls = [m.geom(n) for n in ("wall_e", "wall_n")]
-        self._inner = (
-            self.arena.half_size[0] - float(walls[0].size[0]),
-            self.arena.half_size[1] - float(walls[1].size[1]),
+        self._inner = (  # the room walls' inner faces (the furniture ring is inside)
+            self.arena.room_half_size[0] - float(walls[0].size[0]),
+            self.arena.room_half_size[1] - float(walls[1].size[1]),
         )
         self._tick = self.cpg_step / self.substeps
         self._physics_per_tick = max(1, round(self._tick / m.opt.timestep))

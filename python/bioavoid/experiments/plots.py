@@ -37,7 +37,8 @@ def _plt() -> Any:
 def _draw_map(ax: Any, amap: dict[str, Any]) -> None:
     from matplotlib.patches import Circle, Polygon, Rectangle
 
-    hx, hy = amap["half_size"]
+    # The room's walls (maps written before the furniture ring have only half_size).
+    hx, hy = amap.get("room_half_size", amap["half_size"])
     ax.add_patch(Rectangle((-hx, -hy), 2 * hx, 2 * hy, fill=False, lw=1.5, ec="k"))
     for s in amap["shapes"]:
         style = {"fc": "none", "ec": "0.6", "ls": "--", "lw": 0.6} if s["overhead"] else {

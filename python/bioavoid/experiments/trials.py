@@ -223,6 +223,8 @@ def _targets(
     out = []
     m = env.model
     for k, o in enumerate(env.arena.obstacles):
+        if o.boundary:  # the ring around the floor: seed 000 aims at the clutter inside
+            continue
         if o.kind == "table":
             legs = []
             for g in o.geoms:
@@ -292,8 +294,9 @@ def find_trial_start(env: HexapodArenaEnv, seed: int, index: int) -> TrialStart:
 
 
 def arena_map(env: HexapodArenaEnv) -> dict[str, Any]:
-    """The arena's collision footprints for plots: walls' half size and, per
-    obstacle geom, a rotated rectangle (boxes) or a circle (cylinders)."""
+    """The arena's collision footprints for plots: the floor's and the room's half
+    sizes and, per obstacle geom, a rotated rectangle (boxes) or a circle
+    (cylinders)."""
     m = env.model
     shapes: list[dict[str, Any]] = []
     for o in env.arena.obstacles:
@@ -327,7 +330,12 @@ def arena_map(env: HexapodArenaEnv) -> dict[str, Any]:
                         "overhead": top or o.kind == "chair" and g.endswith("_seat"),
                     }
                 )
-    return {"half_size": list(env.arena.half_size), "shapes": shapes, "seed": env.arena.seed}
+    return {
+        "half_size": list(env.arena.half_size),
+        "room_half_size": list(env.arena.room_half_size),
+        "shapes": shapes,
+        "seed": env.arena.seed,
+    }
 
 
 # -- controllers ------------------------------------------------------------------
