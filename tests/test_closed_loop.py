@@ -15,8 +15,9 @@ The geometry was chosen by measuring, not by tuning anything:
 1.0 m on evaluation arenas 0–11, and ``experiments/closed_loop_test_scan.py`` ran
 this file's checks on each. With the ring, the direct controller turned away by
 more than 3° in 28 of 41 and by more than 10° in 8 (one of them, arena 8 west,
-never touched), and 3 of the 41 pass every check below. Before the ring (plain room walls) one of 41 turned away by more than 10°;
-the test then pinned that one (arena 1, west wall). So this test pins one
+never touched), and 3 of the 41 pass every check below. Before the ring (plain
+room walls) one of 41 turned away by more than 10°; the test then pinned that
+one (arena 1, west wall). So this test pins one
 approach in which the loop works as the issue describes (the LGMD on the wall's
 side fires and the robot turns away from it); it does not show that the robot
 avoids walls, and it does not: here too it touches the ring after ≈ 8 s.
