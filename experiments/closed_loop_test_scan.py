@@ -46,7 +46,9 @@ def checks(approach: tuple[int, str, int, float]) -> tuple[dict[str, bool], str]
             s["wall_m"][0] > 0.9 and s["wall_m"].min() < 0.3 and len(s["e"]) > 5 * n
         ),
         "wall-side LGMD rises > 0.1": bool(wall_eye[-n:].mean() > wall_eye[:n].mean() + 0.1),
-        "e (wall sign) > 0.1 at the end": bool((s["e"] * side)[-n:].mean() > 0.1),
+        "e (wall sign) > 0.1 at the end, and grew": bool(
+            (s["e"] * side)[-n:].mean() > max(0.1, (s["e"] * side)[:n].mean() + 0.03)
+        ),
         "direct: mean u rises > 0.05": bool(
             r["wall_m"][0] > 0.9 and len(u) > 5 * n and u[-n:].mean() > u[:n].mean() + 0.05
         ),

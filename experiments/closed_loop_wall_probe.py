@@ -26,6 +26,7 @@ import sys
 import numpy as np
 from bioavoid import BinocularLgmd, LgmdParams
 from bioavoid.control import DirectController, LstmController
+from bioavoid.envs.arena import RING_INSET_M
 from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
 from bioavoid.experiments.weights import weights_path
 
@@ -41,7 +42,7 @@ lstm = LstmController.load(weights_path())
 def run(arena, wall, alpha, dist, controller):
     obs, info = env.reset(seed=0, options={"arena_seed": arena})
     hx, hy = env.arena.half_size
-    ix = hx - 0.05
+    ix = hx - RING_INSET_M
     sgn = 1.0 if wall == "e" else -1.0
     x = sgn * (ix - dist)
     normal_yaw = 0.0 if wall == "e" else math.pi

@@ -17,12 +17,18 @@ Reported:
    for U_f with one class's S' removed ("without"), and with only that class
    ("only"). Removing a class's S' is what a plain, untextured surface in its
    place would give only approximately (its edges against the rest would stay);
-3. on frames walked straight and frames turning, the median U_f / n_cell per half,
-   how often a half saturates (u_f > 0.99), and which classes make U_f.
+3. on frames walked straight and frames turning (the expert's |e| < 0.2 or ≥ 0.2
+   for that frame alone), the median U_f / n_cell per half, how often a half
+   saturates (u_f > 0.99), and which classes make U_f.
+
+The side labels come from the expert's own rays (``Expert.scan``, 0.06 m above
+the floor, the scan of the pose each frame shows), so a ring chair, whose seat is
+above the rays, is "near" only by its legs.
 
 The class of an S' pixel is the geom the current frame sees there, so where a
 near edge has just uncovered the background its excitation is counted as
-background. Exploratory (≈ 4 min on 2 cores)::
+background. Exploratory (≈ 4 min on 2 cores; FRAMES defaults to 2253, as
+``bioavoid train hexapod`` collects per walk)::
 
     MUJOCO_GL=egl python experiments/scene_source_probe.py [FRAMES]
 """
@@ -35,7 +41,7 @@ import sys
 import cv2
 import numpy as np
 
-FRAMES = int(sys.argv[1]) if len(sys.argv) > 1 else 800
+FRAMES = int(sys.argv[1]) if len(sys.argv) > 1 else 2253
 ARENAS = range(6)
 CLASSES = (
     "floor",
@@ -146,6 +152,8 @@ def walk(arena: int) -> dict[str, np.ndarray]:
         u_np.append([1.0 / (1.0 + math.exp(-per_class[k, h].sum() / n_cell)) for h in (0, 1)])
         if terminated:
             break
+    # The expert scans before it steers, so scan k + 1 is of the pose frame k shows.
+    expert.scan(env.model, env.data)
     env.close()
     n = len(es)
     return {
@@ -154,7 +162,7 @@ def walk(arena: int) -> dict[str, np.ndarray]:
         "u_np": np.array(u_np),
         "u_rust": np.array(u_rust),
         "e": np.array(es),
-        "scan": np.array(scans[:n]),
+        "scan": np.array(scans[1 : n + 1]),
         "angles": np.degrees(expert.angles),
         "n_cell": np.array(n_cell),
         "near_kind": np.array(near_kind),

@@ -13,6 +13,7 @@ mujoco = pytest.importorskip("mujoco")
 from bioavoid.envs.arena import (  # noqa: E402
     EVAL_OFFSET,
     RING_GAP_M,
+    RING_INSET_M,
     RING_TO_WALL_M,
     START_CLEARANCE,
     build_arena,
@@ -51,36 +52,50 @@ def _footprint_covers(model, obstacle, x: float, y: float) -> bool:
     return abs(lx) <= half[0] and abs(ly) <= half[1]
 
 
-@pytest.mark.parametrize(("seed", "family"), [(0, "train"), (3, "train"), (1, "eval"), (5, "eval")])
+@pytest.mark.parametrize(("seed", "family"), [(0, "train"), (3, "train"), (1, "eval"), (6, "eval")])
 def test_furniture_ring_closes_the_floor(seed: int, family: str) -> None:
     """Seed 000 §4: the arena is surrounded by boxes and chairs. Just behind the
     floor's edge every gap between ring pieces is narrower than RING_GAP_M's upper
-    end, all the way round, and the room's walls stand RING_TO_WALL_M further out."""
+    end, all the way round and through the corners; the pieces stay clear of the
+    room's walls, which stand RING_TO_WALL_M further out, and of the floor."""
     arena = build_arena(seed, family)
     model = arena.compile()
     ring = [o for o in arena.obstacles if o.boundary]
     inner = [o for o in arena.obstacles if not o.boundary]
     assert len(ring) > 20 and inner and {o.kind for o in ring} <= {"box", "chair"}
     hx, hy = arena.half_size
+    ix, iy = hx - RING_INSET_M, hy - RING_INSET_M
     assert arena.room_half_size == pytest.approx((hx + RING_TO_WALL_M, hy + RING_TO_WALL_M))
     assert float(model.geom("wall_e").pos[0]) == pytest.approx(hx + RING_TO_WALL_M)
     step = 0.005
-    for along_x, line in ((True, hy), (True, -hy), (False, hx), (False, -hx)):
+    # Lines 0.1 m outside the inner line; the north and south ones run to the far
+    # corners, so the joins with the east and west rows are scanned too.
+    lines = (
+        [(t, iy + 0.1) for t in np.arange(-ix - 0.45, ix + 0.45, step)],
+        [(t, -iy - 0.1) for t in np.arange(-ix - 0.45, ix + 0.45, step)],
+        [(ix + 0.1, t) for t in np.arange(-iy - 0.05, iy + 0.05, step)],
+        [(-ix - 0.1, t) for t in np.arange(-iy - 0.05, iy + 0.05, step)],
+    )
+    for points in lines:
         run = longest = 0.0
-        # 0.1 m outside the inner line (inner faces at |line| − 0.05), corner to corner.
-        depth = math.copysign(abs(line) + 0.05, line)
-        span = hx if along_x else hy
-        for t in np.arange(-span + 0.05, span - 0.05, step):
-            x, y = (t, depth) if along_x else (depth, t)
+        for x, y in points:
             if any(_footprint_covers(model, o, x, y) for o in ring):
                 run = 0.0
             else:
                 run += step
                 longest = max(longest, run)
-        assert longest <= RING_GAP_M[1] + 0.03, (along_x, line, longest)
-    # Interior furniture stays inside the floor, clear of the ring's inner line.
+        assert longest <= RING_GAP_M[1] + 0.01, (points[0], longest)
+    # Every ring geom stays inside the room's walls (0.05 m thick each side).
+    rx, ry = arena.room_half_size
+    for o in ring:
+        for name in o.geoms:
+            g = model.geom(name)
+            reach = math.hypot(float(g.size[0]), float(g.size[1]))
+            assert abs(float(g.pos[0])) + reach < rx - 0.05
+            assert abs(float(g.pos[1])) + reach < ry - 0.05
+    # Interior furniture stays on the floor, inside the ring's inner line.
     for o in inner:
-        assert abs(o.x) + o.radius < hx and abs(o.y) + o.radius < hy
+        assert abs(o.x) + o.radius < ix and abs(o.y) + o.radius < iy
 
 
 @pytest.mark.parametrize("seed", range(5))

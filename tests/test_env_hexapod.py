@@ -178,11 +178,11 @@ def test_nearest_obstacle_is_the_distance_to_a_box_and_a_wall() -> None:
     # Walls count by their inner face (the east wall is 0.05 m thick each side). The
     # room's wall stands behind the furniture ring; between the two is a free strip.
     rx, _ = env.arena.room_half_size
-    x = rx - 0.05 - 0.2
+    x = rx - 0.05 - 0.15
     _, info = env.reset(options={"start_pose": (x, -0.9, 0.0)})
     far = [math.hypot(x - o.x, -0.9 - o.y) - o.radius for o in env.arena.obstacles]
-    assert min(far) > 0.2
-    assert info["nearest_obstacle"] == pytest.approx(0.2, abs=1e-9)
+    assert min(far) > 0.15
+    assert info["nearest_obstacle"] == pytest.approx(0.15, abs=1e-9)
     env.close()
 
 

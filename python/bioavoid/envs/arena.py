@@ -21,15 +21,15 @@ The walker's floor is ringed by boxes and chairs (:data:`RING_TO_WALL_M`,
 :func:`_furniture_ring`), as seed 000 §4 describes its arena ("surrounded by
 obstacles, which are formed by tables, chairs and boxes"), and the room's walls
 with their posters, shelves and door stand 1 m behind that ring. Until the fifth
-session (2026-12-12) the walls themselves bounded the floor. A plain wall close
-on one side hides the busy room from that half of the camera, so the near side's
-LGMD was the *less* excited one: on frames walked straight with a hit within 1 m,
-sign(u_left − u_right) named the near side with a balanced accuracy of 0.32 when
-the nearest thing in view was a wall (3877 frames) against 0.68 when it was
-furniture (1061), 0.44 over all; with the ring it is 0.62 over all
+session (2026-12-12) the walls themselves bounded the floor, and a near wall
+inverted the LGMD's side cue. On frames walked straight with a hit within 1 m,
+the balanced accuracy of sign(u_left − u_right) for the near side was 0.32 when
+the nearest thing in view was a wall (3877 frames), against 0.68 when it was
+furniture (1061), and 0.44 over all. With the ring it is 0.63 over all
 (``experiments/scene_source_probe.py``). The ring draws from its own generator
-and its inner faces stand where the walls' inner faces stood, so the floor's
-layout, and every trial start, are unchanged.
+and its inner line is where the walls' inner faces stood (:data:`RING_INSET_M`),
+so the furniture on the floor and every trial start are unchanged; only the
+shelves, which stood on the floor against the old walls, moved behind the ring.
 
 Training and evaluation layouts come from disjoint seed ranges: ``family="train"``
 maps seed k to layout k, ``family="eval"`` to layout EVAL_OFFSET + k, so no
@@ -54,6 +54,9 @@ from bioavoid.stimuli import pink_noise
 __all__ = [
     "EVAL_OFFSET",
     "OVERVIEW_HIDDEN_GROUP",
+    "RING_GAP_M",
+    "RING_INSET_M",
+    "RING_TO_WALL_M",
     "SURFACE_RMS_CONTRAST",
     "TEXTURE_KINDS",
     "WALL_HEIGHT",
@@ -84,6 +87,9 @@ SURFACE_RMS_CONTRAST = 0.3
 #: and chairs, and the room's walls, with the posters, shelves and door, stand this
 #: far (m) behind the ring's inner line, so they are background, never reached.
 RING_TO_WALL_M = 1.0
+#: The ring's inner line lies this far (m) inside ``Arena.half_size``: where the
+#: walls' inner faces stood before the ring (walls are 0.05 m thick each side).
+RING_INSET_M = 0.05
 #: Gaps between neighbouring ring pieces (m): narrower than the walker (0.5 m
 #: across its feet), so the ring is closed to it but the background shows through.
 RING_GAP_M = (0.02, 0.2)
@@ -224,8 +230,12 @@ def _cylinder(body, name: str, pos, radius: float, half_height: float, material:
     return g
 
 
-def _chair(body, name: str, x: float, y: float, yaw: float, material: str) -> list[str]:
-    """A chair of seat, back and four legs, its back towards yaw + π; geom names."""
+def _chair(
+    body, name: str, x: float, y: float, yaw: float, material: str, *, square_legs: bool = False
+) -> list[str]:
+    """A chair of seat, back and four legs, its back towards yaw + π; geom names.
+    ``square_legs``: 3 cm square tube legs (boxes) instead of round ones; in
+    software rendering a cylinder costs about 80 µs a frame, a box much less."""
     c, s = math.cos(yaw), math.sin(yaw)
 
     def at(dx: float, dy: float) -> tuple[float, float]:
@@ -236,17 +246,24 @@ def _chair(body, name: str, x: float, y: float, yaw: float, material: str) -> li
     _box(body, names[1], (*at(-0.21, 0.0), 0.7), (0.015, 0.22, 0.23), material, yaw=yaw)
     for i, (sx, sy) in enumerate(((1, 1), (1, -1), (-1, 1), (-1, -1))):
         leg = f"{name}_leg{i}"
-        _cylinder(body, leg, (*at(sx * 0.19, sy * 0.19), 0.22), 0.015, 0.22, material)
+        pos = (*at(sx * 0.19, sy * 0.19), 0.22)
+        if square_legs:
+            _box(body, leg, pos, (0.015, 0.015, 0.22), material, yaw=yaw)
+        else:
+            _cylinder(body, leg, pos, 0.015, 0.22, material)
         names.append(leg)
     return names
 
 
 def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator) -> None:
     """Boxes and (one in four) chairs side by side along the floor's edge, their inner
-    faces on the line the walls' inner faces had before the ring (``half_size``
-    less 0.05 m), gaps of RING_GAP_M; the north and south rows run past the corners
-    to close them. Appended to ``arena.obstacles`` with ``boundary=True``."""
+    faces on the line RING_INSET_M inside ``half_size`` (where the walls' inner faces
+    stood before the ring), gaps of RING_GAP_M. The north and south rows run on past
+    the corners by the ring's greatest depth (0.5 m) to close them; the east and west
+    rows end at those rows' inner faces. The last piece of a row is cut to fit.
+    Appended to ``arena.obstacles`` with ``boundary=True``."""
     hx, hy = arena.half_size
+    ix, iy = hx - RING_INSET_M, hy - RING_INSET_M
     mats = [
         _texture(spec, f"ring{k}_mat", rng, str(rng.choice(["print", "rich"]))) for k in range(6)
     ]
@@ -254,35 +271,37 @@ def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator)
     count = 0
     # (inner line, run from, run to, outward unit normal, along unit vector)
     rows = (
-        (hy - 0.05, -hx - 0.5, hx + 0.5, (0.0, 1.0), (1.0, 0.0)),
-        (hy - 0.05, -hx - 0.5, hx + 0.5, (0.0, -1.0), (1.0, 0.0)),
-        (hx - 0.05, -hy + 0.05, hy - 0.05, (1.0, 0.0), (0.0, 1.0)),
-        (hx - 0.05, -hy + 0.05, hy - 0.05, (-1.0, 0.0), (0.0, 1.0)),
+        (iy, -ix - 0.5, ix + 0.5, (0.0, 1.0), (1.0, 0.0)),
+        (iy, -ix - 0.5, ix + 0.5, (0.0, -1.0), (1.0, 0.0)),
+        (ix, -iy, iy, (1.0, 0.0), (0.0, 1.0)),
+        (ix, -iy, iy, (-1.0, 0.0), (0.0, 1.0)),
     )
     for line, start, end, (nx, ny), (ax, ay) in rows:
         along = start
-        while along < end:
+        while end - along >= 0.05:  # what is left is narrower than any gap
             name = f"ring{count}"
             count += 1
             mat = mats[int(rng.integers(len(mats)))]
-            if rng.random() < 0.25:
+            chair = rng.random() < 0.25
+            if chair and end - along >= 0.44:
                 half = 0.22
-                mid = along + half
-                depth = line + half
+                mid, depth = along + half, line + half
                 x, y = ax * mid + nx * depth, ay * mid + ny * depth
                 # Seat towards the floor or towards the wall, either way.
                 yaw = math.atan2(-ny, -nx) + (math.pi if rng.random() < 0.5 else 0.0)
-                geoms = _chair(world, name, x, y, yaw, mat)
+                geoms = _chair(world, name, x, y, yaw, mat, square_legs=True)
                 arena.obstacles.append(Obstacle("chair", x, y, 0.32, tuple(geoms), True))
             else:
-                half = float(rng.uniform(0.12, 0.25))
+                half_depth = float(rng.uniform(0.12, 0.25))
                 height = float(rng.uniform(0.1, 0.3))
-                mid = along + half
-                depth = line + half
+                half = min(half_depth, (end - along) / 2)  # along the row
+                mid, depth = along + half, line + half_depth
                 x, y = ax * mid + nx * depth, ay * mid + ny * depth
                 yaw = float(rng.uniform(-0.15, 0.15))
-                _box(world, name, (x, y, height), (half, half, height), mat, yaw=yaw)
-                arena.obstacles.append(Obstacle("box", x, y, half * 1.42, (name,), True))
+                sizes = (half, half_depth) if ax else (half_depth, half)
+                _box(world, name, (x, y, height), (*sizes, height), mat, yaw=yaw)
+                radius = math.hypot(half, half_depth)
+                arena.obstacles.append(Obstacle("box", x, y, radius, (name,), True))
             along = mid + half + float(rng.uniform(*RING_GAP_M))
 
 
