@@ -24,8 +24,8 @@ with their posters, shelves and door stand 1 m behind that ring. Until the fifth
 session (2026-12-12) the walls themselves bounded the floor, and a near wall
 inverted the LGMD's side cue. On frames walked straight with a hit within 1 m,
 the balanced accuracy of sign(u_left − u_right) for the near side was 0.32 when
-the nearest thing in view was a wall (3877 frames), against 0.68 when it was
-furniture (1061), and 0.44 over all. With the ring it is 0.63 over all
+the nearest thing in view was a wall (3879 frames), against 0.70 when it was
+furniture (1086), and 0.44 over all. With the ring it is 0.63 over all
 (``experiments/scene_source_probe.py``). The ring draws from its own generator
 and its inner line is where the walls' inner faces stood (:data:`RING_INSET_M`),
 so the furniture on the floor and every trial start are unchanged; only the
