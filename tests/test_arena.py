@@ -56,8 +56,10 @@ def _footprint_covers(model, obstacle, x: float, y: float) -> bool:
 def test_furniture_ring_closes_the_floor(seed: int, family: str) -> None:
     """Seed 000 §4: the arena is surrounded by boxes and chairs. Just behind the
     floor's edge every gap between ring pieces is narrower than RING_GAP_M's upper
-    end, all the way round and through the corners; the pieces stay clear of the
-    room's walls, which stand RING_TO_WALL_M further out, and of the floor."""
+    end, all the way round and through the corners; the pieces stay inside the
+    room's walls, which stand RING_TO_WALL_M further out, and the furniture on the
+    floor stays inside the ring's inner line. (Evaluation arena 6 is one whose
+    first-draw ring reached into a wall.)"""
     arena = build_arena(seed, family)
     model = arena.compile()
     ring = [o for o in arena.obstacles if o.boundary]

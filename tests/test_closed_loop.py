@@ -14,7 +14,7 @@ The geometry was chosen by measuring, not by tuning anything:
 ``experiments/closed_loop_wall_probe.py`` walked the 41 clear ±30° approaches from
 1.0 m on evaluation arenas 0–11, and ``experiments/closed_loop_test_scan.py`` ran
 this file's checks on each. With the ring, the direct controller turned away by
-more than 3° in 22 of 41 and by more than 10° in 11, every run touched the ring,
+more than 3° in 23 of 41 and by more than 10° in 11, every run touched the ring,
 and 2 of the 41 pass every check below. Before the ring (plain room walls) one
 of 41 turned away by more than 10°; the test then pinned that one (arena 1, west
 wall). So this test pins one

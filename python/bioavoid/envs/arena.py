@@ -278,7 +278,8 @@ def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator)
     )
     for line, start, end, (nx, ny), (ax, ay) in rows:
         along = start
-        while end - along >= 0.05:  # what is left is narrower than any gap
+        gap = 0.0
+        while end - along >= 0.05:
             name = f"ring{count}"
             count += 1
             mat = mats[int(rng.integers(len(mats)))]
@@ -302,7 +303,19 @@ def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator)
                 _box(world, name, (x, y, height), (*sizes, height), mat, yaw=yaw)
                 radius = math.hypot(half, half_depth)
                 arena.obstacles.append(Obstacle("box", x, y, radius, (name,), True))
-            along = mid + half + float(rng.uniform(*RING_GAP_M))
+            gap = float(rng.uniform(*RING_GAP_M))
+            along = mid + half + gap
+        if end > along and gap + (end - along) > RING_GAP_M[1]:
+            # A leftover under 0.05 m would widen the row's last opening past
+            # RING_GAP_M: a thin board (no draw, so nothing else moves) fills it.
+            half = (end - along) / 2
+            mid, depth = along + half, line + 0.12
+            x, y = ax * mid + nx * depth, ay * mid + ny * depth
+            name = f"ring{count}"
+            count += 1
+            sizes = (half, 0.12) if ax else (0.12, half)
+            _box(world, name, (x, y, 0.15), (*sizes, 0.15), mats[0])
+            arena.obstacles.append(Obstacle("box", x, y, math.hypot(half, 0.12), (name,), True))
 
 
 def build_arena(seed: int, family: str = "train") -> Arena:
