@@ -103,6 +103,20 @@ def _correlate(image: np.ndarray, kernel: np.ndarray) -> np.ndarray:
     return cv2.filter2D(image, -1, kernel, borderType=cv2.BORDER_CONSTANT)
 
 
+def thresholded_halves(
+    p: np.ndarray, p_prev: np.ndarray, kernel: np.ndarray, w_i: float, t_r: float, half_width: int
+) -> list[np.ndarray]:
+    """S'_f of the left and right halves (eqs. (2)–(6)): |P_f| − W_I·|I_f| where it
+    is ≥ T_r, else 0; the halves are the first and last ``half_width`` columns."""
+    width = p.shape[1]
+    halves = []
+    for cols in (slice(0, half_width), slice(width - half_width, width)):
+        inh = _correlate(p_prev[:, cols], kernel)
+        s = np.abs(p[:, cols]) - np.abs(inh) * w_i
+        halves.append(np.where(s >= t_r, s, 0.0))
+    return halves
+
+
 class DerotatedBinocularLgmd:
     """Drop-in for ``BinocularLgmd``: ``step(frame) -> (u_left, u_right)``."""
 
@@ -176,13 +190,13 @@ class DerotatedBinocularLgmd:
         self.prev, self.p_prev, self.rot_prev = lum, p, rot
         self.mean_abs_p = float(np.abs(p[ok]).mean())
         out = []
-        for cols in (slice(0, self.hw), slice(self.w - self.hw, self.w)):
-            inh = _correlate(p_prev[:, cols], self.kernel)
-            s = np.abs(p[:, cols]) - np.abs(inh) * self.w_i
+        halves = thresholded_halves(p, p_prev, self.kernel, self.w_i, self.t_r, self.hw)
+        for s, cols in zip(
+            halves, (slice(0, self.hw), slice(self.w - self.hw, self.w)), strict=True
+        ):
             if INPUT == "nearmask" and _MASK:
                 s = np.where(_MASK[0][:, cols], s, 0.0)
-            excitation = s[s >= self.t_r].sum()
-            out.append(1.0 / (1.0 + math.exp(-excitation / s.size)))
+            out.append(1.0 / (1.0 + math.exp(-s.sum() / s.size)))
         return out[0], out[1]
 
 

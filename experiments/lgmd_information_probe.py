@@ -50,6 +50,25 @@ CAP_M = 2.5
 NEAR_SIDE_M = 1.0
 
 
+def record_scans(expert) -> list[np.ndarray]:
+    """Keep every ray scan the expert takes (its own perception), in order."""
+    scans: list[np.ndarray] = []
+    scan = expert.scan
+
+    def recording_scan(model, data):
+        out = scan(model, data)
+        scans.append(out[0].copy())
+        return out
+
+    expert.scan = recording_scan
+    return scans
+
+
+def balanced(says_left: np.ndarray, left: np.ndarray) -> float:
+    """Balanced accuracy of a left/right call: 0.5 is chance whatever the shares."""
+    return 0.5 * (says_left[left].mean() + (~says_left[~left]).mean())
+
+
 def walk(arena: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     from bioavoid import BinocularLgmd, LgmdParams
     from bioavoid.envs.hexapod import HexapodArenaEnv
@@ -61,15 +80,7 @@ def walk(arena: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     obs, _ = env.reset(seed=0)
     expert = Expert(side_bias=1.0)
     expert.reset()
-    scans: list[np.ndarray] = []
-    scan = expert.scan
-
-    def recording_scan(model, data):  # the expert's own perception, kept per frame
-        out = scan(model, data)
-        scans.append(out[0].copy())
-        return out
-
-    expert.scan = recording_scan  # type: ignore[method-assign]
+    scans = record_scans(expert)
     lgmd = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)
     u, e = [], []
     for _ in range(FRAMES):
@@ -167,16 +178,13 @@ if __name__ == "__main__":
         ridge_pos.append(xs[hold][k] @ w > 0)
     left = np.concatenate(left_nearer)
 
-    def balanced(says_left: np.ndarray) -> float:
-        return 0.5 * (says_left[left].mean() + (~says_left[~left]).mean())
-
     d = np.concatenate(diff_pos)
     print(
         f"side of a hit within {NEAR_SIDE_M:g} m, frames walked straight ({len(left)}; left "
         f"nearer in {left.mean():.0%}): P(u_left > u_right | left nearer) {d[left].mean():.2f}, "
         f"| right nearer) {d[~left].mean():.2f}; balanced accuracy (0.5: chance) of "
-        f"sign(u_left − u_right) {balanced(d):.2f}, of the held-out ridge read-out "
-        f"{balanced(np.concatenate(ridge_pos)):.2f}"
+        f"sign(u_left − u_right) {balanced(d, left):.2f}, of the held-out ridge read-out "
+        f"{balanced(np.concatenate(ridge_pos), left):.2f}"
     )
     if os.environ.get("INFO_RIDGE_ONLY") == "1":
         sys.exit(0)

@@ -38,7 +38,6 @@ import multiprocessing as mp
 import os
 import sys
 
-import cv2
 import numpy as np
 
 FRAMES = int(sys.argv[1]) if len(sys.argv) > 1 else 2253
@@ -87,15 +86,13 @@ def excitation_maps(
     frame: np.ndarray, prev: np.ndarray, p_prev: np.ndarray, params, half_width: int
 ) -> tuple[np.ndarray, list[np.ndarray]]:
     """P_f and the thresholded S'_f of each half (eqs. (1)–(6)), float64."""
+    from derotated_lgmd_probe import thresholded_halves
+
     p = frame.astype(np.float64) - prev.astype(np.float64)
     kernel = np.asarray(params.kernel, dtype=np.float64)
-    width = frame.shape[1]
-    halves = []
-    for cols in (slice(0, half_width), slice(width - half_width, width)):
-        # eq. (2) with zero padding; cv2.filter2D correlates (does not flip).
-        inh = cv2.filter2D(p_prev[:, cols], -1, kernel, borderType=cv2.BORDER_CONSTANT)
-        s = np.abs(p[:, cols]) - np.abs(inh) * float(params.w_i)
-        halves.append(np.where(s >= float(params.threshold), s, 0.0))
+    halves = thresholded_halves(
+        p, p_prev, kernel, float(params.w_i), float(params.threshold), half_width
+    )
     return p, halves
 
 
@@ -103,6 +100,7 @@ def walk(arena: int) -> dict[str, np.ndarray]:
     from bioavoid import BinocularLgmd, LgmdParams
     from bioavoid.envs.hexapod import HexapodArenaEnv
     from bioavoid.experiments.expert import Expert
+    from lgmd_information_probe import record_scans
     from nearness_lgmd_probe import depth_and_geoms
 
     env = HexapodArenaEnv(family="train", arena_seed=arena, camera_rate=5.0)
@@ -111,15 +109,7 @@ def walk(arena: int) -> dict[str, np.ndarray]:
     classes = geom_classes(env)
     expert = Expert(side_bias=1.0)
     expert.reset()
-    scans: list[np.ndarray] = []
-    scan = expert.scan
-
-    def recording_scan(model, data):
-        out = scan(model, data)
-        scans.append(out[0].copy())
-        return out
-
-    expert.scan = recording_scan  # type: ignore[method-assign]
+    scans = record_scans(expert)
     params = LgmdParams.cizek2017()
     rust = BinocularLgmd(144, 176, params, overlap=0.10)
     half_width = round(176 * 1.10 / 2.0)
@@ -169,12 +159,8 @@ def walk(arena: int) -> dict[str, np.ndarray]:
     }
 
 
-def balanced(says_left: np.ndarray, left: np.ndarray) -> float:
-    return 0.5 * (says_left[left].mean() + (~says_left[~left]).mean())
-
-
 def main() -> None:
-    from lgmd_information_probe import targets
+    from lgmd_information_probe import balanced, targets
 
     with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
         runs = pool.map(walk, ARENAS)

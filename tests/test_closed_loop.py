@@ -17,10 +17,10 @@ this file's checks on each. With the ring, the direct controller turned away by
 more than 3° in 23 of 41 and by more than 10° in 11, every run touched the ring,
 and 2 of the 41 pass every check below. Before the ring (plain room walls) one
 of 41 turned away by more than 10°; the test then pinned that one (arena 1, west
-wall). So this test pins one
-approach in which the loop works as the issue describes (the LGMD on the wall's
-side fires and the robot turns away from it); it does not show that the robot
-avoids walls, and it does not: here too it touches the ring after ≈ 8 s.
+wall). So this test pins one approach in which the loop works as the issue
+describes (the LGMD on the wall's side fires and the robot turns away from it);
+it does not show that the robot avoids walls, and it does not: here too it
+touches the ring after ≈ 8 s.
 """
 
 from __future__ import annotations

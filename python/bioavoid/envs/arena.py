@@ -269,53 +269,58 @@ def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator)
     ]
     world = spec.worldbody
     count = 0
-    # (inner line, run from, run to, outward unit normal, along unit vector)
-    rows = (
-        (iy, -ix - 0.5, ix + 0.5, (0.0, 1.0), (1.0, 0.0)),
-        (iy, -ix - 0.5, ix + 0.5, (0.0, -1.0), (1.0, 0.0)),
-        (ix, -iy, iy, (1.0, 0.0), (0.0, 1.0)),
-        (ix, -iy, iy, (-1.0, 0.0), (0.0, 1.0)),
-    )
-    for line, start, end, (nx, ny), (ax, ay) in rows:
+
+    def row(line: float, start: float, end: float, normal: tuple, axis: tuple) -> None:
+        """One row, from ``start`` to ``end`` along ``axis``, inner faces on ``line``
+        out along ``normal``."""
+        nonlocal count
+        (nx, ny), (ax, ay) = normal, axis
+
+        def at(mid: float, depth: float) -> tuple[float, float]:
+            """World (x, y) of the point ``mid`` along the row, ``depth`` out."""
+            return ax * mid + nx * depth, ay * mid + ny * depth
+
+        def box(along: float, half: float, half_depth: float, height: float, mat: str,
+                yaw: float = 0.0) -> None:  # fmt: skip
+            nonlocal count
+            name = f"ring{count}"
+            count += 1
+            x, y = at(along + half, line + half_depth)
+            sizes = (half, half_depth) if ax else (half_depth, half)
+            _box(world, name, (x, y, height), (*sizes, height), mat, yaw=yaw)
+            radius = math.hypot(half, half_depth)
+            arena.obstacles.append(Obstacle("box", x, y, radius, (name,), True))
+
         along = start
         gap = 0.0
         while end - along >= 0.05:
-            name = f"ring{count}"
-            count += 1
             mat = mats[int(rng.integers(len(mats)))]
             chair = rng.random() < 0.25
             if chair and end - along >= 0.44:
                 half = 0.22
-                mid, depth = along + half, line + half
-                x, y = ax * mid + nx * depth, ay * mid + ny * depth
+                x, y = at(along + half, line + half)
                 # Seat towards the floor or towards the wall, either way.
                 yaw = math.atan2(-ny, -nx) + (math.pi if rng.random() < 0.5 else 0.0)
-                geoms = _chair(world, name, x, y, yaw, mat, square_legs=True)
+                geoms = _chair(world, f"ring{count}", x, y, yaw, mat, square_legs=True)
+                count += 1
                 arena.obstacles.append(Obstacle("chair", x, y, 0.32, tuple(geoms), True))
             else:
                 half_depth = float(rng.uniform(0.12, 0.25))
                 height = float(rng.uniform(0.1, 0.3))
                 half = min(half_depth, (end - along) / 2)  # along the row
-                mid, depth = along + half, line + half_depth
-                x, y = ax * mid + nx * depth, ay * mid + ny * depth
-                yaw = float(rng.uniform(-0.15, 0.15))
-                sizes = (half, half_depth) if ax else (half_depth, half)
-                _box(world, name, (x, y, height), (*sizes, height), mat, yaw=yaw)
-                radius = math.hypot(half, half_depth)
-                arena.obstacles.append(Obstacle("box", x, y, radius, (name,), True))
+                box(along, half, half_depth, height, mat, float(rng.uniform(-0.15, 0.15)))
             gap = float(rng.uniform(*RING_GAP_M))
-            along = mid + half + gap
+            along = along + half + half + gap  # the piece's far edge, then the gap
         if end > along and gap + (end - along) > RING_GAP_M[1]:
             # A leftover under 0.05 m would widen the row's last opening past
             # RING_GAP_M: a thin board (no draw, so nothing else moves) fills it.
-            half = (end - along) / 2
-            mid, depth = along + half, line + 0.12
-            x, y = ax * mid + nx * depth, ay * mid + ny * depth
-            name = f"ring{count}"
-            count += 1
-            sizes = (half, 0.12) if ax else (0.12, half)
-            _box(world, name, (x, y, 0.15), (*sizes, 0.15), mats[0])
-            arena.obstacles.append(Obstacle("box", x, y, math.hypot(half, 0.12), (name,), True))
+            box(along, (end - along) / 2, 0.12, 0.15, mats[0])
+
+    # North, south, east, west: (inner line, run from, run to, outward normal, axis)
+    row(iy, -ix - 0.5, ix + 0.5, (0.0, 1.0), (1.0, 0.0))
+    row(iy, -ix - 0.5, ix + 0.5, (0.0, -1.0), (1.0, 0.0))
+    row(ix, -iy, iy, (1.0, 0.0), (0.0, 1.0))
+    row(ix, -iy, iy, (-1.0, 0.0), (0.0, 1.0))
 
 
 def build_arena(seed: int, family: str = "train") -> Arena:
