@@ -67,13 +67,20 @@ class LoomingSumDetector:
 _step, _reset = T._Brain.step, T._Brain.reset
 
 
+def _sum_rise_detector(index: int) -> LoomingSumDetector:
+    c = CONFIG
+    return LoomingSumDetector(1.0 / c["rate"], c["theta"], c["hold_s"], c["side"], seed=index)
+
+
+#: What each trial's brain steers with, built from the trial index (fork workers
+#: inherit it); ``experiments/smoothed_direct_probe.py`` puts its own rule here.
+MAKE_DETECTOR = [_sum_rise_detector]
+
+
 def _brain_step(self, obs, info):
     out = _step(self, obs, info)  # LGMD, e_direct and e_rnn as in every trial
     if not hasattr(self, "detector"):
-        c = CONFIG
-        self.detector = LoomingSumDetector(
-            1.0 / c["rate"], c["theta"], c["hold_s"], c["side"], seed=_INDEX[0]
-        )
+        self.detector = MAKE_DETECTOR[0](_INDEX[0])
     turn = self.detector.step(out["u_left"], out["u_right"])
     out.update(turn_mm=turn, steering=turn_to_steering(turn))
     out["e_control"] = self.detector.last_error

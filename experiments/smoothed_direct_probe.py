@@ -1,0 +1,72 @@
+"""Probe: what seed 000 §4.3 says its RNN computes, applied to these LGMD outputs.
+
+Seed 000 §4.3: "The results indicate that the RNN calculates a weighted average
+of the LGMD outputs over a short period", and Fig. 7a shows e_rnn as a smoothed
+e_direct. This hand-made reference is that reading taken literally: e is
+GAIN · (an exponential average of u_left − u_right with time constant TAU_S),
+capped at the seed's |e| ≤ 0.5, then eq. (9) gives the turn
+(``bioavoid.control.turn_radius_from_error``). GAIN = 1 with a short TAU_S is
+the direct mapping with its oscillations filtered; a larger GAIN lets a smoothed
+asymmetry cross eq. (9)'s 0.2. Not the seed's controller and not shipped: if no
+such filter avoids here, the trained RNN, whatever it learns, has no smoothed
+side cue to find in these outputs.
+
+It runs the 20 trials of ``bioavoid run`` (seed 0, evaluation arenas, 4 m) through
+``experiments/lgmd_detector_ceiling.py``'s patched trial brain, 5 Hz::
+
+    MUJOCO_GL=egl python experiments/smoothed_direct_probe.py GAIN TAU_S [GAIN TAU_S ...]
+
+Measured values are in ``sims/README.md`` ("The paper's reading of its RNN").
+"""
+
+import math
+import multiprocessing as mp
+import os
+import sys
+
+import lgmd_detector_ceiling as L
+import numpy as np
+from bioavoid.control import turn_radius_from_error
+
+E_MAX = 0.5  # seed 000 §4.1: e ∈ [−0.5, 0.5]
+
+
+class SmoothedDifference:
+    """e = clip(GAIN · EMA_τ(u_left − u_right), ±0.5); ``step`` returns Φ(e) in mm."""
+
+    def __init__(self, dt: float, gain: float, tau_s: float) -> None:
+        self.alpha = 1.0 - math.exp(-dt / tau_s)
+        self.gain = gain
+        self.reset()
+
+    def reset(self) -> None:
+        self.mean = math.nan
+        self.last_error = 0.0
+
+    def step(self, ul: float, ur: float) -> float:
+        diff = ul - ur
+        self.mean = diff if math.isnan(self.mean) else self.mean + self.alpha * (diff - self.mean)
+        e = float(np.clip(self.gain * self.mean, -E_MAX, E_MAX))
+        turn = float(turn_radius_from_error(e))
+        # e_control counts turning frames in L.job: 0 unless eq. (9) turns.
+        self.last_error = e if abs(e) >= 0.2 else 0.0
+        return turn
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    args = [float(v) for v in sys.argv[1:]] or [1.0, 0.4]
+    dt = 1.0 / L.CONFIG["rate"]
+    for gain, tau_s in zip(args[::2], args[1::2], strict=True):
+        L.MAKE_DETECTOR[0] = lambda _index, g=gain, t=tau_s: SmoothedDifference(dt, g, t)
+        with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
+            runs = pool.map(L.job, range(20))
+        ok = sum(r[1] == "success" for r in runs)
+        by_kind = {k: [r[1] == "success" for r in runs if r[0] == k] for k in {r[0] for r in runs}}
+        kinds = ", ".join(f"{k} {sum(v)}/{len(v)}" for k, v in sorted(by_kind.items()))
+        print(
+            f"gain {gain:g}, tau {tau_s:g} s: {ok}/20 ({kinds}), mean path "
+            f"{np.mean([r[2] for r in runs]):.2f} m, turning "
+            f"{100 * np.mean([r[3] for r in runs]):.0f} % of frames",
+            flush=True,
+        )
