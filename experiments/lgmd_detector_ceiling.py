@@ -11,9 +11,13 @@ looking at the LGMD at all — what turning this much buys by itself.
 It runs the 20 trials of ``bioavoid run`` (seed 0, evaluation arenas, 4 m, 75 s)
 through the trial runner's own code, at CAMERA_HZ frames per second::
 
-    MUJOCO_GL=egl python experiments/lgmd_detector_ceiling.py CAMERA_HZ THETA HOLD_S [right|lgmd]
+    MUJOCO_GL=egl python experiments/lgmd_detector_ceiling.py CAMERA_HZ THETA HOLD_S [SIDE]
 
-Measured values are in ``sims/README.md`` ("How much can the LGMD outputs carry?").
+The rule each trial steers with is built by ``MAKE_DETECTOR[0](trial index)``;
+``experiments/smoothed_direct_probe.py`` puts its own rule there and reuses
+``job``. The printed "turning" share is the mean over trials of each trial's
+share of frames with the rule turning. Measured values are in ``sims/README.md``
+("The LGMD rate, and what the two LGMD outputs can carry", and later sections).
 """
 
 import math
@@ -96,7 +100,7 @@ def _brain_reset(self):
 _INDEX = [0]
 
 
-def job(index: int) -> tuple[str, str, float]:
+def job(index: int) -> tuple[str, str, float, float]:
     _INDEX[0] = index
     T._Brain.step, T._Brain.reset = _brain_step, _brain_reset
     env = T.make_env(camera_rate=CONFIG["rate"])

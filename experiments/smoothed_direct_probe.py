@@ -1,22 +1,27 @@
 """Probe: what seed 000 §4.3 says its RNN computes, applied to these LGMD outputs.
 
-Seed 000 §4.3: "The results indicate that the RNN calculates a weighted average
-of the LGMD outputs over a short period", and Fig. 7a shows e_rnn as a smoothed
-e_direct. This hand-made reference is that reading taken literally: e is
+Seed 000 §4.3: "the RNN filters oscillations in the error e which would disable
+the robot from avoiding the collision in a case of the direct control" (of Fig.
+7a), and "The results indicate that the RNN calculates a weighted average of the
+LGMD outputs over a short period". This hand-made reference is that reading
+taken literally: e is
 GAIN · (an exponential average of u_left − u_right with time constant TAU_S),
 capped at the seed's |e| ≤ 0.5, then eq. (9) gives the turn
 (``bioavoid.control.turn_radius_from_error``). GAIN = 1 with a short TAU_S is
 the direct mapping with its oscillations filtered; a larger GAIN lets a smoothed
-asymmetry cross eq. (9)'s 0.2. Not the seed's controller and not shipped: if no
-such filter avoids here, the trained RNN, whatever it learns, has no smoothed
-side cue to find in these outputs.
+asymmetry cross eq. (9)'s 0.2. Not the seed's controller and not shipped. Only
+this linear reading is tried (the sum u_left + u_right is ignored), so a
+failure here says that a smoothed difference alone carries no usable side cue,
+not what every RNN could find.
 
 It runs the 20 trials of ``bioavoid run`` (seed 0, evaluation arenas, 4 m) through
 ``experiments/lgmd_detector_ceiling.py``'s patched trial brain, 5 Hz::
 
     MUJOCO_GL=egl python experiments/smoothed_direct_probe.py GAIN TAU_S [GAIN TAU_S ...]
 
-Measured values are in ``sims/README.md`` ("The paper's reading of its RNN").
+The printed "turning" share is the mean over trials of each trial's share of
+frames where eq. (9) turns (|e| ≥ 0.2). Measured values are in ``sims/README.md``
+("Rotation removed on the ring, the paper's reading of its RNN", item 2).
 """
 
 import math
@@ -56,6 +61,8 @@ class SmoothedDifference:
 if __name__ == "__main__":
     os.environ.setdefault("MUJOCO_GL", "egl")
     args = [float(v) for v in sys.argv[1:]] or [1.0, 0.4]
+    if len(args) % 2:
+        sys.exit("usage: smoothed_direct_probe.py GAIN TAU_S [GAIN TAU_S ...]")
     dt = 1.0 / L.CONFIG["rate"]
     for gain, tau_s in zip(args[::2], args[1::2], strict=True):
         L.MAKE_DETECTOR[0] = lambda _index, g=gain, t=tau_s: SmoothedDifference(dt, g, t)
