@@ -82,9 +82,10 @@ def collect_one(arena: int) -> C.Trajectory:
     return C.run_expert(arena, 2253, camera_rate=5.0, expert_kwargs=EXPERT_KWARGS)
 
 
-def fit_as_shipped(trajs: list[C.Trajectory], iterations: int = 1000):
+def fit_as_shipped(trajs: list[C.Trajectory], iterations: int = 1000, seed: int = 0):
     """The 2-16-1 LSTM fitted as ``bioavoid train hexapod`` does (lr 0.03, clip
-    0.05, 20 % of the walks held out); returns (model, history, mean-target loss)."""
+    0.05, 20 % of the walks held out); returns (model, history, mean-target loss).
+    ``seed`` (0, as shipped) draws the initial weights and the held-out walks."""
     from bioavoid.train import fit_lstm
 
     model, history = fit_lstm(
@@ -93,7 +94,7 @@ def fit_as_shipped(trajs: list[C.Trajectory], iterations: int = 1000):
         hidden=16,
         iterations=iterations,
         lr=0.03,
-        seed=0,
+        seed=seed,
         head_activation="sigmoid",
         validation=0.2,
         clip_norm=0.05,

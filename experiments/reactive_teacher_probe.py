@@ -17,6 +17,10 @@ the 20 trials of ``bioavoid run``):
   (``experiments/range_input_probe.py``'s inputs) and steers from them;
 - ``lgmd``: the LSTM learns the guide from the LGMD outputs, as shipped.
 
+``FIT_SEEDS=0,1,2,3`` (default ``0``, as shipped) fits one network per seed on the
+same 10 walks (the seed draws the initial weights and the two held-out walks) and
+runs the 20 trials with each, to show how much the result depends on the fit.
+
 Exploratory (not a test)::
 
     MUJOCO_GL=egl python experiments/reactive_teacher_probe.py guide|range|lgmd
@@ -116,13 +120,17 @@ if __name__ == "__main__":
         f"collected {len(e)} samples, {sum(t.distance_m for t in trajs):.1f} m, "
         f"{sum(t.collisions for t in trajs)} guide collisions, turning {np.mean(e != 0):.0%}"
     )
-    model, history, baseline = R.fit_as_shipped(trajs)
-    print(
-        f"training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
-        f"mean-target baseline {baseline:.4f}"
-    )
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "lstm.npz")
-        model.save(path)
-        with ctx.Pool(os.cpu_count() or 1) as pool:
-            report(f"{MODE} -> LSTM", pool.map(trial, [("lstm", path, i) for i in range(20)]))
+    for fit_seed in (int(v) for v in os.environ.get("FIT_SEEDS", "0").split(",")):
+        model, history, baseline = R.fit_as_shipped(trajs, seed=fit_seed)
+        best_val = float(np.min(history.val_loss)) if history.val_loss is not None else math.nan
+        print(
+            f"fit seed {fit_seed}: training loss {history.loss[0]:.4f} -> "
+            f"{history.loss[-1]:.4f}, best validation {best_val:.4f}, "
+            f"mean-target baseline {baseline:.4f}"
+        )
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "lstm.npz")
+            model.save(path)
+            with ctx.Pool(os.cpu_count() or 1) as pool:
+                runs = pool.map(trial, [("lstm", path, i) for i in range(20)])
+        report(f"{MODE} -> LSTM (fit seed {fit_seed})", runs)

@@ -1,0 +1,71 @@
+"""Probe: how much does the shipped LSTM's trial result depend on its fit seed?
+
+``bioavoid train hexapod`` fits the 2-16-1 LSTM once, with ``--seed`` drawing the
+arenas, the initial weights and the two held-out walks. This probe takes the data
+such a run wrote (``trajectories.npz``), refits the network on it exactly as the
+command does (``experiments/range_input_probe.fit_as_shipped``: 1000 Adam steps,
+lr 0.03, clip 0.05, 20 % of the walks held out, best-validation weights kept) with
+each fit seed given, and runs the 20 LSTM trials of ``bioavoid run`` (seed 0,
+evaluation arenas, 4 m, 5 Hz) with each network. Fit seed 0 is the shipped
+network (its weights come out bit-identical). Exploratory (≈ 1 min per seed on 2
+cores)::
+
+    MUJOCO_GL=egl bioavoid train hexapod --out DIR --seed 0
+    MUJOCO_GL=egl python experiments/fit_seed_probe.py DIR/trajectories.npz 0 1 2 3 4 5
+
+Measured values are in ``sims/README.md`` ("Rotation removed on the ring, the
+paper's reading of its RNN", item 5).
+"""
+
+import multiprocessing as mp
+import os
+import sys
+import tempfile
+
+import numpy as np
+from bioavoid import Lstm
+from bioavoid.experiments import collect as C
+from bioavoid.experiments import trials as T
+from range_input_probe import fit_as_shipped
+
+
+def load_trajectories(path: str) -> list[C.Trajectory]:
+    """The walks of a ``save_trajectories`` file, with the fields the fit reads."""
+    data = np.load(path)
+    ks = sorted(int(n.rsplit("_", 1)[1]) for n in data.files if n.startswith("e_"))
+    return [
+        C.Trajectory(
+            arena_seed=int(data[f"arena_seed_{k}"]),
+            family="training",
+            arrays={f: data[f"{f}_{k}"] for f in C.FIELDS},
+            collisions=int(data[f"collisions_{k}"]),
+            distance_m=float(data[f"distance_{k}"][-1]),
+        )
+        for k in ks
+    ]
+
+
+def trial(args: tuple[str, int]) -> tuple[str, str, float]:
+    weights, index = args
+    env = T.make_env(camera_rate=5.0)
+    rec = T.run_trial(env, "lstm", Lstm.load(weights), seed=0, index=index)
+    return rec["start"]["target_kind"], rec["outcome"], rec["path_m"]
+
+
+if __name__ == "__main__":
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    trajs = load_trajectories(sys.argv[1])
+    for fit_seed in (int(v) for v in sys.argv[2:] or ["0"]):
+        model, history, baseline = fit_as_shipped(trajs, seed=fit_seed)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "lstm.npz")
+            model.save(path)
+            with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
+                runs = pool.map(trial, [(path, i) for i in range(20)])
+        ok = sum(r[1] == "success" for r in runs)
+        print(
+            f"fit seed {fit_seed}: training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
+            f"best validation {np.min(history.val_loss):.4f}, baseline {baseline:.4f}; "
+            f"{ok}/20 trials, mean path {np.mean([r[2] for r in runs]):.2f} m",
+            flush=True,
+        )
