@@ -19,7 +19,9 @@ Variants, from the environment (defaults = the plain derotated grey LGMD):
 ``DEROT_NEAR_M`` (the mask's range, 1.0 m), ``DEROT_NORM=G0`` (contrast
 normalisation), ``DEROT_TR`` (T_r, 10), ``DEROT_INTERP=linear|cubic``,
 ``DEROT_SAVE`` (where ``lstm``/``expert`` save the weights),
-``DEROT_GUIDE_MARGIN`` (the guide's MARGIN_M; ``inf``: it always turns right). Modes::
+``DEROT_GUIDE_MARGIN`` (the guide's MARGIN_M; ``inf``: it always turns right),
+``FIT_SEEDS`` (``0,1,2,3``: one fit per seed on the same walks for ``lstm``,
+``expert`` and ``rulelabels``; default ``0``, as shipped). Modes::
 
     MUJOCO_GL=egl python experiments/derotated_lgmd_probe.py MODE
 
@@ -270,17 +272,21 @@ def _train_and_trial(mode: str) -> None:
             dataclasses.replace(t, arrays={**t.arrays, "e": reference_labels(t.inputs)})
             for t in trajs
         ]
-    model, history, baseline = R.fit_as_shipped(trajs)
-    print(
-        f"{mode}: {sum(len(t) for t in trajs)} samples, {sum(t.collisions for t in trajs)} "
-        f"teacher collisions; training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
-        f"mean-target baseline {baseline:.4f}"
-    )
-    path = os.environ.get("DEROT_SAVE", f"/tmp/derotated_{INPUT}_{mode}.npz")
-    model.save(path)
-    with ctx.Pool(os.cpu_count() or 1) as pool:
-        runs = pool.map(_trial, [("lstm", path, i) for i in range(20)])
-    _report(f"{INPUT} LGMD, derotated {DEROTATE} -> LSTM ({mode}); weights {path}", runs)
+    for fit_seed in (int(v) for v in os.environ.get("FIT_SEEDS", "0").split(",")):
+        model, history, baseline = R.fit_as_shipped(trajs, seed=fit_seed)
+        print(
+            f"{mode}, fit seed {fit_seed}: {sum(len(t) for t in trajs)} samples, "
+            f"{sum(t.collisions for t in trajs)} teacher collisions; training loss "
+            f"{history.loss[0]:.4f} -> {history.loss[-1]:.4f}, best validation "
+            f"{np.min(history.val_loss):.4f}, mean-target baseline {baseline:.4f}"
+        )
+        path = os.environ.get("DEROT_SAVE", f"/tmp/derotated_{INPUT}_{mode}.npz")
+        if fit_seed:
+            path = path.replace(".npz", f"_fit{fit_seed}.npz")
+        model.save(path)
+        with ctx.Pool(os.cpu_count() or 1) as pool:
+            runs = pool.map(_trial, [("lstm", path, i) for i in range(20)])
+        _report(f"{INPUT} LGMD, derotated {DEROTATE} -> LSTM ({mode}); weights {path}", runs)
 
 
 def _warp_check() -> None:
