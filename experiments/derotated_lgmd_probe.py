@@ -264,6 +264,7 @@ def _train_and_trial(mode: str) -> None:
 
     if "DEROT_GUIDE_MARGIN" in os.environ:  # inf: the guide always turns right
         RT.MARGIN_M = float(os.environ["DEROT_GUIDE_MARGIN"])
+    seeds = R.fit_seeds()
     ctx = mp.get_context("fork")
     with ctx.Pool(os.cpu_count() or 1) as pool:
         trajs = pool.map(RT.collect_one if mode == "lstm" else _collect_expert, range(10))
@@ -272,17 +273,18 @@ def _train_and_trial(mode: str) -> None:
             dataclasses.replace(t, arrays={**t.arrays, "e": reference_labels(t.inputs)})
             for t in trajs
         ]
-    for fit_seed in (int(v) for v in os.environ.get("FIT_SEEDS", "0").split(",")):
+    for fit_seed in seeds:
         model, history, baseline = R.fit_as_shipped(trajs, seed=fit_seed)
         print(
             f"{mode}, fit seed {fit_seed}: {sum(len(t) for t in trajs)} samples, "
             f"{sum(t.collisions for t in trajs)} teacher collisions; training loss "
             f"{history.loss[0]:.4f} -> {history.loss[-1]:.4f}, best validation "
-            f"{np.min(history.val_loss):.4f}, mean-target baseline {baseline:.4f}"
+            f"{R.best_validation(history):.4f}, mean-target baseline {baseline:.4f}"
         )
         path = os.environ.get("DEROT_SAVE", f"/tmp/derotated_{INPUT}_{mode}.npz")
-        if fit_seed:
-            path = path.replace(".npz", f"_fit{fit_seed}.npz")
+        if fit_seed:  # seed 0 keeps the name it always had
+            stem, ext = os.path.splitext(path)
+            path = f"{stem}_fit{fit_seed}{ext or '.npz'}"
         model.save(path)
         with ctx.Pool(os.cpu_count() or 1) as pool:
             runs = pool.map(_trial, [("lstm", path, i) for i in range(20)])

@@ -7,8 +7,8 @@ command does (``experiments/range_input_probe.fit_as_shipped``: 1000 Adam steps,
 lr 0.03, clip 0.05, 20 % of the walks held out, best-validation weights kept) with
 each fit seed given, and runs the 20 LSTM trials of ``bioavoid run`` (seed 0,
 evaluation arenas, 4 m, 5 Hz) with each network. Fit seed 0 is the shipped
-network (its weights come out bit-identical). Exploratory (≈ 1 min per seed on 2
-cores)::
+network (the command's weights are bit-identical to the shipped ones).
+Exploratory (about 30 s per seed on 2 cores)::
 
     MUJOCO_GL=egl bioavoid train hexapod --out DIR --seed 0
     MUJOCO_GL=egl python experiments/fit_seed_probe.py DIR/trajectories.npz 0 1 2 3 4 5
@@ -26,23 +26,25 @@ import numpy as np
 from bioavoid import Lstm
 from bioavoid.experiments import collect as C
 from bioavoid.experiments import trials as T
-from range_input_probe import fit_as_shipped
+from range_input_probe import best_validation, fit_as_shipped
 
 
 def load_trajectories(path: str) -> list[C.Trajectory]:
-    """The walks of a ``save_trajectories`` file, with the fields the fit reads."""
-    data = np.load(path)
-    ks = sorted(int(n.rsplit("_", 1)[1]) for n in data.files if n.startswith("e_"))
-    return [
-        C.Trajectory(
-            arena_seed=int(data[f"arena_seed_{k}"]),
-            family="training",
-            arrays={f: data[f"{f}_{k}"] for f in C.FIELDS},
-            collisions=int(data[f"collisions_{k}"]),
-            distance_m=float(data[f"distance_{k}"][-1]),
-        )
-        for k in ks
-    ]
+    """The walks of a ``save_trajectories`` file (training family). ``distance_m`` is
+    the last frame's distance, a step short of the walk's total; the fit does not
+    read it."""
+    with np.load(path) as data:
+        ks = sorted(int(n.rsplit("_", 1)[1]) for n in data.files if n.startswith("e_"))
+        return [
+            C.Trajectory(
+                arena_seed=int(data[f"arena_seed_{k}"]),
+                family="train",
+                arrays={f: data[f"{f}_{k}"] for f in C.FIELDS},
+                collisions=int(data[f"collisions_{k}"]),
+                distance_m=float(data[f"distance_{k}"][-1]),
+            )
+            for k in ks
+        ]
 
 
 def trial(args: tuple[str, int]) -> tuple[str, str, float]:
@@ -65,7 +67,7 @@ if __name__ == "__main__":
         ok = sum(r[1] == "success" for r in runs)
         print(
             f"fit seed {fit_seed}: training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "
-            f"best validation {np.min(history.val_loss):.4f}, baseline {baseline:.4f}; "
+            f"best validation {best_validation(history):.4f}, baseline {baseline:.4f}; "
             f"{ok}/20 trials, mean path {np.mean([r[2] for r in runs]):.2f} m",
             flush=True,
         )

@@ -82,6 +82,24 @@ def collect_one(arena: int) -> C.Trajectory:
     return C.run_expert(arena, 2253, camera_rate=5.0, expert_kwargs=EXPERT_KWARGS)
 
 
+def fit_seeds() -> list[int]:
+    """The fit seeds of ``FIT_SEEDS`` (comma-separated; default ``0``, as shipped),
+    parsed before any walk is collected so that a typo fails at once."""
+    text = os.environ.get("FIT_SEEDS", "0")
+    try:
+        seeds = [int(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        sys.exit(f"FIT_SEEDS: expected comma-separated integers, got {text!r}")
+    if not seeds:
+        sys.exit(f"FIT_SEEDS: no seed in {text!r}")
+    return seeds
+
+
+def best_validation(history) -> float:
+    """The lowest validation loss of a fit (NaN if it held nothing out)."""
+    return float(np.min(history.val_loss)) if history.val_loss is not None else math.nan
+
+
 def fit_as_shipped(trajs: list[C.Trajectory], iterations: int = 1000, seed: int = 0):
     """The 2-16-1 LSTM fitted as ``bioavoid train hexapod`` does (lr 0.03, clip
     0.05, 20 % of the walks held out); returns (model, history, mean-target loss).

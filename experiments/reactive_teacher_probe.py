@@ -113,6 +113,7 @@ if __name__ == "__main__":
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import range_input_probe as R
 
+    seeds = R.fit_seeds()
     with ctx.Pool(os.cpu_count() or 1) as pool:
         trajs = pool.map(collect_one, range(10))
     e = np.concatenate([t.arrays["e"] for t in trajs])
@@ -120,12 +121,11 @@ if __name__ == "__main__":
         f"collected {len(e)} samples, {sum(t.distance_m for t in trajs):.1f} m, "
         f"{sum(t.collisions for t in trajs)} guide collisions, turning {np.mean(e != 0):.0%}"
     )
-    for fit_seed in (int(v) for v in os.environ.get("FIT_SEEDS", "0").split(",")):
+    for fit_seed in seeds:
         model, history, baseline = R.fit_as_shipped(trajs, seed=fit_seed)
-        best_val = float(np.min(history.val_loss)) if history.val_loss is not None else math.nan
         print(
             f"fit seed {fit_seed}: training loss {history.loss[0]:.4f} -> "
-            f"{history.loss[-1]:.4f}, best validation {best_val:.4f}, "
+            f"{history.loss[-1]:.4f}, best validation {R.best_validation(history):.4f}, "
             f"mean-target baseline {baseline:.4f}"
         )
         with tempfile.TemporaryDirectory() as tmp:
