@@ -23,10 +23,8 @@ import sys
 import tempfile
 
 import numpy as np
-from bioavoid import Lstm
 from bioavoid.experiments import collect as C
-from bioavoid.experiments import trials as T
-from range_input_probe import best_validation, fit_as_shipped
+from range_input_probe import best_validation, fit_as_shipped, lstm_trial
 
 
 def load_trajectories(path: str) -> list[C.Trajectory]:
@@ -47,13 +45,6 @@ def load_trajectories(path: str) -> list[C.Trajectory]:
         ]
 
 
-def trial(args: tuple[str, int]) -> tuple[str, str, float]:
-    weights, index = args
-    env = T.make_env(camera_rate=5.0)
-    rec = T.run_trial(env, "lstm", Lstm.load(weights), seed=0, index=index)
-    return rec["start"]["target_kind"], rec["outcome"], rec["path_m"]
-
-
 if __name__ == "__main__":
     os.environ.setdefault("MUJOCO_GL", "egl")
     trajs = load_trajectories(sys.argv[1])
@@ -63,7 +54,7 @@ if __name__ == "__main__":
             path = os.path.join(tmp, "lstm.npz")
             model.save(path)
             with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
-                runs = pool.map(trial, [(path, i) for i in range(20)])
+                runs = pool.map(lstm_trial, [(path, i) for i in range(20)])
         ok = sum(r[1] == "success" for r in runs)
         print(
             f"fit seed {fit_seed}: training loss {history.loss[0]:.4f} -> {history.loss[-1]:.4f}, "

@@ -122,14 +122,20 @@ def fit_as_shipped(trajs: list[C.Trajectory], iterations: int = 1000, seed: int 
     return model, history, float(np.mean((e - e.mean()) ** 2))
 
 
-def trial(args: tuple[str, int]) -> tuple[str, str, float]:
-    _patch()
+def lstm_trial(args: tuple[str, int]) -> tuple[str, str, float]:
+    """One of the 20 trials of ``bioavoid run`` (seed 0, 5 Hz) with the LSTM weights
+    at ``args[0]``, on whatever inputs the process has patched in (none: the LGMD)."""
     from bioavoid import Lstm
 
     weights, index = args
     env = T.make_env(camera_rate=5.0)
     rec = T.run_trial(env, "lstm", Lstm.load(weights), seed=0, index=index)
     return rec["start"]["target_kind"], rec["outcome"], rec["path_m"]
+
+
+def trial(args: tuple[str, int]) -> tuple[str, str, float]:
+    _patch()
+    return lstm_trial(args)
 
 
 if __name__ == "__main__":
