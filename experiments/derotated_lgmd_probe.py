@@ -39,7 +39,9 @@ normalisation), ``DEROT_TR`` (T_r, 10), ``DEROT_INTERP=linear|cubic``,
   fitted on them (``experiments/lstm_learnability_probe.py`` on this LGMD);
 - ``lstm``: the 2-16-1 LSTM trained on ``ReactiveGuide`` (reactive_teacher_probe);
 - ``expert``: the 2-16-1 LSTM trained on the shipped expert, as ``bioavoid train
-  hexapod`` does.
+  hexapod`` does;
+- ``crawl WEIGHTS …``: the first 14 ten-metre segments of ``bioavoid run``'s
+  crawl (seed 0) with the LSTM weights that ``lstm``/``expert`` saved.
 
 Known small effect, left as measured: with ``DEROT_NORM`` the warped previous
 frame is 0 outside the seen pixels, so the gradient there has a false edge that
@@ -235,6 +237,34 @@ def _trial(args: tuple[str, str, int]) -> dict:
     }
 
 
+def _crawl_segment(args: tuple[str, int]) -> dict:
+    """One 10 m segment of ``bioavoid run``'s crawl (seed 0) with these weights."""
+    from bioavoid import Lstm
+
+    weights, segment = args
+    env = T.make_env(camera_rate=5.0)
+    rec = T.run_crawl_segment(
+        env, "lstm", Lstm.load(weights), seed=0, segment=segment, distance_m=10.0
+    )
+    return {"distance_m": rec["distance_m"], "collisions": rec["collisions"]}
+
+
+def _crawl(weights: list[str]) -> None:
+    """The crawl's first 14 segments (140 m when none is capped; a capped segment
+    is reported, not made up as ``bioavoid run`` does)."""
+    for path in weights:
+        with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
+            segs = pool.map(_crawl_segment, [(path, k) for k in range(14)])
+        dist = sum(r["distance_m"] for r in segs)
+        hits = sum(r["collisions"] for r in segs)
+        capped = sum(r["distance_m"] < 10.0 - 1e-6 for r in segs)
+        print(
+            f"{INPUT} LGMD, derotated {DEROTATE} -> LSTM {path}: crawl {dist:.1f} m, "
+            f"{hits} collisions ({100 * hits / dist:.1f} per 100 m), {capped} capped segments",
+            flush=True,
+        )
+
+
 def _report(name: str, runs: list[dict]) -> None:
     ok = [r for r in runs if r["outcome"] == "success"]
     kinds = ", ".join(
@@ -403,5 +433,7 @@ if __name__ == "__main__":
         runpy.run_path(sys.argv[0], run_name="__main__")
     elif MODE in ("lstm", "expert", "rulelabels"):
         _train_and_trial(MODE)
+    elif MODE == "crawl":  # crawl WEIGHTS [WEIGHTS ...]: the LSTM crawl with these weights
+        _crawl(sys.argv[2:])
     else:
         raise SystemExit(f"mode: expected one of the modes in the docstring, got {MODE!r}")
