@@ -2,7 +2,8 @@
 
 ``bioavoid train hexapod`` fits the 2-16-1 LSTM once, with ``--seed`` drawing the
 arenas, the initial weights and the two held-out walks. This probe takes the data
-such a run wrote (``trajectories.npz``), refits the network on it exactly as the
+such a run wrote (``trajectories.npz``, read with
+``bioavoid.experiments.collect.load_trajectories``), refits the network on it exactly as the
 command does (``experiments/range_input_probe.fit_as_shipped``: 1000 Adam steps,
 lr 0.03, clip 0.05, 20 % of the walks held out, best-validation weights kept) with
 each fit seed given, and runs the 20 LSTM trials of ``bioavoid run`` (seed 0,
@@ -23,27 +24,8 @@ import sys
 import tempfile
 
 import numpy as np
-from bioavoid.experiments import collect as C
+from bioavoid.experiments.collect import load_trajectories
 from range_input_probe import best_validation, fit_as_shipped, lstm_trial
-
-
-def load_trajectories(path: str) -> list[C.Trajectory]:
-    """The walks of a ``save_trajectories`` file (training family). ``distance_m`` is
-    the last frame's distance, a step short of the walk's total; the fit does not
-    read it."""
-    with np.load(path) as data:
-        ks = sorted(int(n.rsplit("_", 1)[1]) for n in data.files if n.startswith("e_"))
-        return [
-            C.Trajectory(
-                arena_seed=int(data[f"arena_seed_{k}"]),
-                family="train",
-                arrays={f: data[f"{f}_{k}"] for f in C.FIELDS},
-                collisions=int(data[f"collisions_{k}"]),
-                distance_m=float(data[f"distance_{k}"][-1]),
-            )
-            for k in ks
-        ]
-
 
 if __name__ == "__main__":
     os.environ.setdefault("MUJOCO_GL", "egl")

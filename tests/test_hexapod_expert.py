@@ -16,7 +16,15 @@ pytest.importorskip("gymnasium")
 from bioavoid import Lstm  # noqa: E402
 from bioavoid.cli import main  # noqa: E402
 from bioavoid.envs.arena import hexapod_xml_path  # noqa: E402
-from bioavoid.experiments.collect import FIELDS, collect, run_expert, split_samples  # noqa: E402
+from bioavoid.experiments.collect import (  # noqa: E402
+    FIELDS,
+    Trajectory,
+    collect,
+    load_trajectories,
+    run_expert,
+    save_trajectories,
+    split_samples,
+)
 from bioavoid.experiments.expert import Expert, expert_steering  # noqa: E402
 from bioavoid.experiments.weights import weights_path  # noqa: E402
 
@@ -114,6 +122,47 @@ def test_collector_shapes_keys_and_determinism() -> None:
         split_samples(3, 2)
     with pytest.raises(ValueError, match="workers"):
         collect(1, 10, workers=0)
+
+
+def _synthetic_walk(seed: int, n: int, family: str) -> Trajectory:
+    rng = np.random.default_rng(seed)
+    arrays = {f: rng.normal(size=n) for f in FIELDS}
+    arrays["distance"] = np.cumsum(rng.uniform(0.0, 0.05, n))
+    return Trajectory(
+        seed, family, arrays, int(rng.integers(5)), float(arrays["distance"][-1]) + 0.01
+    )
+
+
+def test_trajectories_round_trip_through_the_npz(tmp_path: Path) -> None:
+    walks = [_synthetic_walk(3, 40, "train"), _synthetic_walk(1004, 25, "eval")]
+    path = tmp_path / "trajectories.npz"
+    save_trajectories(path, walks)
+    back = load_trajectories(path)
+    assert len(back) == 2
+    for a, b in zip(walks, back, strict=True):
+        assert (b.arena_seed, b.family, b.collisions) == (a.arena_seed, a.family, a.collisions)
+        assert b.distance_m == a.distance_m
+        assert set(b.arrays) == set(FIELDS)
+        for f in FIELDS:
+            np.testing.assert_array_equal(b.arrays[f], a.arrays[f])
+        np.testing.assert_array_equal(b.inputs, a.inputs)
+
+
+def test_trajectories_of_an_older_file_and_bad_files(tmp_path: Path) -> None:
+    walk = _synthetic_walk(7, 30, "train")
+    old = {f"{f}_0": walk.arrays[f] for f in FIELDS}
+    old.update(arena_seed_0=np.array(7), collisions_0=np.array(walk.collisions))
+    np.savez(tmp_path / "old.npz", **old)  # written before family_k / distance_m_k
+    (back,) = load_trajectories(tmp_path / "old.npz")
+    assert back.family == "train" and back.distance_m == float(walk.arrays["distance"][-1])
+    (tmp_path / "corrupt.npz").write_bytes(b"not an npz")
+    with pytest.raises(ValueError, match="path"):
+        load_trajectories(tmp_path / "corrupt.npz")
+    np.savez(tmp_path / "other.npz", weights=np.zeros(3))
+    with pytest.raises(ValueError, match="not a trajectories file"):
+        load_trajectories(tmp_path / "other.npz")
+    with pytest.raises(ValueError, match="path"):
+        load_trajectories(tmp_path / "missing.npz")
 
 
 def test_train_hexapod_help(capsys: pytest.CaptureFixture[str]) -> None:

@@ -34,6 +34,7 @@ __all__ = [
     "Trajectory",
     "arena_seeds",
     "collect",
+    "load_trajectories",
     "run_expert",
     "save_trajectories",
     "split_samples",
@@ -278,13 +279,50 @@ def collect(
 
 
 def save_trajectories(path: str | os.PathLike[str], trajs: Sequence[Trajectory]) -> None:
-    """Write ``{field}_{k}`` arrays plus ``arena_seed_k`` / ``collisions_k`` to an
-    .npz (one k per trajectory)."""
+    """Write ``{field}_{k}`` arrays plus ``arena_seed_k``, ``family_k``,
+    ``collisions_k`` and ``distance_m_k`` to an .npz (one k per trajectory); read
+    back with :func:`load_trajectories`."""
     arrays: dict[str, npt.NDArray[Any]] = {}
     for k, tr in enumerate(trajs):
         for f, a in tr.arrays.items():
             arrays[f"{f}_{k}"] = a
         arrays[f"arena_seed_{k}"] = np.array(tr.arena_seed)
+        arrays[f"family_{k}"] = np.array(tr.family)
         arrays[f"collisions_{k}"] = np.array(tr.collisions)
+        arrays[f"distance_m_{k}"] = np.array(tr.distance_m)
     with open(path, "wb") as fh:
         np.savez_compressed(fh, **arrays)
+
+
+def load_trajectories(path: str | os.PathLike[str]) -> list[Trajectory]:
+    """The trajectories of a :func:`save_trajectories` file, in order. Files written
+    before ``family_k`` and ``distance_m_k`` were saved read as the training family
+    with the last frame's ``distance`` (a step short of the walk's total)."""
+    try:
+        data = np.load(path)
+    except (OSError, ValueError) as exc:
+        raise ValueError(f"path: cannot read trajectories from {path} ({exc})") from None
+    with data:
+        ks = sorted(int(n[2:]) for n in data.files if n.startswith("e_"))
+        missing = [f"{f}_{k}" for k in ks for f in FIELDS if f"{f}_{k}" not in data.files]
+        if not ks or missing:
+            raise ValueError(f"path: {path} is not a trajectories file (missing {missing[:3]})")
+        out = []
+        for k in ks:
+            arrays = {f: data[f"{f}_{k}"] for f in FIELDS}
+            family = str(data[f"family_{k}"]) if f"family_{k}" in data.files else "train"
+            distance = (
+                float(data[f"distance_m_{k}"])
+                if f"distance_m_{k}" in data.files
+                else float(arrays["distance"][-1])
+            )
+            out.append(
+                Trajectory(
+                    arena_seed=int(data[f"arena_seed_{k}"]),
+                    family=family,
+                    arrays=arrays,
+                    collisions=int(data[f"collisions_{k}"]),
+                    distance_m=distance,
+                )
+            )
+    return out
