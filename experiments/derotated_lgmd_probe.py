@@ -66,6 +66,7 @@ import mujoco
 import numpy as np
 from bioavoid import LgmdParams
 from bioavoid.envs import hexapod as H
+from bioavoid.experiments import perception as P
 from bioavoid.experiments import trials as T
 from nearness_lgmd_probe import _nearness_observe, depth_and_geoms
 
@@ -206,8 +207,8 @@ class DerotatedBinocularLgmd:
 
 def patch() -> None:
     H.HexapodArenaEnv._observe = _observe_and_remember  # type: ignore[method-assign]
-    bioavoid.BinocularLgmd = DerotatedBinocularLgmd  # type: ignore[misc,assignment]
-    T.BinocularLgmd = DerotatedBinocularLgmd  # type: ignore[misc,assignment]
+    P.BinocularLgmd = DerotatedBinocularLgmd  # type: ignore[misc,assignment]  (trials, collect)
+    bioavoid.BinocularLgmd = DerotatedBinocularLgmd  # type: ignore[misc,assignment]  (info mode)
 
 
 def _collect_expert(arena: int):

@@ -29,10 +29,10 @@ import multiprocessing as mp
 import os
 import sys
 
-import bioavoid
 import numpy as np
 from bioavoid.envs import hexapod as H
 from bioavoid.experiments import collect as C
+from bioavoid.experiments import perception as P
 from bioavoid.experiments import trials as T
 from bioavoid.experiments.expert import Expert
 
@@ -73,8 +73,7 @@ class RangeEyes:
 
 def _patch() -> None:
     H.HexapodArenaEnv._observe = _observe_and_remember  # type: ignore[method-assign]
-    bioavoid.BinocularLgmd = RangeEyes  # type: ignore[misc,assignment]  (collect imports it)
-    T.BinocularLgmd = RangeEyes  # type: ignore[misc,assignment]
+    P.BinocularLgmd = RangeEyes  # type: ignore[misc,assignment]  (collect and trials use it)
 
 
 def collect_one(arena: int) -> C.Trajectory:

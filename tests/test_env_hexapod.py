@@ -69,6 +69,7 @@ def test_reset_is_deterministic_and_options_work() -> None:
         env.step(np.array([0.3], np.float32))
     b, info_b = env.reset(seed=5)
     np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(info_a.pop("camera_rotation"), info_b.pop("camera_rotation"))
     assert info_a == info_b
     c, info_c = env.reset(options={"arena_seed": 3, "gait_period": 6})
     assert info_c["arena_seed"] == 3 and info_c["gait_period"] == 6
@@ -124,6 +125,7 @@ def test_start_pose_option_places_the_standing_robot() -> None:
     assert np.all(env.data.qvel == 0.0)
     b, info_b = env.reset(seed=0, options={"start_pose": np.array(pose)})
     np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(info_b.pop("camera_rotation"), info.pop("camera_rotation"))
     assert info_b == info
     # Without the option the robot is back at the arena's start.
     _, info_c = env.reset(seed=0)
@@ -214,4 +216,102 @@ def test_tick_hook_runs_after_every_gait_tick() -> None:
     env.tick_hook = None
     env.step(np.zeros(1, np.float32))
     assert len(calls) == 24
+    env.close()
+
+
+def test_camera_rotation_in_info_is_the_forward_cameras_orientation() -> None:
+    env = HexapodArenaEnv(arena_seed=1)
+    _, info = env.reset(seed=0, options={"start_pose": (0.0, 0.0, 0.7)})
+    rot = info["camera_rotation"]
+    assert rot.shape == (3, 3)
+    np.testing.assert_allclose(rot @ rot.T, np.eye(3), atol=1e-9)
+    # The camera looks along its −z axis: horizontally, along the trunk's heading.
+    look = -rot[:, 2]
+    assert math.atan2(look[1], look[0]) == pytest.approx(0.7, abs=0.02)
+    assert abs(look[2]) < 0.1
+    _, _, _, _, info = env.step(np.array([1.0], np.float32))
+    cam = env.model.camera("forward").id
+    np.testing.assert_array_equal(info["camera_rotation"], env.data.cam_xmat[cam].reshape(3, 3))
+    env.close()
+
+
+def test_nearness_camera_is_depth_based_with_the_floor_removed() -> None:
+    """camera="nearness": 255·min(1, 0.25 m / depth), floor and background 0 —
+    checked per pixel against MuJoCo's own depth and segmentation renders."""
+    from bioavoid.envs.hexapod import NEARNESS_RANGE_M
+
+    env = HexapodArenaEnv(camera="nearness", family="eval", arena_seed=0)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (144, 176) and obs.dtype == np.uint8
+    with mujoco.Renderer(env.model, 144, 176) as r:
+        r.update_scene(env.data, "forward")
+        r.enable_depth_rendering()
+        depth = r.render()
+        r.disable_depth_rendering()
+        r.enable_segmentation_rendering()
+        seg = r.render()
+    floor = seg[..., 0] == env.model.geom("floor").id
+    assert floor.mean() > 0.2  # the floor fills the lower part of the view
+    assert np.all(obs[floor] == 0)
+    rest = ~floor & (seg[..., 0] >= 0)
+    want = np.rint(255 * np.minimum(1.0, NEARNESS_RANGE_M / depth[rest]))
+    np.testing.assert_array_equal(obs[rest], want)
+    # Grey and nearness differ, and the grey camera is unchanged by the option.
+    grey, _ = HexapodArenaEnv(family="eval", arena_seed=0).reset(seed=0)
+    assert not np.array_equal(obs, grey)
+    with pytest.raises(ValueError, match="camera"):
+        HexapodArenaEnv(camera="depth")
+    env.close()
+
+
+def test_check_env_passes_with_the_nearness_camera() -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    env = gym.make("bioavoid/HexapodArena-v0", camera="nearness")
+    check_env(env.unwrapped)
+    env.close()
+
+
+def test_derotation_registers_a_camera_turned_in_place() -> None:
+    """The rotation homography built from info's camera_rotation, in MuJoCo's
+    convention, undoes a 3° turn of the camera about its own centre: what is left
+    of the frame difference is interpolation error (measured ≈ 10 % of the raw
+    difference on this view)."""
+    from bioavoid.lgmd import rotation_homography
+
+    env = HexapodArenaEnv(family="eval", arena_seed=0)
+    env.reset(seed=0)
+    m, d = env.model, env.data
+    cam = m.camera("forward").id
+    mount = m.cam_quat[cam].copy()
+    frames, rotations = [], []
+    for axis, deg in (((0, 0, 1), 0.0), ((0.3, 1.0, 0.2), 3.0)):
+        half = math.radians(deg) / 2
+        axis_n = np.asarray(axis, float) / np.linalg.norm(axis)
+        turned = np.zeros(4)
+        mujoco.mju_mulQuat(turned, np.array([math.cos(half), *(math.sin(half) * axis_n)]), mount)
+        m.cam_quat[cam] = turned
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_camlight(m, d)
+        frames.append(env._observe().astype(np.float64))
+        rotations.append(d.cam_xmat[cam].reshape(3, 3).copy())
+    m.cam_quat[cam] = mount
+    hom = rotation_homography(
+        rotations[1], rotations[0], fovy_deg=env.camera_fovy_deg, height=144, width=176
+    )
+    v, u = np.mgrid[0:144, 0:176].astype(np.float64)
+    p = hom @ np.stack([u.ravel(), v.ravel(), np.ones(u.size)])
+    up, vp = (p[0] / p[2]).reshape(144, 176), (p[1] / p[2]).reshape(144, 176)
+    ok = (up >= 0) & (up <= 175) & (vp >= 0) & (vp <= 143)
+    x0, y0 = np.floor(up[ok]).astype(int), np.floor(vp[ok]).astype(int)
+    x1, y1 = np.minimum(x0 + 1, 175), np.minimum(y0 + 1, 143)
+    fx, fy = up[ok] - x0, vp[ok] - y0
+    f0 = frames[0]
+    warped = (f0[y0, x0] * (1 - fx) + f0[y0, x1] * fx) * (1 - fy) + (
+        f0[y1, x0] * (1 - fx) + f0[y1, x1] * fx
+    ) * fy
+    raw = np.abs(frames[1] - f0)[ok].mean()
+    registered = np.abs(frames[1][ok] - warped).mean()
+    assert ok.mean() > 0.8
+    assert registered < 0.3 * raw, (raw, registered)
     env.close()

@@ -25,7 +25,12 @@ from bioavoid.experiments.collect import (  # noqa: E402
     save_trajectories,
     split_samples,
 )
-from bioavoid.experiments.expert import Expert, expert_steering  # noqa: E402
+from bioavoid.experiments.expert import (  # noqa: E402
+    Expert,
+    ReactiveGuide,
+    expert_steering,
+    make_teacher,
+)
 from bioavoid.experiments.weights import weights_path  # noqa: E402
 
 
@@ -83,6 +88,38 @@ def test_side_bias_breaks_a_head_on_tie_to_the_right() -> None:
     for bad in (-0.1, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="side_bias"):
             Expert(side_bias=bad)
+
+
+def _at(scene: _Scene, x: float) -> _Scene:
+    scene.data.qpos[0] = x
+    mujoco.mj_forward(scene.model, scene.data)
+    return scene
+
+
+def test_reactive_guide_turns_away_from_the_nearer_half_and_holds_until_clear() -> None:
+    # Box faces 0.48 m ahead of the trunk centre, a little left / right / dead ahead.
+    assert ReactiveGuide().step(_Scene([(0.6, 0.15)])) == 0.5  # left: turn right
+    assert ReactiveGuide().step(_Scene([(0.6, -0.15)])) == -0.5
+    assert ReactiveGuide().step(_Scene([(0.6, 0.0)])) == 0.5  # a tie turns right
+    assert ReactiveGuide().step(_Scene([(2.0, 1.5)])) == 0.0
+    # Outside the camera's ±39°: not seen (the planner's ±72° fan would see it).
+    assert ReactiveGuide().step(_Scene([(0.35, 0.55)])) == 0.0
+    # Hysteresis: triggered below 0.75 m, it keeps turning at 0.8 m and stops
+    # beyond 0.9 m; a fresh guide at 0.8 m walks straight.
+    scene = _Scene([(0.6, -0.15)])
+    guide = ReactiveGuide()
+    assert guide.step(scene) == -0.5
+    assert guide.step(_at(scene, -0.32)) == -0.5
+    assert ReactiveGuide().step(scene) == 0.0
+    assert guide.step(_at(scene, -0.5)) == 0.0
+    assert guide.last_clearance == pytest.approx(0.98, abs=0.02)
+    for bad in ({"trigger": -1.0}, {"release": 0.5}, {"margin": float("nan")}):
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            ReactiveGuide(**bad)
+    assert isinstance(make_teacher("reactive"), ReactiveGuide)
+    assert type(make_teacher("expert", side_bias=1.0)) is Expert
+    with pytest.raises(ValueError, match="teacher"):
+        make_teacher("human")
 
 
 def test_expert_sees_the_box_with_its_rays() -> None:
@@ -194,7 +231,45 @@ def test_train_hexapod_tiny_writes_loadable_weights(tmp_path: Path) -> None:
     assert (out / "trajectories.npz").is_file()
 
 
+def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> None:
+    """--perception nearness (default teacher: the reactive guide) and --fits 3:
+    every fit is reported on the same held-out walk, and the lowest is kept."""
+    out = tmp_path / "near"
+    argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
+            "--iterations", "4", "--workers", "1", "--perception", "nearness", "--fits", "3",
+            "--no-progress"]  # fmt: skip
+    assert main(argv) == 0
+    report = json.loads((out / "train_report.json").read_text())
+    assert (report["perception"], report["teacher"]) == ("nearness", "reactive")
+    fits = report["lstm"]["fits"]
+    assert [f["init_seed"] for f in fits] == [0, 1, 2]
+    losses = [f["best_validation_loss"] for f in fits]
+    assert report["lstm"]["chosen_fit"] == int(np.argmin(losses))
+    assert report["lstm"]["validation_loss"] == min(losses)
+    model = Lstm.load(out / "lstm_nearness_seed000.npz")
+    assert (model.input_size, model.output_size) == (2, 1)
+    walks = load_trajectories(out / "trajectories.npz")
+    assert set(np.unique(np.concatenate([w.arrays["e"] for w in walks]))) <= {-0.5, 0.0, 0.5}
+
+
+def test_nearness_collection_differs_from_grey_and_is_deterministic() -> None:
+    grey = run_expert(2, 25, seed=0)
+    near = run_expert(2, 25, seed=0, perception="nearness")
+    again = run_expert(2, 25, seed=0, perception="nearness")
+    np.testing.assert_array_equal(near.inputs, again.inputs)
+    assert not np.array_equal(near.inputs, grey.inputs)
+    np.testing.assert_array_equal(near.arrays["e"], grey.arrays["e"])  # same walk, same expert
+    with pytest.raises(ValueError, match="perception"):
+        run_expert(2, 5, perception="colour")
+    with pytest.raises(ValueError, match="teacher"):
+        collect(1, 10, workers=1, progress=False, teacher="human")
+
+
 def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["train", "hexapod", "--out", "x", "--fits", "0"]) == 2
+    assert "--fits" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--fits", "2", "--validation", "0"]) == 2
+    assert "--fits" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2
@@ -206,9 +281,12 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
 
 
 def test_shipped_weights_are_found_and_load() -> None:
-    path = weights_path()
-    model = Lstm.load(path)
-    assert (model.input_size, model.hidden_size, model.output_size) == (2, 16, 1)
+    from bioavoid.experiments.perception import WEIGHTS
+
+    for name in WEIGHTS.values():  # one file per perception
+        model = Lstm.load(weights_path(name))
+        assert (model.input_size, model.hidden_size, model.output_size) == (2, 16, 1)
+    assert weights_path() == weights_path(WEIGHTS["grey"])
     with pytest.raises(FileNotFoundError, match="bioavoid train hexapod"):
         weights_path("no_such_weights.npz")
     with pytest.raises(ValueError, match="name"):

@@ -174,7 +174,7 @@ def test_run_help(capsys):
 def test_missing_shipped_weights_is_one_line(tmp_path, monkeypatch, capsys):
     from bioavoid.commands import run as run_cmd
 
-    monkeypatch.setattr(run_cmd, "shipped_weights", lambda: tmp_path / "absent.npz")
+    monkeypatch.setattr(run_cmd, "shipped_weights", lambda perception: tmp_path / "absent.npz")
     assert main(["run", "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
@@ -266,3 +266,32 @@ def test_video_runs_at_video_fps_whatever_the_camera_rate(tmp_path, weights):
     sim_s = res["trials"]["direct"]["per_trial"][0]["sim_time_s"]
     # One frame per 2 gait ticks (50 ms), warm-up included.
     assert n == pytest.approx((sim_s + (1 + T.WARMUP_FRAMES) * 0.2) * runner.VIDEO_FPS, abs=3)
+
+
+def test_nearness_perception_reaches_env_brain_and_results(tmp_path, weights):
+    """--perception nearness: the env renders nearness frames, the trials' LGMD is
+    the derotated one, results.json records it; grey stays the default."""
+    from bioavoid import DerotatedBinocularLgmd
+
+    env = T.make_env(perception="nearness")
+    assert env.camera == "nearness" and T.make_env().camera == "grey"
+    assert isinstance(T._Brain("direct", bioavoid.Lstm(2, 16, 1), env).lgmd.lgmd,
+                      DerotatedBinocularLgmd)  # fmt: skip
+    rec = T.run_trial(env, "direct", bioavoid.Lstm(2, 16, 1), seed=0, index=0, path_m=0.3)
+    u = rec["frames"][:, T.FRAME_KEYS.index("u_left")]
+    assert np.all((u >= 0.5) & (u <= 1.0))
+    res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
+                                crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
+                                timeout_s=5.0, workers=1, progress=False, plots=False,
+                                perception="nearness")  # fmt: skip
+    assert res["config"]["perception"] == "nearness"
+    assert "nearness LGMD" in runner.format_table(res)
+    with pytest.raises(ValueError, match="perception"):
+        T.make_env(perception="colour")
+
+
+def test_run_rejects_an_unknown_perception(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["run", "--perception", "colour"])
+    assert exc.value.code == 2
+    assert "--perception" in capsys.readouterr().err

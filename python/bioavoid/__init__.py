@@ -7,6 +7,7 @@ controllers with a Rust core, for closed-loop experiments on camera frames.
 from bioavoid._core import (
     BinocularLgmd,
     ChaoticCpg,
+    DerotatedBinocularLgmd,
     HexapodGait,
     HexapodGaitBatch,
     HexapodKinematics,
@@ -22,6 +23,7 @@ from bioavoid._core import __version__ as __version__
 __all__ = [
     "BinocularLgmd",
     "ChaoticCpg",
+    "DerotatedBinocularLgmd",
     "HexapodGait",
     "HexapodGaitBatch",
     "HexapodKinematics",

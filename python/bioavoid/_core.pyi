@@ -130,6 +130,43 @@ class BinocularLgmd:
     def params(self) -> LgmdParams: ...
 
 @final
+class DerotatedBinocularLgmd:
+    """``BinocularLgmd`` with the previous frame and P warped into the current view by
+    ``homography`` (current pixel (u, v, 1) → previous pixel, homogeneous, third
+    coordinate > 0 in front of the previous camera; None: identity) before
+    differencing. Pixels the previous frame did not see get P = 0. With the
+    identity the outputs equal ``BinocularLgmd``'s bit for bit. Parameters with
+    persistence are refused. Build the homography of a camera rotation with
+    :func:`bioavoid.lgmd.rotation_homography`."""
+
+    def __new__(
+        cls, height: int, width: int, params: LgmdParams | None = None, overlap: float = 0.10
+    ) -> DerotatedBinocularLgmd: ...
+    def step(
+        self, frame: _Frame, homography: npt.NDArray[np.float64] | None = None
+    ) -> tuple[float, float]: ...
+    def reset(self) -> None: ...
+    def layers(
+        self,
+    ) -> tuple[dict[str, npt.NDArray[np.float32]], dict[str, npt.NDArray[np.float32]]]: ...
+    @property
+    def excitation(self) -> tuple[float, float]: ...
+    @property
+    def output(self) -> tuple[float, float]: ...
+    @property
+    def valid_fraction(self) -> float: ...
+    @property
+    def half_width(self) -> int: ...
+    @property
+    def overlap(self) -> float: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def params(self) -> LgmdParams: ...
+
+@final
 class LgmdBatch:
     """N independent LGMDs stepped on an (N, H, W) stack in one call, parallel over cores."""
 

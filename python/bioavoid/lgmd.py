@@ -1,13 +1,16 @@
 """LGMD helpers that are not hot loops: colour conversion, resizing, presets.
 
 The detectors themselves (:class:`~bioavoid.Lgmd`, :class:`~bioavoid.BinocularLgmd`,
-:class:`~bioavoid.LgmdBatch`) live in the Rust core; this module prepares frames
-for them.
+:class:`~bioavoid.DerotatedBinocularLgmd`, :class:`~bioavoid.LgmdBatch`) live in the
+Rust core; this module prepares frames for them, and builds the homography that
+the derotated detector registers frames with.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+import math
 
 import cv2
 import numpy as np
@@ -20,6 +23,7 @@ __all__ = [
     "PresetInfo",
     "make_detector",
     "prepare_frame",
+    "rotation_homography",
     "to_gray",
 ]
 
@@ -108,3 +112,49 @@ def make_detector(
     if binocular:
         return BinocularLgmd(h, w, params, info.overlap if overlap is None else overlap)
     return Lgmd(h, w, params)
+
+
+def _rotation(name: str, value: object) -> npt.NDArray[np.float64]:
+    arr = np.asarray(value, dtype=np.float64)
+    if arr.shape == (9,):
+        arr = arr.reshape(3, 3)
+    if arr.shape != (3, 3):
+        raise ValueError(f"{name}: expected a 3×3 rotation matrix, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name}: must be finite")
+    if not np.allclose(arr @ arr.T, np.eye(3), atol=1e-6) or np.linalg.det(arr) < 0:
+        raise ValueError(f"{name}: expected a rotation matrix (orthonormal, det +1)")
+    return arr
+
+
+def rotation_homography(
+    rotation: npt.ArrayLike,
+    previous_rotation: npt.ArrayLike,
+    *,
+    fovy_deg: float,
+    height: int,
+    width: int,
+) -> npt.NDArray[np.float64]:
+    """The homography H = K·R_prevᵀ·R·K⁻¹ from a pixel (u, v, 1) of the current frame
+    to the previous frame's pixel, for :class:`~bioavoid.DerotatedBinocularLgmd`.
+
+    ``rotation`` and ``previous_rotation`` are the camera's orientation (camera →
+    world, columns = camera axes in world coordinates, OpenGL/MuJoCo convention:
+    x right, y up, looking along −z; MuJoCo's ``data.cam_xmat``) at the two frames.
+    K is the pinhole of a camera with vertical field ``fovy_deg``: focal
+    f = (height/2)/tan(fovy/2) pixels, centre ((width − 1)/2, (height − 1)/2), u the
+    column, v the row (down). The third row is scaled so that points in front of
+    the previous camera get a positive homogeneous coordinate.
+    """
+    rot = _rotation("rotation", rotation)
+    rot_prev = _rotation("previous_rotation", previous_rotation)
+    if not (math.isfinite(fovy_deg) and 0.0 < fovy_deg < 180.0):
+        raise ValueError(f"fovy_deg: expected a field of view in (0, 180) degrees, got {fovy_deg}")
+    for name, v in (("height", height), ("width", width)):
+        if not isinstance(v, int | np.integer) or v < 1:
+            raise ValueError(f"{name}: must be a positive integer, got {v!r}")
+    f = (height / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
+    cx, cy = (width - 1) / 2.0, (height - 1) / 2.0
+    # (u·s, v·s, s) = K·d for a ray d in camera coordinates, with s = −z (depth).
+    k = np.array([[f, 0.0, -cx], [0.0, -f, -cy], [0.0, 0.0, -1.0]])
+    return k @ rot_prev.T @ rot @ np.linalg.inv(k)

@@ -9,12 +9,15 @@
 //!   `yue_rind_binocular`, `yue_rind2006`, or any odd kernel from 3×3 to 9×9).
 //! * [`BinocularLgmd`] — left/right halves of one frame with an overlap (seed 000
 //!   §4, seed 001 §II).
+//! * [`DerotatedBinocularLgmd`] — the same halves with the camera's own rotation
+//!   removed (previous frame warped by a homography) before differencing.
 //! * [`LgmdBatch`] — N independent detectors stepped in parallel.
 //!
 //! Pure Rust: no Python types. The hot path allocates nothing per frame.
 
 mod batch;
 mod binocular;
+mod derotate;
 mod error;
 mod frame;
 mod inhibition;
@@ -24,6 +27,7 @@ mod simd;
 
 pub use batch::LgmdBatch;
 pub use binocular::{half_width, BinocularLgmd};
+pub use derotate::DerotatedBinocularLgmd;
 pub use error::LgmdError;
 pub use frame::{FrameRef, Pixel, MAX_ABS_PIXEL};
 pub use params::{LgmdParams, MAX_KERNEL_SIZE, MAX_PERSISTENCE};

@@ -228,21 +228,13 @@ impl Lgmd {
         self.frames_seen += 1;
         // The oldest P buffer becomes P_f; history[1] is now P_{f−1}.
         self.history.rotate_right(1);
-        let n_cell = (h * w) as f64;
-        let ffi = self.last_abs_p_sum / n_cell;
         let uses_ffi = self.params.ffi_threshold.is_some();
-        let suppressed = self.params.ffi_threshold.is_some_and(|t| ffi >= t as f64);
-        let grouping = self.params.grouping;
-        let (w_i, t_r) = (self.params.w_i, self.params.threshold);
         let (current, older) = self
             .history
             .split_first_mut()
             .expect("history has ≥ 2 buffers");
-        let p_prev: &[f32] = &older[0];
         let persistence = &self.params.persistence;
         let mut abs_p_sum = 0.0f64;
-        let mut s_sum = 0.0f64;
-        let mut taps = RowTaps::new();
         for y in 0..h {
             // Photoreceptor row: P_f = L_f − L_{f−1} + Σ p_i·P_{f−i} (eq. 1).
             let row_start = (y + n) * pw + n;
@@ -263,9 +255,78 @@ impl Lgmd {
             if uses_ffi {
                 abs_p_sum += lane_abs_sum(p_row) as f64;
             }
-            if suppressed {
-                continue;
+        }
+        self.summation::<L>(abs_p_sum)
+    }
+
+    /// Step on a photoreceptor layer computed outside: P_f = `p` and, as the
+    /// inhibition's source, P_{f−1} = `p_prev` (both this detector's shape). For
+    /// a caller that registers frames before differencing (the derotated
+    /// binocular LGMD); parameters with persistence are refused by that caller.
+    pub(crate) fn step_given_p(&mut self, p: FrameRef<'_, f32>, p_prev: FrameRef<'_, f32>) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if self.use_avx2 {
+            // SAFETY: use_avx2 is only true when the CPU reported AVX2 at run time.
+            return unsafe { self.step_given_p_avx2(p, p_prev) };
+        }
+        // SAFETY: as in step_checked.
+        unsafe { self.step_given_p_impl::<Portable>(p, p_prev) }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn step_given_p_avx2(&mut self, p: FrameRef<'_, f32>, p_prev: FrameRef<'_, f32>) -> f64 {
+        self.step_given_p_impl::<Avx2>(p, p_prev)
+    }
+
+    /// # Safety
+    /// `L` must be supported by the running CPU.
+    #[inline(always)]
+    unsafe fn step_given_p_impl<L: Lanes>(
+        &mut self,
+        p: FrameRef<'_, f32>,
+        p_prev: FrameRef<'_, f32>,
+    ) -> f64 {
+        let (h, w, n, pw) = (self.height, self.width, self.n, self.pw);
+        // A given P stands for a difference of two frames, the first one included.
+        self.frames_seen = self.frames_seen.max(1) + 1;
+        self.history.rotate_right(1);
+        let uses_ffi = self.params.ffi_threshold.is_some();
+        let mut abs_p_sum = 0.0f64;
+        for y in 0..h {
+            let row_start = (y + n) * pw + n;
+            self.history[0][row_start..row_start + w].copy_from_slice(p.row(y));
+            self.history[1][row_start..row_start + w].copy_from_slice(p_prev.row(y));
+            if uses_ffi {
+                abs_p_sum += lane_abs_sum(p.row(y)) as f64;
             }
+        }
+        self.summation::<L>(abs_p_sum)
+    }
+
+    /// Eqs. (2)–(8) from history[0] = P_f and history[1] = P_{f−1}, with FFI and
+    /// grouping when the parameters ask; `abs_p_sum` = Σ|P_f| (0 without FFI).
+    ///
+    /// # Safety
+    /// `L` must be supported by the running CPU.
+    #[inline(always)]
+    unsafe fn summation<L: Lanes>(&mut self, abs_p_sum: f64) -> f64 {
+        let (h, w, n, pw) = (self.height, self.width, self.n, self.pw);
+        let n_cell = (h * w) as f64;
+        let ffi = self.last_abs_p_sum / n_cell;
+        self.last_abs_p_sum = abs_p_sum;
+        let suppressed = self.params.ffi_threshold.is_some_and(|t| ffi >= t as f64);
+        if suppressed {
+            return self.finish(0.0, ffi);
+        }
+        let grouping = self.params.grouping;
+        let (w_i, t_r) = (self.params.w_i, self.params.threshold);
+        let (current, older) = self.history.split_first().expect("history has ≥ 2 buffers");
+        let p_prev: &[f32] = &older[0];
+        let mut s_sum = 0.0f64;
+        let mut taps = RowTaps::new();
+        for y in 0..h {
+            let row_start = (y + n) * pw + n;
             let mut sources: [&[f32]; MAX_KERNEL_SIZE] = [&[]; MAX_KERNEL_SIZE];
             self.plan
                 .prepare_sources(p_prev, pw, n, y, &mut self.vsum, &mut sources);
@@ -274,14 +335,7 @@ impl Lgmd {
             taps.bind(&self.plan, &sources[..self.plan.sources(n)]);
             s_sum += fused_row::<L>(&self.plan, &taps, p_row, w, w_i, t_r, s_out) as f64;
         }
-        self.last_abs_p_sum = abs_p_sum;
-        let excitation = if suppressed {
-            0.0
-        } else if grouping {
-            self.group()
-        } else {
-            s_sum
-        };
+        let excitation = if grouping { self.group() } else { s_sum };
         self.finish(excitation, ffi)
     }
 

@@ -1,7 +1,10 @@
-//! Bindings of bioavoid-lgmd: LgmdParams, Lgmd, BinocularLgmd, LgmdBatch.
+//! Bindings of bioavoid-lgmd: LgmdParams, Lgmd, BinocularLgmd,
+//! DerotatedBinocularLgmd, LgmdBatch.
 
 use bioavoid_lgmd as core;
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
@@ -541,6 +544,160 @@ impl PyBinocularLgmd {
     }
 }
 
+/// `homography` as 9 row-major float64 values, or None; errors name the argument.
+fn borrow_homography(homography: Option<&Bound<'_, PyAny>>) -> PyResult<Option<[f64; 9]>> {
+    let Some(obj) = homography.filter(|h| !h.is_none()) else {
+        return Ok(None);
+    };
+    let Ok(array) = obj.extract::<PyReadonlyArray2<'_, f64>>() else {
+        return Err(PyTypeError::new_err(format!(
+            "homography: expected a float64 numpy array of shape (3, 3) or None, got {}",
+            describe(obj)
+        )));
+    };
+    if array.shape() != [3, 3] {
+        return Err(PyValueError::new_err(format!(
+            "homography: expected shape (3, 3), got {:?}",
+            array.shape()
+        )));
+    }
+    let view = array.as_array();
+    let mut out = [0.0f64; 9];
+    for (o, v) in out.iter_mut().zip(view.iter()) {
+        *o = *v;
+    }
+    Ok(Some(out))
+}
+
+fn describe(obj: &Bound<'_, PyAny>) -> String {
+    match obj.getattr("dtype") {
+        Ok(dtype) => format!(
+            "{} of dtype {}",
+            obj.get_type()
+                .name()
+                .map(|n| n.to_string())
+                .unwrap_or_default(),
+            dtype
+        ),
+        Err(_) => obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default(),
+    }
+}
+
+/// The binocular LGMD with the previous frame (and P) warped into the current
+/// view by a homography before differencing, removing the camera's own rotation.
+#[pyclass(name = "DerotatedBinocularLgmd", module = "bioavoid._core")]
+pub struct PyDerotatedBinocularLgmd {
+    inner: core::DerotatedBinocularLgmd,
+}
+
+#[pymethods]
+impl PyDerotatedBinocularLgmd {
+    #[new]
+    #[pyo3(signature = (height, width, params = None, overlap = 0.10))]
+    fn new(height: i64, width: i64, params: Option<&PyLgmdParams>, overlap: f64) -> PyResult<Self> {
+        let (h, w) = (
+            positive_size("height", height)?,
+            positive_size("width", width)?,
+        );
+        let inner = core::DerotatedBinocularLgmd::new(h, w, params_or_default(params), overlap)
+            .map_err(value_error)?;
+        Ok(Self { inner })
+    }
+
+    /// Feed one (H, W) frame and the 3×3 homography from its pixels to the
+    /// previous frame's (None: identity); returns (u_left, u_right).
+    #[pyo3(signature = (frame, homography = None))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        frame: &Bound<'_, PyAny>,
+        homography: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<(f64, f64)> {
+        let homography = borrow_homography(homography)?;
+        let arg = borrow_frames("frame", frame, 2)?;
+        let (height, width) = (self.inner.height(), self.inner.width());
+        let shape = arg.shape();
+        if shape != [height, width] {
+            return Err(PyValueError::new_err(format!(
+                "frame: expected shape ({height}, {width}) as given to the constructor, got {shape:?}"
+            )));
+        }
+        let pixels = arg.pixels();
+        let det = &mut self.inner;
+        py.detach(|| match &pixels {
+            Pixels::U8(p) => det.step(core::FrameRef::new(p, height, width)?, homography.as_ref()),
+            Pixels::F32(p) => det.step(core::FrameRef::new(p, height, width)?, homography.as_ref()),
+        })
+        .map_err(value_error)
+    }
+
+    fn reset(&mut self) {
+        self.inner.reset();
+    }
+
+    /// (left, right) layer dicts, each like `Lgmd.layers()` (P and I warped).
+    fn layers<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let l = layers_dict(py, self.inner.left())?;
+        let r = layers_dict(py, self.inner.right())?;
+        PyTuple::new(py, [l, r])
+    }
+
+    /// (U_left, U_right) of the last step.
+    #[getter]
+    fn excitation(&self) -> (f64, f64) {
+        (
+            self.inner.left().excitation(),
+            self.inner.right().excitation(),
+        )
+    }
+    /// (u_left, u_right) of the last step.
+    #[getter]
+    fn output(&self) -> (f64, f64) {
+        (self.inner.left().output(), self.inner.right().output())
+    }
+    /// Share of the last frame's pixels the previous frame saw.
+    #[getter]
+    fn valid_fraction(&self) -> f64 {
+        self.inner.valid_fraction()
+    }
+    #[getter]
+    fn half_width(&self) -> usize {
+        self.inner.half_width()
+    }
+    #[getter]
+    fn overlap(&self) -> f64 {
+        self.inner.overlap()
+    }
+    #[getter]
+    fn height(&self) -> usize {
+        self.inner.height()
+    }
+    #[getter]
+    fn width(&self) -> usize {
+        self.inner.width()
+    }
+    #[getter]
+    fn params(&self) -> PyLgmdParams {
+        PyLgmdParams {
+            inner: self.inner.left().params().clone(),
+        }
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "DerotatedBinocularLgmd(height={}, width={}, overlap={}, half_width={}, preset={:?})",
+            self.inner.height(),
+            self.inner.width(),
+            self.inner.overlap(),
+            self.inner.half_width(),
+            self.inner.left().params().preset
+        )
+    }
+}
+
 /// N independent LGMDs stepped on an (N, H, W) stack in one call, in parallel.
 #[pyclass(name = "LgmdBatch", module = "bioavoid._core")]
 pub struct PyLgmdBatch {
@@ -632,6 +789,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyLgmdParams>()?;
     m.add_class::<PyLgmd>()?;
     m.add_class::<PyBinocularLgmd>()?;
+    m.add_class::<PyDerotatedBinocularLgmd>()?;
     m.add_class::<PyLgmdBatch>()?;
     Ok(())
 }

@@ -6,6 +6,10 @@ crawl with the LSTM; prints this run's numbers beside the paper's (17/20
 successes; ≈ 140 m with 8 collisions, 5.7 per 100 m; the direct mapping "unable
 to operate" in clutter) and writes the report folder (see
 :mod:`bioavoid.experiments.runner`).
+
+``--perception nearness`` runs the same experiment on the depth-aware LGMD
+(:mod:`bioavoid.experiments.perception`; not seed 000's perception) with its own
+shipped weights.
 """
 
 from __future__ import annotations
@@ -14,7 +18,6 @@ import argparse
 import math
 import os
 import sys
-from importlib import resources
 from pathlib import Path
 
 from bioavoid.commands import CliError
@@ -22,11 +25,12 @@ from bioavoid.commands import CliError
 CONTROLLER_CHOICES = ("lstm", "direct", "expert", "all")
 
 
-def shipped_weights() -> Path:
-    """Where the package's trained seed 000 LSTM weights live."""
-    return Path(
-        str(resources.files("bioavoid") / "sims" / "hexapod" / "weights" / "lstm_seed000.npz")
-    )
+def shipped_weights(perception: str = "grey") -> Path:
+    """Where the package's trained LSTM weights for ``perception`` live."""
+    from bioavoid.experiments.perception import WEIGHTS
+    from bioavoid.experiments.weights import weights_path
+
+    return weights_path(WEIGHTS[perception], must_exist=False)
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -63,7 +67,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--weights",
         default=None,
         metavar="PATH",
-        help="LSTM weights .npz (default: the shipped lstm_seed000.npz)",
+        help="LSTM weights .npz (default: the shipped weights of --perception: "
+        "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness)",
+    )
+    p.add_argument(
+        "--perception",
+        choices=("grey", "nearness"),
+        default="grey",
+        help="what the LGMD sees: grey = seed 000's camera frames (default); nearness = "
+        "a depth-derived nearness image with the camera's rotation removed (an "
+        "extension, not the seed's perception; see bioavoid.experiments.perception)",
     )
     p.add_argument("--path-m", type=float, default=4.0, help="trial path length in m (4)")
     p.add_argument(
@@ -81,15 +94,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.set_defaults(func=_run)
 
 
-def _resolve_weights(arg: str | None) -> str:
+def _resolve_weights(arg: str | None, perception: str = "grey") -> str:
     from bioavoid._core import Lstm
 
     if arg is None:
-        path = shipped_weights()
+        path = shipped_weights(perception)
         if not path.is_file():
             raise CliError(
-                f"no trained LSTM weights at {path}; run `bioavoid train hexapod` first "
-                "(or pass --weights PATH)"
+                f"no trained LSTM weights at {path}; run `bioavoid train hexapod "
+                f"--perception {perception}` first (or pass --weights PATH)"
             )
     else:
         path = Path(arg)
@@ -125,7 +138,7 @@ def _run(args: argparse.Namespace) -> int:
         raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
     if not 0 <= args.seed < 1000:
         raise CliError(f"--seed: expected 0 ≤ seed < 1000, got {args.seed}")
-    weights = _resolve_weights(args.weights)
+    weights = _resolve_weights(args.weights, args.perception)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]
     elif args.controller == "all":
@@ -166,6 +179,7 @@ def _run(args: argparse.Namespace) -> int:
             progress=not args.no_progress,
             plots=not args.no_plots,
             camera_rate=args.camera_hz,
+            perception=args.perception,
         )
     except OSError as exc:
         raise CliError(f"--out: {args.out}: {exc.strerror or exc}") from None

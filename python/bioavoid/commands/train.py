@@ -69,7 +69,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
             "bioavoid/HexapodArena-v0, record (u_left, u_right) of the binocular LGMD "
             "(cizek2017, 10 percent overlap) and the expert's e, fit the 2-16-1 LSTM (sigmoid "
             "head) on e + 0.5, and write the weights, a loss-curve PNG, the data and "
-            "train_report.json."
+            "train_report.json. --perception nearness trains the depth-aware LGMD's "
+            "weights instead (not seed 000's perception; see "
+            "bioavoid.experiments.perception)."
         ),
     )
     h.add_argument("--out", required=True, metavar="DIR", help="report folder to write")
@@ -98,7 +100,45 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--weights",
         default=None,
         metavar="PATH",
-        help="weights file to write (default DIR/lstm_seed000.npz)",
+        help="weights file to write (default DIR/lstm_seed000.npz, or "
+        "DIR/lstm_nearness_seed000.npz with --perception nearness)",
+    )
+    h.add_argument(
+        "--perception",
+        choices=("grey", "nearness"),
+        default="grey",
+        help="what the LGMD sees: grey = seed 000's camera frames (default); nearness = "
+        "a depth-derived nearness image with the camera's rotation removed",
+    )
+    h.add_argument(
+        "--teacher",
+        choices=("expert", "reactive"),
+        default=None,
+        help="who guides the walks: expert = the privileged planner (memory, 4 s "
+        "lookahead, --expert-side-bias); reactive = ReactiveGuide, which reacts only "
+        "to what is in the camera's field (default: expert for grey, reactive for "
+        "nearness)",
+    )
+    h.add_argument(
+        "--fits",
+        type=int,
+        default=1,
+        help="networks to fit on the same walks and the same held-out split, initial "
+        "weights from seeds SEED, SEED+1, ...; --select picks the one kept (1)",
+    )
+    h.add_argument(
+        "--select",
+        choices=("validation", "closed-loop"),
+        default="validation",
+        help="how --fits picks: validation = lowest validation loss; closed-loop = most "
+        "successes in --select-trials aimed trials on training-family arenas the walks "
+        "did not use (ties: lower validation loss); the evaluation arenas are never used",
+    )
+    h.add_argument(
+        "--select-trials",
+        type=int,
+        default=20,
+        help="aimed trials per fit for --select closed-loop (20)",
     )
     h.add_argument(
         "--camera-hz",
@@ -268,6 +308,12 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             raise CliError(f"{name}: must be ≥ {low}, got {val}")
     if args.workers is not None and args.workers < 1:
         raise CliError(f"--workers: must be ≥ 1, got {args.workers}")
+    if args.fits < 1:
+        raise CliError(f"--fits: must be ≥ 1, got {args.fits}")
+    if args.fits > 1 and args.validation <= 0:
+        raise CliError("--fits: choosing among fits needs a held-out split (--validation > 0)")
+    if args.select_trials < 1:
+        raise CliError(f"--select-trials: must be ≥ 1, got {args.select_trials}")
     if args.samples < 2 * args.trajectories:
         raise CliError(
             f"--samples: need at least 2 per trajectory ({2 * args.trajectories}), "
@@ -293,7 +339,10 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         os.makedirs(args.out, exist_ok=True)
     except OSError as exc:
         raise CliError(f"--out: cannot create {args.out} ({exc.strerror or exc})") from None
-    weights = args.weights or os.path.join(args.out, "lstm_seed000.npz")
+    from bioavoid.experiments.perception import DEFAULT_TEACHER, WEIGHTS
+
+    teacher = args.teacher or DEFAULT_TEACHER[args.perception]
+    weights = args.weights or os.path.join(args.out, WEIGHTS[args.perception])
     t0 = time.perf_counter()
     trajs = collect(
         args.trajectories,
@@ -302,27 +351,71 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         workers=args.workers,
         progress=not args.no_progress,
         camera_rate=camera_hz,
-        expert_kwargs={"side_bias": args.expert_side_bias},
+        expert_kwargs={"side_bias": args.expert_side_bias} if teacher == "expert" else None,
+        perception=args.perception,
+        teacher=teacher,
     )
     t_collect = time.perf_counter() - t0
     save_trajectories(os.path.join(args.out, "trajectories.npz"), trajs)
     inputs = [tr.inputs for tr in trajs]
     targets = [tr.targets for tr in trajs]
+    fit_options = {
+        "hidden": args.hidden,
+        "iterations": args.iterations,
+        "lr": args.lr,
+        "head_activation": "sigmoid",
+        "clip_norm": args.clip_norm if args.clip_norm and args.clip_norm > 0 else None,
+        "progress": not args.no_progress,
+    }
     try:
-        model, history = fit_lstm(
-            inputs,
-            targets,
-            hidden=args.hidden,
-            iterations=args.iterations,
-            lr=args.lr,
-            seed=args.seed,
-            head_activation="sigmoid",
-            validation=args.validation,
-            clip_norm=args.clip_norm if args.clip_norm and args.clip_norm > 0 else None,
-            progress=not args.no_progress,
-        )
+        # Fit 0 is the plain call (seed draws the initial weights and the split).
+        fits = [fit_lstm(inputs, targets, seed=args.seed, validation=args.validation,
+                         **fit_options)]  # fmt: skip
+        held = set(fits[0][1].val_indices)
+        train_k = [k for k in range(len(trajs)) if k not in held]
+        for extra in range(1, args.fits):
+            # Same held-out walks for every fit, so their validation losses compare.
+            fits.append(
+                fit_lstm(
+                    [inputs[k] for k in train_k],
+                    [targets[k] for k in train_k],
+                    seed=args.seed + extra,
+                    validation_data=(
+                        [inputs[k] for k in sorted(held)],
+                        [targets[k] for k in sorted(held)],
+                    ),
+                    **fit_options,
+                )
+            )
     except (ValueError, TypeError, FloatingPointError) as exc:
         raise CliError(str(exc)) from None
+    scores = [
+        float(h.val_loss.min()) if h.val_loss is not None else float(h.loss[-1]) for _, h in fits
+    ]
+    chosen = int(np.argmin(scores))
+    successes: list[int] | None = None
+    t_select = 0.0
+    if len(fits) > 1:
+        fit_paths = [os.path.join(args.out, "fits", f"fit{k}.npz") for k in range(len(fits))]
+        os.makedirs(os.path.join(args.out, "fits"), exist_ok=True)
+        for path, (m, _) in zip(fit_paths, fits, strict=True):
+            m.save(path)
+        if args.select == "closed-loop":
+            from bioavoid.experiments.selection import closed_loop_successes, selection_seed
+
+            t1 = time.perf_counter()
+            successes = closed_loop_successes(
+                fit_paths,
+                perception=args.perception,
+                trials=args.select_trials,
+                seed=selection_seed(args.seed),
+                camera_rate=camera_hz,
+                workers=args.workers,
+                progress=not args.no_progress,
+            )
+            t_select = time.perf_counter() - t1
+            chosen = max(range(len(fits)), key=lambda k: (successes[k], -scores[k]))
+    model, history = fits[chosen]
     try:
         folder = os.path.dirname(os.path.abspath(weights))
         os.makedirs(folder, exist_ok=True)
@@ -342,6 +435,8 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     report = {
         "command": "bioavoid train hexapod",
         "seed": args.seed,
+        "perception": args.perception,
+        "teacher": teacher,
         "camera_hz": camera_hz,
         "expert_side_bias": args.expert_side_bias,
         "samples": n,
@@ -374,23 +469,46 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             "validation_loss": (
                 None if history.val_loss is None else float(history.val_loss.min())
             ),
-            "validation_arenas": [arenas[i] for i in history.val_indices],
+            "validation_arenas": [arenas[i] for i in sorted(held)],
             "mean_target_baseline_loss": baseline,
+            "fits": [
+                {
+                    "init_seed": args.seed + k,
+                    "best_validation_loss": None if h.val_loss is None else float(h.val_loss.min()),
+                    "best_iteration": h.best_iteration,
+                    "final_loss": float(h.loss[-1]),
+                    "closed_loop_successes": None if successes is None else successes[k],
+                }
+                for k, (_, h) in enumerate(fits)
+            ],
+            "select": args.select if len(fits) > 1 else None,
+            "select_trials": args.select_trials if successes is not None else None,
+            "select_trial_seed": selection_seed(args.seed) if successes is not None else None,
+            "chosen_fit": chosen,
         },
         "weights": os.path.abspath(weights),
         "seconds": {
             "collect": round(t_collect, 1),
-            "train": round(history.seconds, 1),
+            "train": round(sum(h.seconds for _, h in fits), 1),
+            "select": round(t_select, 1),
             "total": round(time.perf_counter() - t0, 1),
         },
     }
     with open(os.path.join(args.out, "train_report.json"), "w") as fh:
         json.dump(report, fh, indent=2)
+    if len(fits) > 1:
+        listed = ", ".join(
+            f"{args.seed + k}: {v:.4g}" + ("" if successes is None else f", {successes[k]}/"
+                                           f"{args.select_trials} trials")
+            for k, v in enumerate(scores)
+        )  # fmt: skip
+        print(f"per fit (init seed: best validation loss) {listed}; kept fit {chosen}")
     print(
         f"collected {n} samples on {len(trajs)} training arenas ({distance:.1f} m, "
-        f"{collisions} expert collisions) in {t_collect:.0f} s; trained 2-{args.hidden}-1 "
-        f"in {history.seconds:.0f} s: loss {history.loss[0]:.4g} -> {history.loss[-1]:.4g} "
-        f"(mean-target baseline {baseline:.4g}); wrote {weights}, {plot} and "
+        f"{collisions} {teacher} collisions; {args.perception} LGMD) in {t_collect:.0f} s; "
+        f"trained 2-{args.hidden}-1 in {report['seconds']['train']:.0f} s: loss "
+        f"{history.loss[0]:.4g} -> {history.loss[-1]:.4g} (mean-target baseline "
+        f"{baseline:.4g}); wrote {weights}, {plot} and "
         f"{os.path.join(args.out, 'train_report.json')}"
     )
     return 0

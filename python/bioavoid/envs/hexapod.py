@@ -2,6 +2,13 @@
 
 Observation: the forward camera's grey frame, uint8 (144, 176) — 78° horizontal
 field of view as in seed 000 §4, moving with the trunk so the gait shakes it.
+With ``camera="nearness"`` the observation is instead a nearness image from the
+same camera's depth: 255·min(1, NEARNESS_RANGE_M/d) with d the depth (m) and
+NEARNESS_RANGE_M = 0.25 m, the floor and empty background 0 (as a depth camera
+whose ground plane has been fitted and removed would give). Not seed 000's
+perception: an extension towards depth-based nearness, measured in
+``sims/README.md``; the same uint8 (144, 176) frames, so any LGMD runs on it.
+
 Action: normalised steering a ∈ [−1, 1], one-to-one with the trajectory
 generator's turn: turn = R_min/a mm with R_min = 100 mm (the tightest turn of
 seed 000 eq. (9), Φ(±0.5) = ±100 mm), and |turn| ≥ 10000 mm (|a| ≤ 0.01) straight.
@@ -15,7 +22,9 @@ defaults (CPG step 0.25 s, tripod ≈ 0.12 m/s, camera 20 Hz) follow the probes 
 ``sims/README.md``: at 0.3 m/s the LGMD's large errors point the wrong way.
 
 Reward (the seed defines none; this is for RL users): metres walked this step
-minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the path
+minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the forward camera's orientation at
+the frame (``camera_rotation``, 3×3 camera → world, MuJoCo's ``cam_xmat``: what
+a gyro gives a real robot, for :class:`~bioavoid.DerotatedBinocularLgmd`), the path
 length walked, the collision flag of this step, the collision count (new
 contacts between robot and obstacle or wall geoms, a new one only after
 ``COLLISION_GAP`` = 1 s without contact) and ``nearest_obstacle``.
@@ -62,7 +71,9 @@ from bioavoid.control import STRAIGHT_MM
 from bioavoid.envs.arena import OVERVIEW_HIDDEN_GROUP, Arena, build_arena
 
 __all__ = [
+    "CAMERAS",
     "MIN_TURN_MM",
+    "NEARNESS_RANGE_M",
     "ROBOT_TOP_M",
     "HexapodArenaEnv",
     "steering_to_turn",
@@ -74,6 +85,10 @@ MIN_TURN_MM = 100.0
 #: |turn| at or beyond this is straight walking (seed 000 eq. (9)).
 STRAIGHT_TURN_MM = STRAIGHT_MM
 HEIGHT, WIDTH = 144, 176
+#: Camera modes: seed 000's grey frame, or nearness from depth (module docstring).
+CAMERAS = ("grey", "nearness")
+#: Depth (m) at and below which the nearness image saturates at 255.
+NEARNESS_RANGE_M = 0.25
 #: Seconds without robot–obstacle contact before a new contact counts as a new collision.
 COLLISION_GAP = 1.0
 #: Height (m) of the robot's top (camera mount ≈ 0.17 m standing, plus gait bob):
@@ -135,7 +150,10 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         arena_seed: int = 0,
         family: str = "train",
         max_episode_steps: int = 600,
+        camera: str = "grey",
     ) -> None:
+        if camera not in CAMERAS:
+            raise ValueError(f"camera: expected one of {CAMERAS}, got {camera!r}")
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         if not (math.isfinite(camera_rate) and camera_rate > 0):
@@ -147,6 +165,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         if max_episode_steps < 1:
             raise ValueError(f"max_episode_steps: must be ≥ 1, got {max_episode_steps}")
         self.render_mode = render_mode
+        self.camera = camera
         self.gait_period = int(gait_period)
         self.camera_rate = float(camera_rate)
         self.cpg_step = float(cpg_step)
@@ -174,6 +193,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         robot_bodies = {b for b in range(m.nbody) if self._is_descendant(b, trunk)}
         self._robot_geom = np.array([m.geom_bodyid[g] in robot_bodies for g in range(m.ngeom)])
         floor = m.geom("floor").id
+        self._floor = floor
+        self._camera_id = m.camera("forward").id
         self._obstacle_geom = ~self._robot_geom & (m.geom_contype != 0)
         self._obstacle_geom[floor] = False
         self._near_setup()
@@ -194,6 +215,11 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
                 return True
             body = int(self.model.body_parentid[body])
         return body == root
+
+    @property
+    def camera_fovy_deg(self) -> float:
+        """The forward camera's vertical field of view (degrees; 78° horizontal)."""
+        return float(self.model.cam_fovy[self._camera_id])
 
     # -- gym API ---------------------------------------------------------------
     def reset(
@@ -294,9 +320,21 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
 
     # -- helpers ---------------------------------------------------------------
     def _observe(self) -> npt.NDArray[np.uint8]:
-        self._renderer.update_scene(self.data, "forward")
-        rgb = self._renderer.render()
-        return cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+        r = self._renderer
+        r.update_scene(self.data, "forward")
+        if self.camera == "grey":
+            return cv2.cvtColor(r.render(), cv2.COLOR_RGB2GRAY)
+        r.enable_depth_rendering()
+        depth = r.render().copy()
+        r.disable_depth_rendering()
+        r.enable_segmentation_rendering()
+        seg = r.render()
+        r.disable_segmentation_rendering()
+        near = np.minimum(1.0, NEARNESS_RANGE_M / np.maximum(depth, 1e-6))
+        # Floor and background (id −1) carry no obstacle: nearness 0.
+        floor = (seg[..., 0] == self._floor) & (seg[..., 1] == int(mujoco.mjtObj.mjOBJ_GEOM))
+        near[floor | (seg[..., 0] < 0)] = 0.0
+        return np.rint(255.0 * near).astype(np.uint8)
 
     def _touching_obstacle(self) -> bool:
         d = self.data
@@ -363,6 +401,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         yaw = math.atan2(2 * (q[3] * q[6] + q[4] * q[5]), 1 - 2 * (q[5] ** 2 + q[6] ** 2))
         return {
             "pose": (float(q[0]), float(q[1]), yaw),
+            "camera_rotation": self.data.cam_xmat[self._camera_id].reshape(3, 3).copy(),
             "distance_walked": self._distance,
             "collision": collided,
             "collisions": self._collisions,

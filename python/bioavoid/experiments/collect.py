@@ -6,7 +6,10 @@ recorded the two LGMD outputs with the error e of the turn it was given. Here
 arenas (``family="train"``; the evaluation family is disjoint), and every camera
 frame (:data:`bioavoid.experiments.CAMERA_HZ`, 5 Hz) gives one sample: u_left, u_right from a fresh
 ``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)`` (§3.2, §4), the
-expert's e for the same instant, the trunk pose and the collision record.
+expert's e for the same instant, the trunk pose and the collision record. With
+``perception="nearness"`` the LGMD is the derotated one on the nearness image
+(:mod:`bioavoid.experiments.perception`); with ``teacher="reactive"``
+:class:`~bioavoid.experiments.expert.ReactiveGuide` guides instead of the expert.
 
 Trajectory k of seed s walks training arena ``s·1000 + k`` from its start for its
 share of the samples (``samples // trajectories``, the remainder to the first
@@ -101,6 +104,8 @@ def run_expert(
     camera_rate: float | None = None,
     perturb_every_s: float = 0.0,
     perturb_s: float = 1.5,
+    perception: str = "grey",
+    teacher: str = "expert",
 ) -> Trajectory:
     """Walk ``n_samples`` camera frames of one arena under the expert.
 
@@ -123,10 +128,15 @@ def run_expert(
 
     ``camera_rate`` (Hz): frames per second, default the experiment's
     :data:`bioavoid.experiments.CAMERA_HZ` (train at the rate you run at).
+
+    ``perception`` (``grey`` or ``nearness``, :mod:`bioavoid.experiments.perception`)
+    sets the camera mode and the LGMD that gives u_left, u_right; ``teacher``
+    (``expert`` or ``reactive``, :func:`bioavoid.experiments.expert.make_teacher`)
+    who guides, with ``expert_kwargs`` as its options.
     """
-    from bioavoid import BinocularLgmd, LgmdParams
     from bioavoid.envs.hexapod import HexapodArenaEnv
-    from bioavoid.experiments.expert import Expert
+    from bioavoid.experiments.expert import make_teacher
+    from bioavoid.experiments.perception import BinocularEye, check_perception
 
     if n_samples < 1:
         raise ValueError(f"n_samples: must be ≥ 1, got {n_samples}")
@@ -137,12 +147,13 @@ def run_expert(
         arena_seed=arena_seed,
         camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=n_samples + 1,
+        camera=check_perception(perception),
     )
     try:
         obs, info = env.reset(seed=seed)
-        expert = Expert(**(expert_kwargs or {}))
+        expert = make_teacher(teacher, **(expert_kwargs or {}))
         expert.reset()
-        det = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10) if lgmd else None
+        det = BinocularEye(perception, fovy_deg=env.camera_fovy_deg) if lgmd else None
         ctl = None
         if learner is not None:
             from bioavoid.control import LstmController
@@ -165,7 +176,7 @@ def run_expert(
         action = np.zeros(1, np.float32)
         for t in range(n_samples):
             if det is not None:
-                ul, ur = det.step(obs)
+                ul, ur = det.step(obs, info)
             else:
                 ul = ur = math.nan
             e = expert.step(env)
@@ -208,9 +219,9 @@ def run_expert(
 
 
 def _job(
-    args: tuple[int, int, str, int, bool, float | None, dict[str, Any] | None, float],
+    args: tuple[int, int, str, int, bool, float | None, dict[str, Any] | None, float, str, str],
 ) -> tuple[int, Trajectory]:
-    k, arena, family, n, lgmd, rate, expert_kwargs, perturb_every_s = args
+    k, arena, family, n, lgmd, rate, expert_kwargs, perturb_every_s, perception, teacher = args
     os.environ.setdefault("MUJOCO_GL", "egl")
     return k, run_expert(
         arena,
@@ -220,6 +231,8 @@ def _job(
         camera_rate=rate,
         expert_kwargs=expert_kwargs,
         perturb_every_s=perturb_every_s,
+        perception=perception,
+        teacher=teacher,
     )
 
 
@@ -236,17 +249,25 @@ def collect(
     camera_rate: float | None = None,
     expert_kwargs: dict[str, Any] | None = None,
     perturb_every_s: float = 0.0,
+    perception: str = "grey",
+    teacher: str = "expert",
 ) -> list[Trajectory]:
     """Collect ``trajectories`` expert-guided walks with ``samples`` frames in all
     (seed 000 §4.1: 10 and 22530), one per arena of :func:`arena_seeds` (or the
     given ``arenas``), in parallel over ``workers`` processes (default: all cores)
     with a tqdm bar. Returns them in arena order; deterministic for a seed.
-    ``camera_rate``, ``expert_kwargs`` and ``perturb_every_s`` go to
-    :func:`run_expert`."""
+    ``camera_rate``, ``expert_kwargs``, ``perturb_every_s``, ``perception`` and
+    ``teacher`` go to :func:`run_expert`."""
+    from bioavoid.experiments.expert import TEACHERS
+    from bioavoid.experiments.perception import check_perception
+
     from tqdm.auto import tqdm
 
     if family not in ("train", "eval"):
         raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
+    check_perception(perception)
+    if teacher not in TEACHERS:
+        raise ValueError(f"teacher: expected one of {TEACHERS}, got {teacher!r}")
     seeds = list(arenas) if arenas is not None else arena_seeds(seed, trajectories)
     if len(seeds) != trajectories or len(set(seeds)) != len(seeds):
         raise ValueError(f"arenas: expected {trajectories} distinct seeds, got {seeds}")
@@ -256,7 +277,7 @@ def collect(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     jobs = [
-        (k, a, family, n, lgmd, camera_rate, expert_kwargs, perturb_every_s)
+        (k, a, family, n, lgmd, camera_rate, expert_kwargs, perturb_every_s, perception, teacher)
         for k, (a, n) in enumerate(zip(seeds, lengths, strict=True))
     ]
     out: dict[int, Trajectory] = {}

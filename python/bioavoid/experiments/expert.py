@@ -68,7 +68,7 @@ import numpy.typing as npt
 from bioavoid.control import turn_radius_from_error
 from bioavoid.envs.hexapod import turn_to_steering
 
-__all__ = ["MOTION", "Expert", "ExpertController", "expert_steering"]
+__all__ = ["MOTION", "TEACHERS", "Expert", "ExpertController", "ReactiveGuide", "expert_steering", "make_teacher"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -339,3 +339,80 @@ class ExpertController:
 
     def step(self, info: dict[str, Any] | None = None) -> float:
         return float(turn_radius_from_error(self.expert.step(self.env)))
+
+
+class ReactiveGuide(Expert):
+    """A teacher that steers only from what lies in the forward camera's field.
+
+    The nearest ray hit (the expert's ray caster, 0.06 m up, from 0.34 m out) in
+    each camera half, +3…+39° (left) and −39…−3° (right), ``n_rays`` = 37 over the
+    camera's ±39°. When either is nearer than ``trigger`` (0.75 m, trunk centre)
+    it turns at the tightest turn (e = ±0.5) away from the nearer half, to the
+    right when the two are within ``margin`` (0.1 m) of each other (a guide with a
+    habit, like :class:`Expert`'s ``side_bias``), and keeps that direction until
+    both halves are clear beyond ``release`` (0.9 m). No memory beyond that, no
+    lookahead, nothing outside the camera's field: what a reactive network fed
+    from that camera could learn to imitate. (:class:`Expert` remembers obstacles
+    that have left the field and plans 4 s ahead, which the LSTM cannot see.)
+
+    Measured (``experiments/reactive_teacher_probe.py guide``, the 20 trials of
+    ``bioavoid run``, 2026-12-12): 12/20 by itself; the nearness LGMD's LSTM
+    trained on it passes 10–15/20 (``sims/README.md``).
+    """
+
+    def __init__(
+        self,
+        *,
+        trigger: float = 0.75,
+        release: float = 0.9,
+        margin: float = 0.1,
+        fan_deg: float = 39.0,
+        n_rays: int = 37,
+        inner_deg: float = 2.9,
+    ) -> None:
+        for name, val in (("trigger", trigger), ("release", release), ("margin", margin)):
+            if not (math.isfinite(val) and val >= 0):
+                raise ValueError(f"{name}: must be a finite number ≥ 0, got {val}")
+        if release < trigger:
+            raise ValueError(f"release: must be ≥ trigger ({trigger}), got {release}")
+        if not (math.isfinite(inner_deg) and 0 <= inner_deg < fan_deg):
+            raise ValueError(f"inner_deg: expected 0 ≤ inner_deg < fan_deg, got {inner_deg}")
+        super().__init__(n_rays=n_rays, fan_deg=fan_deg)  # its ray caster, not its planner
+        self.guide_trigger, self.guide_release, self.margin = trigger, release, margin
+        self.left = self.angles > math.radians(inner_deg)
+        self.right = self.angles < -math.radians(inner_deg)
+
+    def step(self, env: Any, dt: float | None = None) -> float:
+        """e ∈ {−0.5, 0, 0.5} for the env's current state (privileged ray casts)."""
+        raw = getattr(env, "unwrapped", env)
+        model, data = getattr(raw, "model", None), getattr(raw, "data", None)
+        if not isinstance(model, mujoco.MjModel) or not isinstance(data, mujoco.MjData):
+            raise TypeError("env: expected a HexapodArenaEnv (with .model and .data)")
+        dist, _ = self.scan(model, data)
+        d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
+        self.last_clearance = min(d_left, d_right)
+        if self._turn == 0:
+            if self.last_clearance >= self.guide_trigger:
+                self.last_error = 0.0
+                return 0.0
+            # +1 turns right (away from the left half), as e > 0 does.
+            self._turn = -1 if d_right < d_left - self.margin else +1
+        elif self.last_clearance >= self.guide_release:
+            self._turn = 0
+            self.last_error = 0.0
+            return 0.0
+        self.last_error = 0.5 * self._turn
+        return self.last_error
+
+
+#: Teachers for ``bioavoid train hexapod --teacher``.
+TEACHERS = ("expert", "reactive")
+
+
+def make_teacher(name: str, **options: Any) -> Expert:
+    """``expert`` (:class:`Expert`) or ``reactive`` (:class:`ReactiveGuide`)."""
+    if name == "expert":
+        return Expert(**options)
+    if name == "reactive":
+        return ReactiveGuide(**options)
+    raise ValueError(f"teacher: expected one of {TEACHERS}, got {name!r}")

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
+from bioavoid.experiments.perception import check_perception
 
 __all__ = [
     "PAPER",
@@ -77,6 +78,7 @@ class Job:
     distance_m: float = 0.0
     video: str | None = None
     camera_rate: float = CAMERA_HZ
+    perception: str = "grey"
 
 
 def crawl_segments(crawl_m: float) -> int:
@@ -97,6 +99,7 @@ def plan_jobs(
     timeout_s: float,
     video: str | None = None,
     camera_rate: float = CAMERA_HZ,
+    perception: str = "grey",
 ) -> list[Job]:
     """All jobs, longest first (crawl segments, then trials), for load balance."""
     if trials < 0:
@@ -110,8 +113,11 @@ def plan_jobs(
             for k in range(n):
                 dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
                 jobs.append(
-                    Job("crawl", c, k, seed, weights, distance_m=dist, camera_rate=camera_rate)
-                )
+                    Job(
+                        "crawl", c, k, seed, weights, distance_m=dist, camera_rate=camera_rate,
+                        perception=perception,
+                    )
+                )  # fmt: skip
     for i in range(trials):
         for c in controllers:
             v = video if (video and i == 0 and c == controllers[0]) else None
@@ -126,6 +132,7 @@ def plan_jobs(
                     timeout_s,
                     video=v,
                     camera_rate=camera_rate,
+                    perception=perception,
                 )
             )
     return jobs
@@ -140,6 +147,7 @@ def crawl_topup(
     seed: int,
     weights: str,
     camera_rate: float = CAMERA_HZ,
+    perception: str = "grey",
 ) -> list[Job]:
     """One extra crawl segment per controller whose crawl has walked less than
     ``crawl_m`` (``walked_m``), while its ``budget`` of extra segments lasts and the
@@ -152,7 +160,12 @@ def crawl_topup(
             continue
         dist = min(CRAWL_SEGMENT_M, short)
         index = next_segment[c]
-        jobs.append(Job("crawl", c, index, seed, weights, distance_m=dist, camera_rate=camera_rate))
+        jobs.append(
+            Job(
+                "crawl", c, index, seed, weights, distance_m=dist, camera_rate=camera_rate,
+                perception=perception,
+            )
+        )  # fmt: skip
         next_segment[c] += 1
         budget[c] -= 1
     return jobs
@@ -172,9 +185,9 @@ def run_job(job: Job) -> dict[str, Any]:
     from bioavoid.experiments import trials as T
 
     t0 = time.perf_counter()
-    if _WORKER.get("camera_rate") != job.camera_rate:
-        _WORKER["env"] = T.make_env(camera_rate=job.camera_rate)
-        _WORKER["camera_rate"] = job.camera_rate
+    if _WORKER.get("env_key") != (job.camera_rate, job.perception):
+        _WORKER["env"] = T.make_env(camera_rate=job.camera_rate, perception=job.perception)
+        _WORKER["env_key"] = (job.camera_rate, job.perception)
     if _WORKER.get("weights_path") != job.weights:
         _WORKER["lstm"] = Lstm.load(job.weights)
         _WORKER["weights_path"] = job.weights
@@ -213,7 +226,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
 
     from bioavoid.experiments import trials as T
 
-    env = T.make_env(render=True, camera_rate=job.camera_rate)
+    env = T.make_env(render=True, camera_rate=job.camera_rate, perception=job.perception)
     writer: list[Any] = []
     # Render between camera frames (every `every` gait ticks) so the video runs at
     # ≈ VIDEO_FPS whatever the camera rate (5 Hz would be a slide show).
@@ -365,6 +378,7 @@ def run_experiment(
     plots: bool = True,
     log: Callable[[str], None] | None = None,
     camera_rate: float | None = None,
+    perception: str = "grey",
 ) -> dict[str, Any]:
     """Run the seed 000 §4.2 experiment and write the report folder ``out``
     (module docstring). Returns the results dictionary written to results.json."""
@@ -379,6 +393,7 @@ def run_experiment(
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     T._check_seed(seed)
     rate = camera_rate_or_default(camera_rate)
+    check_perception(perception)
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     video_path = str(outdir / "trial_video.mp4") if video else None
@@ -393,6 +408,7 @@ def run_experiment(
         timeout_s=timeout_s,
         video=video_path,
         camera_rate=rate,
+        perception=perception,
     )
     recs, wall = _execute(jobs, workers, progress)
     planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
@@ -414,6 +430,7 @@ def run_experiment(
             seed=seed,
             weights=str(weights),
             camera_rate=rate,
+            perception=perception,
         )
         if not extra:
             break
@@ -448,6 +465,7 @@ def run_experiment(
             "crawl_controllers": list(crawl_controllers),
             "arena_family": "eval",
             "camera_hz": rate,
+            "perception": perception,
             "frame_dt_s": _frame_dt(recs),
             "workers": workers,
         },
@@ -572,7 +590,8 @@ def format_table(results: dict[str, Any]) -> str:
     lines.append(
         f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "
         f"{cfg['start_distance_m'][0]:g}-{cfg['start_distance_m'][1]:g} m from an obstacle; "
-        f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz; "
+        f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz, "
+        f"{cfg.get('perception', 'grey')} LGMD; "
         f"{tm['wall_s']:.0f} s wall on "
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
     )

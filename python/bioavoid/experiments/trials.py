@@ -51,10 +51,11 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from bioavoid._core import BinocularLgmd, LgmdParams, Lstm
+from bioavoid._core import Lstm
 from bioavoid.control import DirectController, LstmController
 from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
+from bioavoid.experiments.perception import BinocularEye, check_perception
 
 __all__ = [
     "BACKOFF_S",
@@ -118,16 +119,27 @@ ARENAS_PER_SEED = 1000
 FALLBACK_ARENAS = 8
 
 
-def make_env(render: bool = False, camera_rate: float | None = None) -> HexapodArenaEnv:
+def make_env(
+    render: bool = False,
+    camera_rate: float | None = None,
+    perception: str = "grey",
+    family: str = "eval",
+) -> HexapodArenaEnv:
     """The seed 000 hexapod on the evaluation family, without episode truncation
     (the trials and the crawl apply their own limits). Env timing: CPG step 0.25 s
     (tripod ≈ 0.12 m/s), camera (= LGMD and controller) rate ``camera_rate``,
-    default :data:`CAMERA_HZ`."""
+    default :data:`CAMERA_HZ`. ``perception`` (:mod:`bioavoid.experiments.perception`)
+    sets the camera mode; the trials' LGMD follows the env's ``camera``.
+    ``family="train"`` is for closed-loop model selection during training
+    (:mod:`bioavoid.experiments.selection`), never for reported results."""
+    if family not in ("train", "eval"):
+        raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
     return HexapodArenaEnv(
         render_mode="rgb_array" if render else None,
-        family="eval",
+        family=family,
         camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=2**31 - 1,
+        camera=check_perception(perception),
     )
 
 
@@ -341,13 +353,15 @@ def arena_map(env: HexapodArenaEnv) -> dict[str, Any]:
 # -- controllers ------------------------------------------------------------------
 class _Brain:
     """LGMD + every controller, stepped together on each frame (Fig. 7 compares
-    e_rnn with e_direct whatever steers)."""
+    e_rnn with e_direct whatever steers). The LGMD is the perception of the env's
+    camera mode (``grey`` or ``nearness``, :mod:`bioavoid.experiments.perception`)."""
 
     def __init__(self, controller: str, lstm: Lstm, env: HexapodArenaEnv) -> None:
         if controller not in CONTROLLERS:
             raise ValueError(f"controller: expected one of {CONTROLLERS}, got {controller!r}")
         self.controller = controller
-        self.lgmd = BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)
+        raw = env.unwrapped if hasattr(env, "unwrapped") else env
+        self.lgmd = BinocularEye(raw.camera, fovy_deg=raw.camera_fovy_deg)
         self.direct = DirectController()
         self.lstm = LstmController(lstm)
         self.expert: Any = None
@@ -363,7 +377,7 @@ class _Brain:
             self.expert.reset()
 
     def step(self, obs: np.ndarray, info: dict[str, Any]) -> dict[str, float]:
-        ul, ur = self.lgmd.step(obs)
+        ul, ur = self.lgmd.step(obs, info)
         turn_direct = self.direct.step(ul, ur)
         turn_lstm = self.lstm.step(ul, ur)
         if self.controller == "lstm":
@@ -388,7 +402,7 @@ class _Brain:
 
 
 def _warm_up(
-    env: HexapodArenaEnv, brain: _Brain, obs: np.ndarray
+    env: HexapodArenaEnv, brain: _Brain, obs: np.ndarray, info: dict[str, Any]
 ) -> tuple[np.ndarray, dict[str, Any], int]:
     """Walk WARMUP_FRAMES frames straight while the LGMD and the controllers run
     (their output is not used); also returns the number of new collisions.
@@ -398,7 +412,6 @@ def _warm_up(
     shipped weights): acted on, that start transient sets off a turn, the turn
     saturates the LGMD, and the LSTM keeps turning — trials were passed that way
     without any obstacle being seen."""
-    info: dict[str, Any] = {}
     hits = 0
     for _ in range(WARMUP_FRAMES):
         brain.step(obs, info)
@@ -446,7 +459,7 @@ def run_trial(
     brain = _Brain(controller, lstm, env)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
     brain.reset()
-    obs, info, _ = _warm_up(env, brain, obs)  # ≥ 1 m from anything: no contact
+    obs, info, _ = _warm_up(env, brain, obs, info)  # ≥ 1 m from anything: no contact
     d0 = info["distance_walked"]
     frames: list[list[float]] = []
     outcome = "timeout"
@@ -530,7 +543,7 @@ def run_crawl_segment(
     progress: deque[float] = deque(maxlen=stuck_n)
     obs, _, _, _, info = env.step(_act(0.0))
     brain.reset()
-    obs, info, _ = _warm_up(env, brain, obs)  # the arena start is kept clear
+    obs, info, _ = _warm_up(env, brain, obs, info)  # the arena start is kept clear
     walked = 0.0
     t = 0.0
     collisions_at: list[float] = []
@@ -571,7 +584,7 @@ def run_crawl_segment(
         progress.clear()
         obs, _, _, _, info = env.step(_act(0.0))
         brain.reset()
-        obs, info, hits = _warm_up(env, brain, obs)
+        obs, info, hits = _warm_up(env, brain, obs, info)
         t += (1 + WARMUP_FRAMES) * dt
         # Contacts while being set down count too (honest, they rarely happen).
         collisions_at.extend([walked] * (hits + int(info["collision"])))

@@ -1,0 +1,389 @@
+//! The binocular LGMD with the camera's own rotation removed before differencing.
+//!
+//! Frame differencing (seed 000 eq. 1) cannot tell image motion caused by the
+//! robot's rotation (its turns, the gait's roll, pitch and yaw) from motion caused
+//! by its translation; only the second depends on depth, which is what a looming
+//! detector is after. A pure rotation of the camera moves the image by a
+//! homography H = K·R·K⁻¹ whatever the depth, so warping the previous frame (and
+//! the previous P, which eq. 2's inhibition reads) into the current view by H
+//! before eqs. (1)–(8) leaves only the translational part. R comes from a gyro,
+//! an efference copy of the turn or, in simulation, the camera's pose.
+//!
+//! Not seed 000's method (it differences raw frames); an extension measured in
+//! `python/bioavoid/sims/README.md`.
+
+use crate::binocular::half_width;
+use crate::error::LgmdError;
+use crate::frame::{FrameRef, Pixel};
+use crate::params::LgmdParams;
+use crate::pipeline::Lgmd;
+
+/// Points whose homogeneous coordinate in the previous view is below this are
+/// behind (or at the horizon of) the previous camera: nothing there to sample.
+const MIN_W: f64 = 1e-9;
+
+/// Two LGMDs on the left and right parts of each frame, like
+/// [`BinocularLgmd`](crate::BinocularLgmd), fed with P computed against the
+/// previous frame warped into the current view.
+///
+/// Each step takes the 3×3 homography `h` (row-major) that maps a pixel (u, v, 1)
+/// of the current frame to homogeneous coordinates of the previous frame, with
+/// u the column and v the row (pixel centres at integers), and a positive third
+/// coordinate for points in front of the previous camera. Then, per pixel,
+///
+/// * L̃_{f−1} and P̃_{f−1} = L_{f−1} and P_{f−1} sampled bilinearly at H·(u, v, 1);
+/// * P_f = L_f − L̃_{f−1} where that point lies inside the previous frame
+///   (0 ≤ u′ ≤ W − 1, 0 ≤ v′ ≤ H − 1), else P_f = 0 and P̃_{f−1} = 0: a pixel the
+///   previous frame did not see has no change to report;
+/// * eqs. (2)–(8) per half with I_f = P̃_{f−1} ⊛ w_I (zero padding at the half's
+///   border, as in `BinocularLgmd`).
+///
+/// With the identity (or `None`) the result is bit-identical to `BinocularLgmd`.
+/// Parameters with persistence are refused: only P_{f−1} is warped.
+#[derive(Clone, Debug)]
+pub struct DerotatedBinocularLgmd {
+    left: Lgmd,
+    right: Lgmd,
+    height: usize,
+    width: usize,
+    half_width: usize,
+    overlap: f64,
+    prev_frame: Vec<f32>,
+    prev_p: Vec<f32>,
+    p: Vec<f32>,
+    warped_p_prev: Vec<f32>,
+    frames_seen: u64,
+    valid_fraction: f64,
+}
+
+impl DerotatedBinocularLgmd {
+    pub fn new(
+        height: usize,
+        width: usize,
+        params: LgmdParams,
+        overlap: f64,
+    ) -> Result<Self, LgmdError> {
+        if !params.persistence.is_empty() {
+            return Err(LgmdError::param(
+                "params",
+                "persistence is not supported with derotation (only P_{f-1} is warped)".into(),
+            ));
+        }
+        if !overlap.is_finite() || !(0.0..1.0).contains(&overlap) {
+            return Err(LgmdError::param(
+                "overlap",
+                format!("must be a fraction in [0, 1), got {overlap}"),
+            ));
+        }
+        if width < 2 {
+            return Err(LgmdError::param(
+                "width",
+                format!("must be ≥ 2 to split into halves, got {width}"),
+            ));
+        }
+        let hw = half_width(width, overlap);
+        let cells = height * width;
+        Ok(Self {
+            left: Lgmd::new(height, hw, params.clone())?,
+            right: Lgmd::new(height, hw, params)?,
+            height,
+            width,
+            half_width: hw,
+            overlap,
+            prev_frame: vec![0.0; cells],
+            prev_p: vec![0.0; cells],
+            p: vec![0.0; cells],
+            warped_p_prev: vec![0.0; cells],
+            frames_seen: 0,
+            valid_fraction: 1.0,
+        })
+    }
+
+    /// Step both halves on `frame`, the previous frame registered by `homography`
+    /// (current pixel → previous pixel; `None` = identity). Returns (u_left, u_right).
+    pub fn step<T: Pixel>(
+        &mut self,
+        frame: FrameRef<'_, T>,
+        homography: Option<&[f64; 9]>,
+    ) -> Result<(f64, f64), LgmdError> {
+        let (h, w) = (self.height, self.width);
+        if frame.height() != h || frame.width() != w {
+            return Err(LgmdError::input(
+                "frame",
+                format!(
+                    "expected shape ({h}, {w}) as given to the constructor, got ({}, {})",
+                    frame.height(),
+                    frame.width()
+                ),
+            ));
+        }
+        frame.check_finite("frame")?;
+        if let Some(m) = homography {
+            check_homography(m)?;
+        }
+        if self.frames_seen == 0 {
+            for y in 0..h {
+                for (d, s) in self.prev_frame[y * w..(y + 1) * w]
+                    .iter_mut()
+                    .zip(frame.row(y))
+                {
+                    *d = s.to_f32();
+                }
+            }
+            self.prev_p.fill(0.0);
+            self.frames_seen = 1;
+            self.valid_fraction = 1.0;
+            return Ok((self.left.output(), self.right.output()));
+        }
+        self.frames_seen += 1;
+        let valid = match homography {
+            None => self.difference_unwarped(frame),
+            Some(m) => self.difference_warped(frame, m),
+        };
+        self.valid_fraction = valid as f64 / (h * w) as f64;
+        let hw = self.half_width;
+        let p = FrameRef::new(&self.p, h, w)?;
+        let pp = FrameRef::new(&self.warped_p_prev, h, w)?;
+        let u_left = self
+            .left
+            .step_given_p(p.crop_columns(0, hw), pp.crop_columns(0, hw));
+        let u_right = self
+            .right
+            .step_given_p(p.crop_columns(w - hw, hw), pp.crop_columns(w - hw, hw));
+        // The current frame and P become the previous ones (P is kept in this view).
+        std::mem::swap(&mut self.prev_p, &mut self.p);
+        Ok((u_left, u_right))
+    }
+
+    /// P_f = L_f − L_{f−1}, P̃_{f−1} = P_{f−1}; stores L_f. Returns the valid count.
+    fn difference_unwarped<T: Pixel>(&mut self, frame: FrameRef<'_, T>) -> usize {
+        let w = self.width;
+        for y in 0..self.height {
+            let row = y * w..(y + 1) * w;
+            for (((p, prev), src), (wp, pp)) in self.p[row.clone()]
+                .iter_mut()
+                .zip(&mut self.prev_frame[row.clone()])
+                .zip(frame.row(y))
+                .zip(
+                    self.warped_p_prev[row.clone()]
+                        .iter_mut()
+                        .zip(&self.prev_p[row]),
+                )
+            {
+                let l = src.to_f32();
+                *p = l - *prev;
+                *prev = l;
+                *wp = *pp;
+            }
+        }
+        self.height * w
+    }
+
+    /// The warped difference (type docs); stores L_f. Returns the valid count.
+    // x is a pixel coordinate (it enters the homography), not just an index.
+    #[allow(clippy::needless_range_loop)]
+    fn difference_warped<T: Pixel>(&mut self, frame: FrameRef<'_, T>, m: &[f64; 9]) -> usize {
+        let (h, w) = (self.height, self.width);
+        let (max_u, max_v) = ((w - 1) as f64, (h - 1) as f64);
+        let mut valid = 0usize;
+        for y in 0..h {
+            let v = y as f64;
+            let src = frame.row(y);
+            for x in 0..w {
+                let u = x as f64;
+                let i = y * w + x;
+                let z = m[6] * u + m[7] * v + m[8];
+                let mut sampled = None;
+                if z > MIN_W {
+                    let up = (m[0] * u + m[1] * v + m[2]) / z;
+                    let vp = (m[3] * u + m[4] * v + m[5]) / z;
+                    if (0.0..=max_u).contains(&up) && (0.0..=max_v).contains(&vp) {
+                        sampled = Some(bilinear_pair(&self.prev_frame, &self.prev_p, w, up, vp));
+                    }
+                }
+                match sampled {
+                    Some((l_prev, p_prev)) => {
+                        self.p[i] = src[x].to_f32() - l_prev;
+                        self.warped_p_prev[i] = p_prev;
+                        valid += 1;
+                    }
+                    None => {
+                        self.p[i] = 0.0;
+                        self.warped_p_prev[i] = 0.0;
+                    }
+                }
+            }
+        }
+        // L_f is stored only after the whole warp has read L_{f−1}.
+        for y in 0..h {
+            for (d, s) in self.prev_frame[y * w..(y + 1) * w]
+                .iter_mut()
+                .zip(frame.row(y))
+            {
+                *d = s.to_f32();
+            }
+        }
+        valid
+    }
+
+    /// Forget all frames: the next step is a first frame again.
+    pub fn reset(&mut self) {
+        self.left.reset();
+        self.right.reset();
+        self.prev_frame.fill(0.0);
+        self.prev_p.fill(0.0);
+        self.frames_seen = 0;
+        self.valid_fraction = 1.0;
+    }
+    pub fn left(&self) -> &Lgmd {
+        &self.left
+    }
+    pub fn right(&self) -> &Lgmd {
+        &self.right
+    }
+    pub fn half_width(&self) -> usize {
+        self.half_width
+    }
+    pub fn width(&self) -> usize {
+        self.width
+    }
+    pub fn height(&self) -> usize {
+        self.height
+    }
+    pub fn overlap(&self) -> f64 {
+        self.overlap
+    }
+    /// Share of the last step's pixels whose ray the previous frame saw (1 without a warp).
+    pub fn valid_fraction(&self) -> f64 {
+        self.valid_fraction
+    }
+}
+
+fn check_homography(m: &[f64; 9]) -> Result<(), LgmdError> {
+    if let Some(k) = m.iter().position(|v| !v.is_finite()) {
+        return Err(LgmdError::input(
+            "homography",
+            format!(
+                "must be finite, got {} at row {}, column {}",
+                m[k],
+                k / 3,
+                k % 3
+            ),
+        ));
+    }
+    let det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6])
+        + m[2] * (m[3] * m[7] - m[4] * m[6]);
+    let scale = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    // Entries are finite here, so det is too: a plain comparison suffices.
+    if det.abs() <= 1e-12 * scale.powi(3) {
+        return Err(LgmdError::input(
+            "homography",
+            format!("must be invertible, got determinant {det:e}"),
+        ));
+    }
+    Ok(())
+}
+
+/// Bilinear samples of two images at (u, v), 0 ≤ u ≤ width − 1, 0 ≤ v ≤ rows − 1.
+#[inline(always)]
+fn bilinear_pair(a: &[f32], b: &[f32], width: usize, u: f64, v: f64) -> (f32, f32) {
+    let rows = a.len() / width;
+    let (x0, y0) = (u.floor() as usize, v.floor() as usize);
+    let (x1, y1) = ((x0 + 1).min(width - 1), (y0 + 1).min(rows - 1));
+    let (fx, fy) = ((u - x0 as f64) as f32, (v - y0 as f64) as f32);
+    let sample = |img: &[f32]| {
+        let top = img[y0 * width + x0] + fx * (img[y0 * width + x1] - img[y0 * width + x0]);
+        let bottom = img[y1 * width + x0] + fx * (img[y1 * width + x1] - img[y1 * width + x0]);
+        top + fy * (bottom - top)
+    };
+    (sample(a), sample(b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::BinocularLgmd;
+
+    fn frames(h: usize, w: usize, n: usize, seed: u64) -> Vec<Vec<u8>> {
+        let mut state = seed;
+        (0..n)
+            .map(|_| {
+                (0..h * w)
+                    .map(|_| {
+                        state = state
+                            .wrapping_mul(6364136223846793005)
+                            .wrapping_add(1442695040888963407);
+                        (state >> 56) as u8
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn identity_is_bit_identical_to_binocular() {
+        let (h, w) = (24, 40);
+        let mut plain = BinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+        let mut none = DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+        let mut eye = none.clone();
+        let identity = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        for f in frames(h, w, 6, 7) {
+            let frame = FrameRef::new(&f, h, w).unwrap();
+            let a = plain.step(frame).unwrap();
+            assert_eq!(a, none.step(frame, None).unwrap());
+            assert_eq!(a, eye.step(frame, Some(&identity)).unwrap());
+            assert_eq!(eye.valid_fraction(), 1.0);
+        }
+    }
+
+    #[test]
+    fn a_known_shift_is_undone() {
+        // The scene moves 3 columns left between frames; the homography that maps a
+        // current pixel to the previous one (u + 3) registers the frames exactly.
+        let (h, w) = (20, 48);
+        let scene: Vec<Vec<u8>> = frames(h, w + 3, 1, 3);
+        let crop = |x0: usize| -> Vec<u8> {
+            (0..h)
+                .flat_map(|y| scene[0][y * (w + 3) + x0..y * (w + 3) + x0 + w].to_vec())
+                .collect()
+        };
+        let (f0, f1) = (crop(0), crop(3));
+        let mut lg = DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+        lg.step(FrameRef::new(&f0, h, w).unwrap(), None).unwrap();
+        let shift = [1.0, 0.0, 3.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let (ul, ur) = lg
+            .step(FrameRef::new(&f1, h, w).unwrap(), Some(&shift))
+            .unwrap();
+        assert_eq!((ul, ur), (0.5, 0.5));
+        // The last 3 columns were outside the previous frame.
+        assert!((lg.valid_fraction() - (w - 3) as f64 / w as f64).abs() < 1e-12);
+        let mut plain = DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+        plain.step(FrameRef::new(&f0, h, w).unwrap(), None).unwrap();
+        let (pl, pr) = plain.step(FrameRef::new(&f1, h, w).unwrap(), None).unwrap();
+        assert!(
+            pl > 0.6 && pr > 0.6,
+            "unregistered shift excites: {pl}, {pr}"
+        );
+    }
+
+    #[test]
+    fn bad_homographies_and_params_are_refused() {
+        let (h, w) = (8, 8);
+        let f = vec![0u8; h * w];
+        let mut lg = DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+        let mut nan = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        nan[4] = f64::NAN;
+        let err = lg
+            .step(FrameRef::new(&f, h, w).unwrap(), Some(&nan))
+            .unwrap_err();
+        assert!(err.to_string().contains("homography"), "{err}");
+        let singular = [1.0, 2.0, 0.0, 2.0, 4.0, 0.0, 0.0, 0.0, 1.0];
+        let err = lg
+            .step(FrameRef::new(&f, h, w).unwrap(), Some(&singular))
+            .unwrap_err();
+        assert!(err.to_string().contains("invertible"), "{err}");
+        let mut params = LgmdParams::cizek2017();
+        params.persistence = vec![0.5];
+        assert!(DerotatedBinocularLgmd::new(h, w, params, 0.1).is_err());
+    }
+}

@@ -1,0 +1,90 @@
+"""What the seed 000 controllers see: the binocular LGMD on one of two perceptions.
+
+- ``grey`` (the default, seed 000 §3.2, §4): the forward camera's grey frame into
+  ``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)``, eqs. (1)–(8)
+  on raw consecutive frames.
+- ``nearness`` (an extension, not seed 000's perception): the same camera's
+  nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
+  floor removed) into :class:`~bioavoid.DerotatedBinocularLgmd` with the same
+  parameters, the previous frame registered to the current one by the camera's
+  rotation between the two frames (``info["camera_rotation"]``, what a gyro gives).
+  Eqs. (1)–(8) then difference how *near* things are, with the robot's own turning
+  and sway removed, so the excitation comes from what the robot walks towards.
+  Measured in ``sims/README.md`` (sixth session: 10–15/20 trials over four fits,
+  against 0–4/20 for ``grey``).
+
+Both give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
+the 2-16-1 LSTM and the trial runner are the same for both; each perception has
+its own shipped weights (:data:`WEIGHTS`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
+from bioavoid.lgmd import rotation_homography
+
+__all__ = ["DEFAULT_TEACHER", "PERCEPTIONS", "WEIGHTS", "BinocularEye", "check_perception"]
+
+PERCEPTIONS = ("grey", "nearness")
+#: Shipped LSTM weights per perception (``bioavoid/sims/hexapod/weights/``).
+WEIGHTS = {"grey": "lstm_seed000.npz", "nearness": "lstm_nearness_seed000.npz"}
+#: The teacher ``bioavoid train hexapod`` uses by default per perception: the
+#: privileged planner for seed 000's default; for nearness the reactive guide
+#: it was measured with (``sims/README.md``).
+DEFAULT_TEACHER = {"grey": "expert", "nearness": "reactive"}
+HEIGHT, WIDTH, OVERLAP = 144, 176, 0.10
+
+
+def check_perception(perception: str) -> str:
+    """``perception`` if it is one of :data:`PERCEPTIONS`, else ValueError naming it."""
+    if perception not in PERCEPTIONS:
+        raise ValueError(f"perception: expected one of {PERCEPTIONS}, got {perception!r}")
+    return perception
+
+
+class BinocularEye:
+    """The binocular LGMD of a perception: ``step(obs, info) -> (u_left, u_right)``.
+
+    ``fovy_deg`` is the forward camera's vertical field (``env.camera_fovy_deg``),
+    used by ``nearness`` to build the rotation homography
+    (:func:`bioavoid.lgmd.rotation_homography`). ``reset()`` forgets the previous
+    frame and rotation (after a reset or a set-back of the robot).
+    """
+
+    def __init__(self, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
+        self.perception = check_perception(perception)
+        self.fovy_deg = float(fovy_deg)
+        params = LgmdParams.cizek2017()
+        # Looked up at call time from this module, so a probe can put a drop-in
+        # with the same step(frame) here (experiments/range_input_probe.py does).
+        self.derotate = perception == "nearness"
+        self.lgmd: Any
+        if self.derotate:
+            self.lgmd = DerotatedBinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
+        else:
+            self.lgmd = BinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
+        self._previous_rotation: np.ndarray | None = None
+
+    def reset(self) -> None:
+        self.lgmd.reset()
+        self._previous_rotation = None
+
+    def step(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[float, float]:
+        if not self.derotate:
+            return self.lgmd.step(obs)
+        if "camera_rotation" not in info:
+            raise ValueError("info: the nearness perception needs info['camera_rotation']")
+        rotation = np.asarray(info["camera_rotation"], dtype=np.float64)
+        homography = None
+        if self._previous_rotation is not None:
+            homography = rotation_homography(
+                rotation, self._previous_rotation, fovy_deg=self.fovy_deg, height=HEIGHT,
+                width=WIDTH,
+            )  # fmt: skip
+        out = self.lgmd.step(obs, homography)
+        self._previous_rotation = rotation
+        return out

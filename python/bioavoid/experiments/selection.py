@@ -1,0 +1,89 @@
+"""Closed-loop model selection for ``bioavoid train hexapod --select closed-loop``.
+
+A network fitted by imitation is scored on its one-step loss over held-out walks,
+but driving changes what it sees (its own errors take it where the teacher never
+went), so the fit with the lowest validation loss need not steer best. This
+module scores each candidate the way ``bioavoid run`` scores the shipped weights
+— the aimed trials of :func:`bioavoid.experiments.trials.run_trial` (start
+1–1.5 m from an obstacle, 4 m without contact) — but on **training-family**
+arenas of a selection seed that the training walks did not use, so the
+evaluation arenas stay unseen until ``bioavoid run``.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+from collections.abc import Sequence
+from typing import Any
+
+__all__ = ["closed_loop_successes", "selection_seed"]
+
+_WORKER: dict[str, Any] = {}
+
+
+def selection_seed(train_seed: int) -> int:
+    """The trial seed of the selection trials: (train_seed + 500) mod 1000. Its
+    arenas (training family, ``seed·1000 + …``) never hold a training walk of
+    ``train_seed`` (those are ``train_seed·1000 + k``)."""
+    if not 0 <= train_seed < 1000:
+        raise ValueError(f"train_seed: expected 0 ≤ seed < 1000, got {train_seed}")
+    return (train_seed + 500) % 1000
+
+
+def _trial(job: tuple[str, str, float, int, int]) -> tuple[str, int, bool]:
+    from bioavoid._core import Lstm
+    from bioavoid.experiments import trials as T
+
+    weights, perception, rate, seed, index = job
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    if _WORKER.get("env_key") != (perception, rate):
+        _WORKER["env"] = T.make_env(camera_rate=rate, perception=perception, family="train")
+        _WORKER["env_key"] = (perception, rate)
+    if _WORKER.get("weights") != weights:
+        _WORKER["lstm"], _WORKER["weights"] = Lstm.load(weights), weights
+    rec = T.run_trial(_WORKER["env"], "lstm", _WORKER["lstm"], seed=seed, index=index)
+    return weights, index, bool(rec["success"])
+
+
+def closed_loop_successes(
+    weights: Sequence[str | os.PathLike[str]],
+    *,
+    perception: str = "grey",
+    trials: int = 20,
+    seed: int,
+    camera_rate: float | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+) -> list[int]:
+    """Successes of each LSTM weights file in ``trials`` aimed trials (LSTM
+    controller) on training-family arenas of trial seed ``seed``, spread over
+    ``workers`` processes (default: all cores). Deterministic for a seed."""
+    from tqdm.auto import tqdm
+
+    from bioavoid.experiments import camera_rate_or_default
+    from bioavoid.experiments.perception import check_perception
+
+    check_perception(perception)
+    if trials < 1:
+        raise ValueError(f"trials: must be ≥ 1, got {trials}")
+    rate = camera_rate_or_default(camera_rate)
+    paths = [str(w) for w in weights]
+    jobs = [(w, perception, rate, seed, i) for w in paths for i in range(trials)]
+    workers = workers or os.cpu_count() or 1
+    wins = dict.fromkeys(paths, 0)
+    bar = tqdm(total=len(jobs), unit="trial", desc="select", disable=not progress)
+    try:
+        if workers == 1:
+            results = map(_trial, jobs)
+            for w, _, ok in results:
+                wins[w] += ok
+                bar.update()
+        else:
+            with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
+                for w, _, ok in pool.imap_unordered(_trial, jobs):
+                    wins[w] += ok
+                    bar.update()
+    finally:
+        bar.close()
+    return [wins[w] for w in paths]
