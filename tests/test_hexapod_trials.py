@@ -295,3 +295,26 @@ def test_run_rejects_an_unknown_perception(capsys):
         main(["run", "--perception", "colour"])
     assert exc.value.code == 2
     assert "--perception" in capsys.readouterr().err
+
+
+def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights):
+    """--select closed-loop scores fits on training-family trial arenas of a seed
+    whose arenas hold no training walk; the same inputs give the same count."""
+    from bioavoid.experiments.collect import arena_seeds
+    from bioavoid.experiments.selection import closed_loop_successes, selection_seed
+
+    for train_seed in (0, 3, 499, 500, 999):
+        sel = selection_seed(train_seed)
+        walks = set(arena_seeds(train_seed, 10))
+        trial_arenas = {T.trial_arena_seed(sel, i, k) for i in range(20) for k in range(9)}
+        assert not walks & trial_arenas
+    env = T.make_env(family="train")
+    assert env.family == "train"
+    with pytest.raises(ValueError, match="family"):
+        T.make_env(family="test")
+    args = {"trials": 1, "seed": selection_seed(0), "workers": 1, "progress": False}
+    first = closed_loop_successes([weights], **args)
+    assert first == closed_loop_successes([weights], **args)
+    assert first[0] in (0, 1)
+    with pytest.raises(ValueError, match="trials"):
+        closed_loop_successes([weights], trials=0, seed=0)

@@ -7,10 +7,9 @@ import math
 
 import numpy as np
 import pytest
-from lgmd_reference import correlate_zero_padded
-
 from bioavoid import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
 from bioavoid.lgmd import rotation_homography
+from lgmd_reference import correlate_zero_padded
 
 H, W = 48, 64
 FOVY = 67.0

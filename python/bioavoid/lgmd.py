@@ -8,9 +8,8 @@ the derotated detector registers frames with.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import math
+from dataclasses import dataclass
 
 import cv2
 import numpy as np

@@ -22,9 +22,10 @@ defaults (CPG step 0.25 s, tripod ≈ 0.12 m/s, camera 20 Hz) follow the probes 
 ``sims/README.md``: at 0.3 m/s the LGMD's large errors point the wrong way.
 
 Reward (the seed defines none; this is for RL users): metres walked this step
-minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the forward camera's orientation at
-the frame (``camera_rotation``, 3×3 camera → world, MuJoCo's ``cam_xmat``: what
-a gyro gives a real robot, for :class:`~bioavoid.DerotatedBinocularLgmd`), the path
+minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the forward
+camera's orientation at the frame (``camera_rotation``, 3×3 camera → world,
+MuJoCo's ``cam_xmat``: what a gyro gives a real robot, for
+:class:`~bioavoid.DerotatedBinocularLgmd`), the path
 length walked, the collision flag of this step, the collision count (new
 contacts between robot and obstacle or wall geoms, a new one only after
 ``COLLISION_GAP`` = 1 s without contact) and ``nearest_obstacle``.

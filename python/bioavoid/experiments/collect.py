@@ -258,10 +258,10 @@ def collect(
     with a tqdm bar. Returns them in arena order; deterministic for a seed.
     ``camera_rate``, ``expert_kwargs``, ``perturb_every_s``, ``perception`` and
     ``teacher`` go to :func:`run_expert`."""
+    from tqdm.auto import tqdm
+
     from bioavoid.experiments.expert import TEACHERS
     from bioavoid.experiments.perception import check_perception
-
-    from tqdm.auto import tqdm
 
     if family not in ("train", "eval"):
         raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")

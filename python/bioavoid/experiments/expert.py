@@ -68,7 +68,15 @@ import numpy.typing as npt
 from bioavoid.control import turn_radius_from_error
 from bioavoid.envs.hexapod import turn_to_steering
 
-__all__ = ["MOTION", "TEACHERS", "Expert", "ExpertController", "ReactiveGuide", "expert_steering", "make_teacher"]
+__all__ = [
+    "MOTION",
+    "TEACHERS",
+    "Expert",
+    "ExpertController",
+    "ReactiveGuide",
+    "expert_steering",
+    "make_teacher",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
