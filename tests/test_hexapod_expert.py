@@ -252,6 +252,35 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
     assert set(np.unique(np.concatenate([w.arrays["e"] for w in walks]))) <= {-0.5, 0.0, 0.5}
 
 
+def test_closed_loop_select_keeps_the_most_successes_ties_to_lower_loss(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """--select closed-loop: the fit with the most selection successes is kept; of
+    two tied fits the one with the lower validation loss; trials on seed 500."""
+    from bioavoid.experiments import selection
+
+    calls = []
+
+    def fake(paths, **kw):
+        calls.append(kw)
+        return [0, 2, 2][: len(paths)]
+
+    monkeypatch.setattr(selection, "closed_loop_successes", fake)
+    out = tmp_path / "sel"
+    argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
+            "--iterations", "4", "--workers", "1", "--fits", "3", "--select", "closed-loop",
+            "--no-progress"]  # fmt: skip
+    assert main(argv) == 0
+    report = json.loads((out / "train_report.json").read_text())["lstm"]
+    losses = [f["best_validation_loss"] for f in report["fits"]]
+    assert report["chosen_fit"] == (1 if losses[1] <= losses[2] else 2)
+    assert [f["closed_loop_successes"] for f in report["fits"]] == [0, 2, 2]
+    assert calls[0]["seed"] == 500 and calls[0]["perception"] == "grey"
+    kept = Lstm.load(out / "lstm_seed000.npz")
+    chosen = Lstm.load(out / "fits" / f"fit{report['chosen_fit']}.npz")
+    np.testing.assert_array_equal(kept.step([0.7, 0.5]), chosen.step([0.7, 0.5]))
+
+
 def test_nearness_collection_differs_from_grey_and_is_deterministic() -> None:
     grey = run_expert(2, 25, seed=0)
     near = run_expert(2, 25, seed=0, perception="nearness")
@@ -270,6 +299,14 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     assert "--fits" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--fits", "2", "--validation", "0"]) == 2
     assert "--fits" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--select", "closed-loop"]) == 2
+    assert "--select" in capsys.readouterr().err
+    argv = ["train", "hexapod", "--out", "x", "--fits", "2", "--select-trials", "101"]
+    assert main(argv) == 2
+    assert "--select-trials" in capsys.readouterr().err
+    argv = ["train", "hexapod", "--out", "x", "--teacher", "reactive", "--expert-side-bias", "1"]
+    assert main(argv) == 2
+    assert "--expert-side-bias" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2

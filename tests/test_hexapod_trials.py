@@ -174,12 +174,24 @@ def test_run_help(capsys):
 def test_missing_shipped_weights_is_one_line(tmp_path, monkeypatch, capsys):
     from bioavoid.commands import run as run_cmd
 
-    monkeypatch.setattr(run_cmd, "shipped_weights", lambda perception: tmp_path / "absent.npz")
+    # The real lookup: one shipped file per perception.
+    assert run_cmd.shipped_weights("nearness").name == "lstm_nearness_seed000.npz"
+    assert run_cmd.shipped_weights("grey").name == "lstm_seed000.npz"
+    asked = []
+
+    def absent(perception):
+        asked.append(perception)
+        return tmp_path / "absent.npz"
+
+    monkeypatch.setattr(run_cmd, "shipped_weights", absent)
     assert main(["run", "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
     assert "bioavoid train hexapod" in err[0]
     assert not (tmp_path / "r" / "results.json").exists()
+    assert main(["run", "--perception", "nearness", "--out", str(tmp_path / "r")]) == 2
+    assert "--perception nearness" in capsys.readouterr().err
+    assert asked == ["grey", "nearness"]
 
 
 def test_missing_weights_exit_code_subprocess(tmp_path):
@@ -278,8 +290,13 @@ def test_nearness_perception_reaches_env_brain_and_results(tmp_path, weights):
     assert isinstance(T._Brain("direct", bioavoid.Lstm(2, 16, 1), env).lgmd.lgmd,
                       DerotatedBinocularLgmd)  # fmt: skip
     rec = T.run_trial(env, "direct", bioavoid.Lstm(2, 16, 1), seed=0, index=0, path_m=0.3)
-    u = rec["frames"][:, T.FRAME_KEYS.index("u_left")]
-    assert np.all((u >= 0.5) & (u <= 1.0))
+    grey = T.run_trial(T.make_env(), "direct", bioavoid.Lstm(2, 16, 1), seed=0, index=0,
+                       path_m=0.3)  # fmt: skip
+    cols = [T.FRAME_KEYS.index("u_left"), T.FRAME_KEYS.index("u_right")]
+    u, u_grey = rec["frames"][:, cols], grey["frames"][:, cols]
+    assert u.max() > 0.5  # the nearness LGMD sees the walk
+    n = min(len(u), len(u_grey))
+    assert not np.allclose(u[:n], u_grey[:n])  # and it is not the grey LGMD
     res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
                                 crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
                                 timeout_s=5.0, workers=1, progress=False, plots=False,
@@ -297,7 +314,7 @@ def test_run_rejects_an_unknown_perception(capsys):
     assert "--perception" in capsys.readouterr().err
 
 
-def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights):
+def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights, monkeypatch):
     """--select closed-loop scores fits on training-family trial arenas of a seed
     whose arenas hold no training walk; the same inputs give the same count."""
     from bioavoid.experiments.collect import arena_seeds
@@ -312,9 +329,18 @@ def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights):
     assert env.family == "train"
     with pytest.raises(ValueError, match="family"):
         T.make_env(family="test")
+    families = []
+    make_env = T.make_env
+
+    def recording_make_env(*a, **kw):
+        families.append(kw.get("family", "eval"))
+        return make_env(*a, **kw)
+
+    monkeypatch.setattr(T, "make_env", recording_make_env)
     args = {"trials": 1, "seed": selection_seed(0), "workers": 1, "progress": False}
     first = closed_loop_successes([weights], **args)
     assert first == closed_loop_successes([weights], **args)
-    assert first[0] in (0, 1)
-    with pytest.raises(ValueError, match="trials"):
-        closed_loop_successes([weights], trials=0, seed=0)
+    assert families and set(families) == {"train"}  # never an evaluation arena
+    for bad in (0, 101):
+        with pytest.raises(ValueError, match="trials"):
+            closed_loop_successes([weights], trials=bad, seed=0)

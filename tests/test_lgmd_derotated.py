@@ -212,3 +212,9 @@ def test_rotation_homography_geometry_and_checks() -> None:
         rotation_homography(np.eye(3), np.eye(3), fovy_deg=180.0, height=H, width=W)
     with pytest.raises(ValueError, match="width"):
         rotation_homography(np.eye(3), np.eye(3), fovy_deg=FOVY, height=H, width=0)
+    with pytest.raises(ValueError, match="height"):
+        rotation_homography(np.eye(3), np.eye(3), fovy_deg=FOVY, height=True, width=W)
+    with pytest.raises(ValueError, match="rotation"):
+        rotation_homography("eye", np.eye(3), fovy_deg=FOVY, height=H, width=W)  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="homography.*behind"):
+        DerotatedBinocularLgmd(H, W).step(np.zeros((H, W), np.uint8), -np.eye(3))

@@ -114,7 +114,10 @@ def make_detector(
 
 
 def _rotation(name: str, value: object) -> npt.NDArray[np.float64]:
-    arr = np.asarray(value, dtype=np.float64)
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected a 3×3 rotation matrix of numbers") from None
     if arr.shape == (9,):
         arr = arr.reshape(3, 3)
     if arr.shape != (3, 3):
@@ -147,10 +150,12 @@ def rotation_homography(
     """
     rot = _rotation("rotation", rotation)
     rot_prev = _rotation("previous_rotation", previous_rotation)
+    if isinstance(fovy_deg, bool) or not isinstance(fovy_deg, int | float | np.number):
+        raise ValueError(f"fovy_deg: expected a number of degrees, got {fovy_deg!r}")
     if not (math.isfinite(fovy_deg) and 0.0 < fovy_deg < 180.0):
         raise ValueError(f"fovy_deg: expected a field of view in (0, 180) degrees, got {fovy_deg}")
     for name, v in (("height", height), ("width", width)):
-        if not isinstance(v, int | np.integer) or v < 1:
+        if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 1:
             raise ValueError(f"{name}: must be a positive integer, got {v!r}")
     f = (height / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
     cx, cy = (width - 1) / 2.0, (height - 1) / 2.0

@@ -82,9 +82,21 @@ impl DerotatedBinocularLgmd {
             ));
         }
         let hw = half_width(width, overlap);
-        let cells = height * width;
+        let left = Lgmd::new(height, hw, params.clone())?; // checks height × hw
+        let cells = height
+            .checked_mul(width)
+            .filter(|&c| c <= crate::pipeline::MAX_PIXELS)
+            .ok_or_else(|| {
+                LgmdError::param(
+                    "height",
+                    format!(
+                        "height × width must be ≤ {} pixels, got {height} × {width}",
+                        crate::pipeline::MAX_PIXELS
+                    ),
+                )
+            })?;
         Ok(Self {
-            left: Lgmd::new(height, hw, params.clone())?,
+            left,
             right: Lgmd::new(height, hw, params)?,
             height,
             width,
@@ -119,7 +131,7 @@ impl DerotatedBinocularLgmd {
         }
         frame.check_finite("frame")?;
         if let Some(m) = homography {
-            check_homography(m)?;
+            check_homography(m, w, h)?;
         }
         if self.frames_seen == 0 {
             for y in 0..h {
@@ -133,12 +145,21 @@ impl DerotatedBinocularLgmd {
             self.prev_p.fill(0.0);
             self.frames_seen = 1;
             self.valid_fraction = 1.0;
-            return Ok((self.left.output(), self.right.output()));
+            return Ok((
+                self.left.first_given_frame(),
+                self.right.first_given_frame(),
+            ));
         }
         self.frames_seen += 1;
         let valid = match homography {
             None => self.difference_unwarped(frame),
-            Some(m) => self.difference_warped(frame, m),
+            Some(m) => {
+                // About unit scale, so that MIN_W means the same for any scaling of
+                // H; a power of two, so that the division is exact.
+                let max = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let scale = 2.0f64.powi(max.log2().floor() as i32);
+                self.difference_warped(frame, &std::array::from_fn(|k| m[k] / scale))
+            }
         };
         self.valid_fraction = valid as f64 / (h * w) as f64;
         let hw = self.half_width;
@@ -180,38 +201,39 @@ impl DerotatedBinocularLgmd {
     }
 
     /// The warped difference (type docs); stores L_f. Returns the valid count.
-    // x is a pixel coordinate (it enters the homography), not just an index.
-    #[allow(clippy::needless_range_loop)]
     fn difference_warped<T: Pixel>(&mut self, frame: FrameRef<'_, T>, m: &[f64; 9]) -> usize {
         let (h, w) = (self.height, self.width);
         let (max_u, max_v) = ((w - 1) as f64, (h - 1) as f64);
+        let (prev_frame, prev_p) = (&self.prev_frame[..h * w], &self.prev_p[..h * w]);
         let mut valid = 0usize;
         for y in 0..h {
             let v = y as f64;
+            // H·(u, v, 1) is affine in u along a row: step it instead of recomputing.
+            let (mut num_u, mut num_v, mut z) = (m[1] * v + m[2], m[4] * v + m[5], m[7] * v + m[8]);
             let src = frame.row(y);
-            for x in 0..w {
-                let u = x as f64;
-                let i = y * w + x;
-                let z = m[6] * u + m[7] * v + m[8];
-                let mut sampled = None;
+            let p_row = &mut self.p[y * w..(y + 1) * w];
+            let pp_row = &mut self.warped_p_prev[y * w..(y + 1) * w];
+            for ((p, pp), s) in p_row.iter_mut().zip(pp_row.iter_mut()).zip(src) {
+                let mut sampled = false;
                 if z > MIN_W {
-                    let up = (m[0] * u + m[1] * v + m[2]) / z;
-                    let vp = (m[3] * u + m[4] * v + m[5]) / z;
+                    let inv = 1.0 / z;
+                    let (up, vp) = (num_u * inv, num_v * inv);
                     if (0.0..=max_u).contains(&up) && (0.0..=max_v).contains(&vp) {
-                        sampled = Some(bilinear_pair(&self.prev_frame, &self.prev_p, w, up, vp));
+                        let (l_prev, p_prev) = bilinear_pair(prev_frame, prev_p, w, h, up, vp);
+                        *p = s.to_f32() - l_prev;
+                        *pp = p_prev;
+                        sampled = true;
                     }
                 }
-                match sampled {
-                    Some((l_prev, p_prev)) => {
-                        self.p[i] = src[x].to_f32() - l_prev;
-                        self.warped_p_prev[i] = p_prev;
-                        valid += 1;
-                    }
-                    None => {
-                        self.p[i] = 0.0;
-                        self.warped_p_prev[i] = 0.0;
-                    }
+                if sampled {
+                    valid += 1;
+                } else {
+                    *p = 0.0;
+                    *pp = 0.0;
                 }
+                num_u += m[0];
+                num_v += m[3];
+                z += m[6];
             }
         }
         // L_f is stored only after the whole warp has read L_{f−1}.
@@ -259,7 +281,7 @@ impl DerotatedBinocularLgmd {
     }
 }
 
-fn check_homography(m: &[f64; 9]) -> Result<(), LgmdError> {
+fn check_homography(m: &[f64; 9], width: usize, height: usize) -> Result<(), LgmdError> {
     if let Some(k) = m.iter().position(|v| !v.is_finite()) {
         return Err(LgmdError::input(
             "homography",
@@ -271,29 +293,51 @@ fn check_homography(m: &[f64; 9]) -> Result<(), LgmdError> {
             ),
         ));
     }
-    let det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6])
-        + m[2] * (m[3] * m[7] - m[4] * m[6]);
+    // A homography matters only up to scale: judge the normalised matrix.
     let scale = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    // Entries are finite here, so det is too: a plain comparison suffices.
-    if det.abs() <= 1e-12 * scale.powi(3) {
+    let n: [f64; 9] = std::array::from_fn(|k| m[k] / scale);
+    let det = if scale > 0.0 {
+        n[0] * (n[4] * n[8] - n[5] * n[7]) - n[1] * (n[3] * n[8] - n[5] * n[6])
+            + n[2] * (n[3] * n[7] - n[4] * n[6])
+    } else {
+        0.0
+    };
+    if det.abs() <= 1e-12 {
         return Err(LgmdError::input(
             "homography",
-            format!("must be invertible, got determinant {det:e}"),
+            format!("must be invertible, got normalised determinant {det:e}"),
+        ));
+    }
+    // The sign is not free: points in front of the previous camera must get a
+    // positive third coordinate, else every pixel would silently count as unseen.
+    let (cu, cv) = ((width as f64 - 1.0) / 2.0, (height as f64 - 1.0) / 2.0);
+    if m[6] * cu + m[7] * cv + m[8] <= 0.0 {
+        return Err(LgmdError::input(
+            "homography",
+            "maps the image centre behind the previous camera (third coordinate ≤ 0); \
+             scale it so that points in front are positive (e.g. negate it)"
+                .into(),
         ));
     }
     Ok(())
 }
 
-/// Bilinear samples of two images at (u, v), 0 ≤ u ≤ width − 1, 0 ≤ v ≤ rows − 1.
+/// Bilinear samples of two (rows × width) images at (u, v), 0 ≤ u ≤ width − 1,
+/// 0 ≤ v ≤ rows − 1 (so truncation is the floor).
 #[inline(always)]
-fn bilinear_pair(a: &[f32], b: &[f32], width: usize, u: f64, v: f64) -> (f32, f32) {
-    let rows = a.len() / width;
-    let (x0, y0) = (u.floor() as usize, v.floor() as usize);
+fn bilinear_pair(a: &[f32], b: &[f32], width: usize, rows: usize, u: f64, v: f64) -> (f32, f32) {
+    let (x0, y0) = (u as usize, v as usize);
     let (x1, y1) = ((x0 + 1).min(width - 1), (y0 + 1).min(rows - 1));
     let (fx, fy) = ((u - x0 as f64) as f32, (v - y0 as f64) as f32);
+    let (i00, i01, i10, i11) = (
+        y0 * width + x0,
+        y0 * width + x1,
+        y1 * width + x0,
+        y1 * width + x1,
+    );
     let sample = |img: &[f32]| {
-        let top = img[y0 * width + x0] + fx * (img[y0 * width + x1] - img[y0 * width + x0]);
-        let bottom = img[y1 * width + x0] + fx * (img[y1 * width + x1] - img[y1 * width + x0]);
+        let top = img[i00] + fx * (img[i01] - img[i00]);
+        let bottom = img[i10] + fx * (img[i11] - img[i10]);
         top + fy * (bottom - top)
     };
     (sample(a), sample(b))
@@ -323,16 +367,30 @@ mod tests {
     #[test]
     fn identity_is_bit_identical_to_binocular() {
         let (h, w) = (24, 40);
-        let mut plain = BinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
-        let mut none = DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
-        let mut eye = none.clone();
-        let identity = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
-        for f in frames(h, w, 6, 7) {
-            let frame = FrameRef::new(&f, h, w).unwrap();
-            let a = plain.step(frame).unwrap();
-            assert_eq!(a, none.step(frame, None).unwrap());
-            assert_eq!(a, eye.step(frame, Some(&identity)).unwrap());
-            assert_eq!(eye.valid_fraction(), 1.0);
+        // The seed's preset, and one with FFI, grouping and spikes (persistence is refused).
+        let mut extras = LgmdParams::cizek2017();
+        extras.ffi_threshold = Some(60.0);
+        extras.grouping = true;
+        extras.spike_threshold = Some(0.5);
+        extras.n_ts = 2;
+        for params in [LgmdParams::cizek2017(), extras] {
+            let mut plain = BinocularLgmd::new(h, w, params.clone(), 0.1).unwrap();
+            let mut none = DerotatedBinocularLgmd::new(h, w, params, 0.1).unwrap();
+            let mut eye = none.clone();
+            let identity = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+            for f in frames(h, w, 6, 7) {
+                let frame = FrameRef::new(&f, h, w).unwrap();
+                let a = plain.step(frame).unwrap();
+                assert_eq!(a, none.step(frame, None).unwrap());
+                assert_eq!(a, eye.step(frame, Some(&identity)).unwrap());
+                assert_eq!(eye.valid_fraction(), 1.0);
+                for (p, d) in [(plain.left(), eye.left()), (plain.right(), eye.right())] {
+                    assert_eq!(p.excitation(), d.excitation());
+                    assert_eq!(p.ffi(), d.ffi());
+                    assert_eq!((p.spike(), p.collision()), (d.spike(), d.collision()));
+                    assert_eq!(p.layers(), d.layers());
+                }
+            }
         }
     }
 
@@ -382,6 +440,22 @@ mod tests {
             .step(FrameRef::new(&f, h, w).unwrap(), Some(&singular))
             .unwrap_err();
         assert!(err.to_string().contains("invertible"), "{err}");
+        // −I is the same projective map as I, but sends every point behind the camera.
+        let minus = [-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0];
+        let err = lg
+            .step(FrameRef::new(&f, h, w).unwrap(), Some(&minus))
+            .unwrap_err();
+        assert!(err.to_string().contains("behind"), "{err}");
+        // Scale does not matter otherwise (after a first frame, so the warp runs).
+        lg.step(FrameRef::new(&f, h, w).unwrap(), None).unwrap();
+        for s in [1e-120, 1e200] {
+            let scaled = [s, 0.0, 0.0, 0.0, s, 0.0, 0.0, 0.0, s];
+            lg.step(FrameRef::new(&f, h, w).unwrap(), Some(&scaled))
+                .unwrap();
+            assert_eq!(lg.valid_fraction(), 1.0);
+        }
+        let huge = DerotatedBinocularLgmd::new(1 << 20, 1 << 20, LgmdParams::cizek2017(), 0.1);
+        assert!(huge.unwrap_err().to_string().contains("pixels"));
         let mut params = LgmdParams::cizek2017();
         params.persistence = vec![0.5];
         assert!(DerotatedBinocularLgmd::new(h, w, params, 0.1).is_err());

@@ -31,7 +31,7 @@ pub use derotate::DerotatedBinocularLgmd;
 pub use error::LgmdError;
 pub use frame::{FrameRef, Pixel, MAX_ABS_PIXEL};
 pub use params::{LgmdParams, MAX_KERNEL_SIZE, MAX_PERSISTENCE};
-pub use pipeline::{Layers, Lgmd};
+pub use pipeline::{Layers, Lgmd, MAX_PIXELS};
 
 #[cfg(test)]
 mod tests;

@@ -14,6 +14,10 @@ use crate::simd::Scalar as Portable;
 #[cfg(target_arch = "x86_64")]
 use crate::simd::{Avx2, Sse2 as Portable};
 
+/// Largest frame a detector accepts (height × width): 2^26 ≈ 67 M pixels (8K
+/// video is 33 M), so every buffer size is far from overflowing `usize`.
+pub const MAX_PIXELS: usize = 1 << 26;
+
 /// The layers of the last step, full frames, row-major (height × width).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layers {
@@ -72,6 +76,15 @@ impl Lgmd {
         }
         if width == 0 {
             return Err(LgmdError::param("width", "must be ≥ 1".into()));
+        }
+        if height
+            .checked_mul(width)
+            .is_none_or(|cells| cells > MAX_PIXELS)
+        {
+            return Err(LgmdError::param(
+                "height",
+                format!("height × width must be ≤ {MAX_PIXELS} pixels, got {height} × {width}"),
+            ));
         }
         let n = params.radius();
         let pw = block_width(width) + 2 * n;
@@ -259,6 +272,14 @@ impl Lgmd {
         self.summation::<L>(abs_p_sum)
     }
 
+    /// The first frame of a detector fed by [`Self::step_given_p`]: nothing to
+    /// difference yet, so u = 0.5, with the spike state updated as `step` does.
+    pub(crate) fn first_given_frame(&mut self) -> f64 {
+        self.frames_seen = 1;
+        self.last_abs_p_sum = 0.0;
+        self.finish(0.0, 0.0)
+    }
+
     /// Step on a photoreceptor layer computed outside: P_f = `p` and, as the
     /// inhibition's source, P_{f−1} = `p_prev` (both this detector's shape). For
     /// a caller that registers frames before differencing (the derotated
@@ -288,7 +309,7 @@ impl Lgmd {
         p_prev: FrameRef<'_, f32>,
     ) -> f64 {
         let (h, w, n, pw) = (self.height, self.width, self.n, self.pw);
-        // A given P stands for a difference of two frames, the first one included.
+        // A given P is the difference of two frames (first_given_frame saw one).
         self.frames_seen = self.frames_seen.max(1) + 1;
         self.history.rotate_right(1);
         let uses_ffi = self.params.ffi_threshold.is_some();

@@ -138,7 +138,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "--select-trials",
         type=int,
         default=20,
-        help="aimed trials per fit for --select closed-loop (20)",
+        help="aimed trials per fit for --select closed-loop, 1-100 (20)",
     )
     h.add_argument(
         "--camera-hz",
@@ -152,8 +152,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     h.add_argument(
         "--expert-side-bias",
         type=float,
-        default=1.0,
-        help="Expert side_bias: score margin by which a left turn must beat a right one "
+        default=None,
+        help="Expert side_bias (teacher expert only): score margin by which a left turn "
+        "must beat a right one "
         "(1.0; 0 lets the geometry choose every time)",
     )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
@@ -312,8 +313,10 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         raise CliError(f"--fits: must be ≥ 1, got {args.fits}")
     if args.fits > 1 and args.validation <= 0:
         raise CliError("--fits: choosing among fits needs a held-out split (--validation > 0)")
-    if args.select_trials < 1:
-        raise CliError(f"--select-trials: must be ≥ 1, got {args.select_trials}")
+    if not 1 <= args.select_trials <= 100:
+        raise CliError(f"--select-trials: expected 1 … 100, got {args.select_trials}")
+    if args.select == "closed-loop" and args.fits < 2:
+        raise CliError("--select closed-loop: chooses among fits; pass --fits 2 or more")
     if args.samples < 2 * args.trajectories:
         raise CliError(
             f"--samples: need at least 2 per trajectory ({2 * args.trajectories}), "
@@ -329,8 +332,16 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         camera_hz = camera_rate_or_default(args.camera_hz)
     except ValueError:
         raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}") from None
-    if not (math.isfinite(args.expert_side_bias) and args.expert_side_bias >= 0):
-        raise CliError(f"--expert-side-bias: must be ≥ 0, got {args.expert_side_bias}")
+    from bioavoid.experiments.perception import DEFAULT_TEACHER, WEIGHTS
+
+    teacher = args.teacher or DEFAULT_TEACHER[args.perception]
+    side_bias = args.expert_side_bias
+    if side_bias is not None and teacher != "expert":
+        raise CliError(f"--expert-side-bias: applies to --teacher expert, not {teacher}")
+    if side_bias is None:
+        side_bias = 1.0
+    if not (math.isfinite(side_bias) and side_bias >= 0):
+        raise CliError(f"--expert-side-bias: must be ≥ 0, got {side_bias}")
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
     except ValueError as exc:
@@ -339,9 +350,6 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         os.makedirs(args.out, exist_ok=True)
     except OSError as exc:
         raise CliError(f"--out: cannot create {args.out} ({exc.strerror or exc})") from None
-    from bioavoid.experiments.perception import DEFAULT_TEACHER, WEIGHTS
-
-    teacher = args.teacher or DEFAULT_TEACHER[args.perception]
     weights = args.weights or os.path.join(args.out, WEIGHTS[args.perception])
     t0 = time.perf_counter()
     trajs = collect(
@@ -351,7 +359,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         workers=args.workers,
         progress=not args.no_progress,
         camera_rate=camera_hz,
-        expert_kwargs={"side_bias": args.expert_side_bias} if teacher == "expert" else None,
+        expert_kwargs={"side_bias": side_bias} if teacher == "expert" else None,
         perception=args.perception,
         teacher=teacher,
     )
@@ -438,7 +446,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         "perception": args.perception,
         "teacher": teacher,
         "camera_hz": camera_hz,
-        "expert_side_bias": args.expert_side_bias,
+        "expert_side_bias": side_bias if teacher == "expert" else None,
         "samples": n,
         "trajectories": [
             {
@@ -452,7 +460,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             for tr in trajs
         ],
         "arenas": arenas,
-        "expert": {
+        "teacher_walks": {
             "distance_m": round(distance, 3),
             "collisions": collisions,
             "collisions_per_100m": round(100.0 * collisions / distance, 3) if distance else None,

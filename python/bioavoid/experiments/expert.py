@@ -363,9 +363,10 @@ class ReactiveGuide(Expert):
     from that camera could learn to imitate. (:class:`Expert` remembers obstacles
     that have left the field and plans 4 s ahead, which the LSTM cannot see.)
 
-    Measured (``experiments/reactive_teacher_probe.py guide``, the 20 trials of
-    ``bioavoid run``, 2026-12-12): 12/20 by itself; the nearness LGMD's LSTM
-    trained on it passes 10–15/20 (``sims/README.md``).
+    Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
+    itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
+    nearness perception's LSTM trained on it passes 8–15/20 over four fits, the
+    shipped one 15/20 (2026-12-13).
     """
 
     def __init__(
@@ -378,6 +379,8 @@ class ReactiveGuide(Expert):
         n_rays: int = 37,
         inner_deg: float = 2.9,
     ) -> None:
+        if not (math.isfinite(fan_deg) and 0 < fan_deg <= 180):
+            raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
         for name, val in (("trigger", trigger), ("release", release), ("margin", margin)):
             if not (math.isfinite(val) and val >= 0):
                 raise ValueError(f"{name}: must be a finite number ≥ 0, got {val}")

@@ -5,13 +5,16 @@
   on raw consecutive frames.
 - ``nearness`` (an extension, not seed 000's perception): the same camera's
   nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
-  floor removed) into :class:`~bioavoid.DerotatedBinocularLgmd` with the same
+  floor removed; walls, ceiling and furniture stay) into
+  :class:`~bioavoid.DerotatedBinocularLgmd` with the same
   parameters, the previous frame registered to the current one by the camera's
   rotation between the two frames (``info["camera_rotation"]``, what a gyro gives).
   Eqs. (1)–(8) then difference how *near* things are, with the robot's own turning
-  and sway removed, so the excitation comes from what the robot walks towards.
-  Measured in ``sims/README.md`` (sixth session: 10–15/20 trials over four fits,
-  against 0–4/20 for ``grey``).
+  and sway removed, so the excitation comes mostly from what the robot walks
+  towards (near edges change by many grey levels, far ones by a few).
+  Measured in ``sims/README.md`` ("The nearness perception in the package": the
+  shipped weights pass 15/20 trials at seed 0 and 12/20 at seed 1, four fits
+  8–15/20, against 0–4/20 for every ``grey`` variant measured).
 
 Both give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
 the 2-16-1 LSTM and the trial runner are the same for both; each perception has

@@ -188,9 +188,10 @@ def run_job(job: Job) -> dict[str, Any]:
     if _WORKER.get("env_key") != (job.camera_rate, job.perception):
         _WORKER["env"] = T.make_env(camera_rate=job.camera_rate, perception=job.perception)
         _WORKER["env_key"] = (job.camera_rate, job.perception)
-    if _WORKER.get("weights_path") != job.weights:
+    key = (job.weights, os.stat(job.weights).st_mtime_ns)  # rewritten weights reload
+    if _WORKER.get("weights_key") != key:
         _WORKER["lstm"] = Lstm.load(job.weights)
-        _WORKER["weights_path"] = job.weights
+        _WORKER["weights_key"] = key
     lstm = _WORKER["lstm"]
     if job.kind == "trial":
         if job.video:

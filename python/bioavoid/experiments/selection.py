@@ -40,8 +40,9 @@ def _trial(job: tuple[str, str, float, int, int]) -> tuple[str, int, bool]:
     if _WORKER.get("env_key") != (perception, rate):
         _WORKER["env"] = T.make_env(camera_rate=rate, perception=perception, family="train")
         _WORKER["env_key"] = (perception, rate)
-    if _WORKER.get("weights") != weights:
-        _WORKER["lstm"], _WORKER["weights"] = Lstm.load(weights), weights
+    key = (weights, os.stat(weights).st_mtime_ns)  # a refit into the same path reloads
+    if _WORKER.get("weights") != key:
+        _WORKER["lstm"], _WORKER["weights"] = Lstm.load(weights), key
     rec = T.run_trial(_WORKER["env"], "lstm", _WORKER["lstm"], seed=seed, index=index)
     return weights, index, bool(rec["success"])
 
@@ -65,8 +66,8 @@ def closed_loop_successes(
     from bioavoid.experiments.perception import check_perception
 
     check_perception(perception)
-    if trials < 1:
-        raise ValueError(f"trials: must be ≥ 1, got {trials}")
+    if not 1 <= trials <= 100:  # trial indices 0 … 99 (trials.trial_arena_seed)
+        raise ValueError(f"trials: expected 1 … 100, got {trials}")
     rate = camera_rate_or_default(camera_rate)
     paths = [str(w) for w in weights]
     jobs = [(w, perception, rate, seed, i) for w in paths for i in range(trials)]
