@@ -16,6 +16,23 @@ pub fn half_width(width: usize, overlap: f64) -> usize {
     hw.clamp(1, width)
 }
 
+/// [`half_width`] after checking that `width` can be split with `overlap`.
+pub(crate) fn checked_half_width(width: usize, overlap: f64) -> Result<usize, LgmdError> {
+    if !overlap.is_finite() || !(0.0..1.0).contains(&overlap) {
+        return Err(LgmdError::param(
+            "overlap",
+            format!("must be a fraction in [0, 1), got {overlap}"),
+        ));
+    }
+    if width < 2 {
+        return Err(LgmdError::param(
+            "width",
+            format!("must be ≥ 2 to split into halves, got {width}"),
+        ));
+    }
+    Ok(half_width(width, overlap))
+}
+
 /// A pair of identical detectors, one on the left columns `0..hw` and one on the
 /// right columns `width − hw .. width`, stepped on the same frame.
 #[derive(Clone, Debug)]
@@ -34,19 +51,7 @@ impl BinocularLgmd {
         params: LgmdParams,
         overlap: f64,
     ) -> Result<Self, LgmdError> {
-        if !overlap.is_finite() || !(0.0..1.0).contains(&overlap) {
-            return Err(LgmdError::param(
-                "overlap",
-                format!("must be a fraction in [0, 1), got {overlap}"),
-            ));
-        }
-        if width < 2 {
-            return Err(LgmdError::param(
-                "width",
-                format!("must be ≥ 2 to split into halves, got {width}"),
-            ));
-        }
-        let hw = half_width(width, overlap);
+        let hw = checked_half_width(width, overlap)?;
         Ok(Self {
             left: Lgmd::new(height, hw, params.clone())?,
             right: Lgmd::new(height, hw, params)?,

@@ -12,7 +12,7 @@
 //! Not seed 000's method (it differences raw frames); an extension measured in
 //! `python/bioavoid/sims/README.md`.
 
-use crate::binocular::half_width;
+use crate::binocular::checked_half_width;
 use crate::error::LgmdError;
 use crate::frame::{FrameRef, Pixel};
 use crate::params::LgmdParams;
@@ -69,19 +69,7 @@ impl DerotatedBinocularLgmd {
                 "persistence is not supported with derotation (only P_{f-1} is warped)".into(),
             ));
         }
-        if !overlap.is_finite() || !(0.0..1.0).contains(&overlap) {
-            return Err(LgmdError::param(
-                "overlap",
-                format!("must be a fraction in [0, 1), got {overlap}"),
-            ));
-        }
-        if width < 2 {
-            return Err(LgmdError::param(
-                "width",
-                format!("must be ≥ 2 to split into halves, got {width}"),
-            ));
-        }
-        let hw = half_width(width, overlap);
+        let hw = checked_half_width(width, overlap)?;
         let left = Lgmd::new(height, hw, params.clone())?; // checks height × hw
         let cells = height
             .checked_mul(width)
