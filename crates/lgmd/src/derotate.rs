@@ -196,16 +196,18 @@ impl DerotatedBinocularLgmd {
         let mut valid = 0usize;
         for y in 0..h {
             let v = y as f64;
-            // H·(u, v, 1) is affine in u along a row: step it instead of recomputing.
-            let (mut num_u, mut num_v, mut z) = (m[1] * v + m[2], m[4] * v + m[5], m[7] * v + m[8]);
             let src = frame.row(y);
             let p_row = &mut self.p[y * w..(y + 1) * w];
             let pp_row = &mut self.warped_p_prev[y * w..(y + 1) * w];
-            for ((p, pp), s) in p_row.iter_mut().zip(pp_row.iter_mut()).zip(src) {
+            for (x, ((p, pp), s)) in p_row.iter_mut().zip(pp_row.iter_mut()).zip(src).enumerate() {
+                // Evaluated per pixel in this order (not stepped along the row): the
+                // shipped nearness weights were trained on exactly these values.
+                let u = x as f64;
+                let z = m[6] * u + m[7] * v + m[8];
                 let mut sampled = false;
                 if z > MIN_W {
-                    let inv = 1.0 / z;
-                    let (up, vp) = (num_u * inv, num_v * inv);
+                    let up = (m[0] * u + m[1] * v + m[2]) / z;
+                    let vp = (m[3] * u + m[4] * v + m[5]) / z;
                     if (0.0..=max_u).contains(&up) && (0.0..=max_v).contains(&vp) {
                         let (l_prev, p_prev) = bilinear_pair(prev_frame, prev_p, w, h, up, vp);
                         *p = s.to_f32() - l_prev;
@@ -219,9 +221,6 @@ impl DerotatedBinocularLgmd {
                     *p = 0.0;
                     *pp = 0.0;
                 }
-                num_u += m[0];
-                num_v += m[3];
-                z += m[6];
             }
         }
         // L_f is stored only after the whole warp has read L_{f−1}.
