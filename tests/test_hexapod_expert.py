@@ -256,25 +256,34 @@ def test_closed_loop_select_keeps_the_most_successes_ties_to_lower_loss(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """--select closed-loop: the fit with the most selection successes is kept; of
-    two tied fits the one with the lower validation loss; trials on seed 500."""
+    two tied fits the one with the lower validation loss; trials on seed 500.
+    The tie is put on the two fits with the *highest* losses (learnt from a
+    --select validation run on the same data), so neither "lowest loss" nor
+    "first of the most successes" would pass."""
     from bioavoid.experiments import selection
 
+    argv = ["train", "hexapod", "--trajectories", "2", "--samples", "60", "--iterations",
+            "4", "--workers", "1", "--fits", "3", "--no-progress"]  # fmt: skip
+    assert main([*argv, "--out", str(tmp_path / "val")]) == 0
+    val = json.loads((tmp_path / "val" / "train_report.json").read_text())["lstm"]
+    losses = [f["best_validation_loss"] for f in val["fits"]]
+    assert len(set(losses)) == 3
+    order = np.argsort(losses)  # lowest first
+    wins = [0, 0, 0]
+    wins[order[1]] = wins[order[2]] = 2
     calls = []
 
     def fake(paths, **kw):
         calls.append(kw)
-        return [0, 2, 2][: len(paths)]
+        return wins[: len(paths)]
 
     monkeypatch.setattr(selection, "closed_loop_successes", fake)
     out = tmp_path / "sel"
-    argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
-            "--iterations", "4", "--workers", "1", "--fits", "3", "--select", "closed-loop",
-            "--no-progress"]  # fmt: skip
-    assert main(argv) == 0
+    assert main([*argv, "--out", str(out), "--select", "closed-loop"]) == 0
     report = json.loads((out / "train_report.json").read_text())["lstm"]
-    losses = [f["best_validation_loss"] for f in report["fits"]]
-    assert report["chosen_fit"] == (1 if losses[1] <= losses[2] else 2)
-    assert [f["closed_loop_successes"] for f in report["fits"]] == [0, 2, 2]
+    assert [f["best_validation_loss"] for f in report["fits"]] == losses
+    assert report["chosen_fit"] == order[1]
+    assert [f["closed_loop_successes"] for f in report["fits"]] == wins
     assert calls[0]["seed"] == 500 and calls[0]["perception"] == "grey"
     kept = Lstm.load(out / "lstm_seed000.npz")
     chosen = Lstm.load(out / "fits" / f"fit{report['chosen_fit']}.npz")

@@ -336,7 +336,10 @@ def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights, mo
         families.append(kw.get("family", "eval"))
         return make_env(*a, **kw)
 
+    from bioavoid.experiments import selection
+
     monkeypatch.setattr(T, "make_env", recording_make_env)
+    monkeypatch.setattr(selection, "_WORKER", {})  # no env cached by an earlier test
     args = {"trials": 1, "seed": selection_seed(0), "workers": 1, "progress": False}
     first = closed_loop_successes([weights], **args)
     assert first == closed_loop_successes([weights], **args)
@@ -344,3 +347,22 @@ def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights, mo
     for bad in (0, 101):
         with pytest.raises(ValueError, match="trials"):
             closed_loop_successes([weights], trials=bad, seed=0)
+
+
+def test_worker_weights_cache_reloads_a_rewritten_file(tmp_path):
+    """Workers reuse a loaded LSTM while the file is unchanged, and load the new
+    one when the same path is rewritten (a refit), however soon."""
+    from bioavoid.experiments.weights import load_lstm_cached
+
+    path = str(tmp_path / "w.npz")
+    cache: dict = {}
+    bioavoid.Lstm(2, 16, 1, seed=1).save(path)
+    first = load_lstm_cached(path, cache)
+    assert load_lstm_cached(path, cache) is first
+    bioavoid.Lstm(2, 16, 1, seed=2).save(path)
+    second = load_lstm_cached(path, cache)
+    assert second is not first
+    x = np.array([0.7, 0.5])  # one step from the zero state each (step is stateful)
+    y = second.step(x)
+    np.testing.assert_array_equal(y, bioavoid.Lstm(2, 16, 1, seed=2).step(x))
+    assert not np.array_equal(y, bioavoid.Lstm(2, 16, 1, seed=1).step(x))

@@ -216,5 +216,13 @@ def test_rotation_homography_geometry_and_checks() -> None:
         rotation_homography(np.eye(3), np.eye(3), fovy_deg=FOVY, height=True, width=W)
     with pytest.raises(ValueError, match="rotation"):
         rotation_homography("eye", np.eye(3), fovy_deg=FOVY, height=H, width=W)  # type: ignore[arg-type]
-    with pytest.raises(ValueError, match="homography.*behind"):
+    with pytest.raises(ValueError, match="homography.*negative determinant"):
         DerotatedBinocularLgmd(H, W).step(np.zeros((H, W), np.uint8), -np.eye(3))
+    # A legitimate large rotation is not refused: its pixels are just mostly unseen.
+    wide = DerotatedBinocularLgmd(H, W)
+    wide.step(np.zeros((H, W), np.uint8))
+    big = rotation_homography(
+        _rotation(np.array([0.0, 1.0, 0.0]), 91.0), np.eye(3), fovy_deg=150.0, height=H, width=W
+    )
+    wide.step(np.zeros((H, W), np.uint8), big)
+    assert 0.0 < wide.valid_fraction < 0.6

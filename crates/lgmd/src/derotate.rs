@@ -16,7 +16,7 @@ use crate::binocular::checked_half_width;
 use crate::error::LgmdError;
 use crate::frame::{FrameRef, Pixel};
 use crate::params::LgmdParams;
-use crate::pipeline::Lgmd;
+use crate::pipeline::{check_frame_size, Lgmd};
 
 /// Points whose homogeneous coordinate in the previous view is below this are
 /// behind (or at the horizon of) the previous camera: nothing there to sample.
@@ -69,20 +69,9 @@ impl DerotatedBinocularLgmd {
                 "persistence is not supported with derotation (only P_{f-1} is warped)".into(),
             ));
         }
+        let cells = check_frame_size(height, width)?;
         let hw = checked_half_width(width, overlap)?;
-        let left = Lgmd::new(height, hw, params.clone())?; // checks height × hw
-        let cells = height
-            .checked_mul(width)
-            .filter(|&c| c <= crate::pipeline::MAX_PIXELS)
-            .ok_or_else(|| {
-                LgmdError::param(
-                    "height",
-                    format!(
-                        "height × width must be ≤ {} pixels, got {height} × {width}",
-                        crate::pipeline::MAX_PIXELS
-                    ),
-                )
-            })?;
+        let left = Lgmd::new(height, hw, params.clone())?;
         Ok(Self {
             left,
             right: Lgmd::new(height, hw, params)?,
@@ -118,9 +107,7 @@ impl DerotatedBinocularLgmd {
             ));
         }
         frame.check_finite("frame")?;
-        if let Some(m) = homography {
-            check_homography(m, w, h)?;
-        }
+        let normalised = homography.map(normalised_homography).transpose()?;
         if self.frames_seen == 0 {
             for y in 0..h {
                 for (d, s) in self.prev_frame[y * w..(y + 1) * w]
@@ -139,15 +126,9 @@ impl DerotatedBinocularLgmd {
             ));
         }
         self.frames_seen += 1;
-        let valid = match homography {
+        let valid = match &normalised {
             None => self.difference_unwarped(frame),
-            Some(m) => {
-                // About unit scale, so that MIN_W means the same for any scaling of
-                // H; a power of two, so that the division is exact.
-                let max = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                let scale = 2.0f64.powi(max.log2().floor() as i32);
-                self.difference_warped(frame, &std::array::from_fn(|k| m[k] / scale))
-            }
+            Some(m) => self.difference_warped(frame, m),
         };
         self.valid_fraction = valid as f64 / (h * w) as f64;
         let hw = self.half_width;
@@ -268,7 +249,9 @@ impl DerotatedBinocularLgmd {
     }
 }
 
-fn check_homography(m: &[f64; 9], width: usize, height: usize) -> Result<(), LgmdError> {
+/// `m` checked and scaled by a power of two (exact) to max |entry| in [1, 2), so
+/// that MIN_W and the determinant test mean the same for any scaling of H.
+fn normalised_homography(m: &[f64; 9]) -> Result<[f64; 9], LgmdError> {
     if let Some(k) = m.iter().position(|v| !v.is_finite()) {
         return Err(LgmdError::input(
             "homography",
@@ -280,33 +263,35 @@ fn check_homography(m: &[f64; 9], width: usize, height: usize) -> Result<(), Lgm
             ),
         ));
     }
-    // A homography matters only up to scale: judge the normalised matrix.
-    let scale = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let max = m.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    if max < f64::MIN_POSITIVE {
+        return Err(LgmdError::input(
+            "homography",
+            format!("must be invertible, got entries of at most {max:e}"),
+        ));
+    }
+    let scale = 2.0f64.powi(max.log2().floor() as i32);
     let n: [f64; 9] = std::array::from_fn(|k| m[k] / scale);
-    let det = if scale > 0.0 {
-        n[0] * (n[4] * n[8] - n[5] * n[7]) - n[1] * (n[3] * n[8] - n[5] * n[6])
-            + n[2] * (n[3] * n[7] - n[4] * n[6])
-    } else {
-        0.0
-    };
+    // For λ·K·R·K⁻¹ the determinant is λ³: positive exactly when points in front
+    // of the previous camera get a positive third coordinate, at any angle.
+    let det = n[0] * (n[4] * n[8] - n[5] * n[7]) - n[1] * (n[3] * n[8] - n[5] * n[6])
+        + n[2] * (n[3] * n[7] - n[4] * n[6]);
     if det.abs() <= 1e-12 {
         return Err(LgmdError::input(
             "homography",
             format!("must be invertible, got normalised determinant {det:e}"),
         ));
     }
-    // The sign is not free: points in front of the previous camera must get a
-    // positive third coordinate, else every pixel would silently count as unseen.
-    let (cu, cv) = ((width as f64 - 1.0) / 2.0, (height as f64 - 1.0) / 2.0);
-    if m[6] * cu + m[7] * cv + m[8] <= 0.0 {
+    if det < 0.0 {
         return Err(LgmdError::input(
             "homography",
-            "maps the image centre behind the previous camera (third coordinate ≤ 0); \
-             scale it so that points in front are positive (e.g. negate it)"
-                .into(),
+            format!(
+                "has a negative determinant ({det:e}): it maps points in front of the \
+                 previous camera behind it; negate it"
+            ),
         ));
     }
-    Ok(())
+    Ok(n)
 }
 
 /// Bilinear samples of two (rows × width) images at (u, v), 0 ≤ u ≤ width − 1,
@@ -432,17 +417,28 @@ mod tests {
         let err = lg
             .step(FrameRef::new(&f, h, w).unwrap(), Some(&minus))
             .unwrap_err();
-        assert!(err.to_string().contains("behind"), "{err}");
-        // Scale does not matter otherwise (after a first frame, so the warp runs).
+        assert!(err.to_string().contains("negative determinant"), "{err}");
+        let tiny = [1e-310, 0.0, 0.0, 0.0, 1e-310, 0.0, 0.0, 0.0, 1e-310];
+        assert!(lg
+            .step(FrameRef::new(&f, h, w).unwrap(), Some(&tiny))
+            .is_err());
+        // Scale does not matter otherwise (after a first frame, so the warp runs;
+        // powers of two, so that the border pixels land exactly on the border).
         lg.step(FrameRef::new(&f, h, w).unwrap(), None).unwrap();
-        for s in [1e-120, 1e200] {
+        for s in [2f64.powi(-400), 2f64.powi(660)] {
             let scaled = [s, 0.0, 0.0, 0.0, s, 0.0, 0.0, 0.0, s];
             lg.step(FrameRef::new(&f, h, w).unwrap(), Some(&scaled))
                 .unwrap();
             assert_eq!(lg.valid_fraction(), 1.0);
         }
-        let huge = DerotatedBinocularLgmd::new(1 << 20, 1 << 20, LgmdParams::cizek2017(), 0.1);
-        assert!(huge.unwrap_err().to_string().contains("pixels"));
+        for (hh, ww) in [(1 << 20, 1 << 20), (8192, 9192), (1 << 26, 2)] {
+            let huge = DerotatedBinocularLgmd::new(hh, ww, LgmdParams::cizek2017(), 0.1);
+            let err = huge.unwrap_err().to_string();
+            assert!(
+                err.contains("pixels") && err.contains(&format!("{hh} × {ww}")),
+                "{err}"
+            );
+        }
         let mut params = LgmdParams::cizek2017();
         params.persistence = vec![0.5];
         assert!(DerotatedBinocularLgmd::new(h, w, params, 0.1).is_err());

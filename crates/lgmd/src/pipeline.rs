@@ -18,6 +18,27 @@ use crate::simd::{Avx2, Sse2 as Portable};
 /// video is 33 M), so every buffer size is far from overflowing `usize`.
 pub const MAX_PIXELS: usize = 1 << 26;
 
+/// height × width if a detector can hold such frames: at most [`MAX_PIXELS`],
+/// also once each row is padded to whole blocks plus the kernel margins (a very
+/// narrow frame would otherwise grow many times in its buffers).
+pub(crate) fn check_frame_size(height: usize, width: usize) -> Result<usize, LgmdError> {
+    let margin = 2 * (MAX_KERNEL_SIZE / 2);
+    let padded = height
+        .checked_add(margin)
+        .zip(width.div_ceil(BLOCK).checked_mul(BLOCK))
+        .and_then(|(h, w)| h.checked_mul(w.checked_add(margin)?));
+    match (height.checked_mul(width), padded) {
+        (Some(cells), Some(p)) if cells <= MAX_PIXELS && p <= 2 * MAX_PIXELS => Ok(cells),
+        _ => Err(LgmdError::param(
+            "height",
+            format!(
+                "height × width must be ≤ {MAX_PIXELS} pixels (and not extremely narrow), \
+                 got {height} × {width}"
+            ),
+        )),
+    }
+}
+
 /// The layers of the last step, full frames, row-major (height × width).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layers {
@@ -77,15 +98,7 @@ impl Lgmd {
         if width == 0 {
             return Err(LgmdError::param("width", "must be ≥ 1".into()));
         }
-        if height
-            .checked_mul(width)
-            .is_none_or(|cells| cells > MAX_PIXELS)
-        {
-            return Err(LgmdError::param(
-                "height",
-                format!("height × width must be ≤ {MAX_PIXELS} pixels, got {height} × {width}"),
-            ));
-        }
+        check_frame_size(height, width)?;
         let n = params.radius();
         let pw = block_width(width) + 2 * n;
         let padded = (height + 2 * n) * pw;

@@ -14,7 +14,8 @@
   towards (near edges change by many grey levels, far ones by a few).
   Measured in ``sims/README.md`` ("The nearness perception in the package": the
   shipped weights pass 15/20 trials at seed 0 and 12/20 at seed 1, four fits
-  8–15/20, against 0–4/20 for every ``grey`` variant measured).
+  8–15/20, against 0–4/20 for the seed's controllers on every ``grey`` variant
+  measured).
 
 Both give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
 the 2-16-1 LSTM and the trial runner are the same for both; each perception has

@@ -181,18 +181,14 @@ def _init_worker() -> None:
 
 def run_job(job: Job) -> dict[str, Any]:
     """Run one job in this process (reusing this process's env and weights)."""
-    from bioavoid._core import Lstm
     from bioavoid.experiments import trials as T
+    from bioavoid.experiments.weights import load_lstm_cached
 
     t0 = time.perf_counter()
     if _WORKER.get("env_key") != (job.camera_rate, job.perception):
         _WORKER["env"] = T.make_env(camera_rate=job.camera_rate, perception=job.perception)
         _WORKER["env_key"] = (job.camera_rate, job.perception)
-    key = (job.weights, os.stat(job.weights).st_mtime_ns)  # rewritten weights reload
-    if _WORKER.get("weights_key") != key:
-        _WORKER["lstm"] = Lstm.load(job.weights)
-        _WORKER["weights_key"] = key
-    lstm = _WORKER["lstm"]
+    lstm = load_lstm_cached(job.weights, _WORKER)
     if job.kind == "trial":
         if job.video:
             rec = _trial_with_video(job, lstm)

@@ -32,18 +32,16 @@ def selection_seed(train_seed: int) -> int:
 
 
 def _trial(job: tuple[str, str, float, int, int]) -> tuple[str, int, bool]:
-    from bioavoid._core import Lstm
     from bioavoid.experiments import trials as T
+    from bioavoid.experiments.weights import load_lstm_cached
 
     weights, perception, rate, seed, index = job
     os.environ.setdefault("MUJOCO_GL", "egl")
     if _WORKER.get("env_key") != (perception, rate):
         _WORKER["env"] = T.make_env(camera_rate=rate, perception=perception, family="train")
         _WORKER["env_key"] = (perception, rate)
-    key = (weights, os.stat(weights).st_mtime_ns)  # a refit into the same path reloads
-    if _WORKER.get("weights") != key:
-        _WORKER["lstm"], _WORKER["weights"] = Lstm.load(weights), key
-    rec = T.run_trial(_WORKER["env"], "lstm", _WORKER["lstm"], seed=seed, index=index)
+    lstm = load_lstm_cached(weights, _WORKER)
+    rec = T.run_trial(_WORKER["env"], "lstm", lstm, seed=seed, index=index)
     return weights, index, bool(rec["success"])
 
 

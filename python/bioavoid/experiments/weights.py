@@ -3,10 +3,12 @@ them; ``bioavoid run`` reads them without training)."""
 
 from __future__ import annotations
 
+import hashlib
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
-__all__ = ["WEIGHTS_NAME", "weights_path"]
+__all__ = ["WEIGHTS_NAME", "load_lstm_cached", "weights_path"]
 
 WEIGHTS_NAME = "lstm_seed000.npz"
 
@@ -27,3 +29,16 @@ def weights_path(name: str = WEIGHTS_NAME, *, must_exist: bool = True) -> Path:
             "`bioavoid train hexapod` (see sims/hexapod/weights/README.md) or pass --weights"
         )
     return path
+
+
+def load_lstm_cached(path: str, cache: dict[str, Any]) -> Any:
+    """``Lstm.load(path)``, reusing the model in ``cache`` while the file's content
+    is the same (a worker runs many jobs; a refit written to the same path is
+    picked up, however soon after the last load)."""
+    from bioavoid._core import Lstm
+
+    with open(path, "rb") as fh:
+        digest = hashlib.sha256(fh.read()).hexdigest()
+    if cache.get("lstm_key") != (path, digest):
+        cache["lstm"], cache["lstm_key"] = Lstm.load(path), (path, digest)
+    return cache["lstm"]
