@@ -237,10 +237,11 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
     out = tmp_path / "near"
     argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
             "--iterations", "4", "--workers", "1", "--perception", "nearness", "--fits", "3",
-            "--no-progress"]  # fmt: skip
+            "--guide-trigger-m", "0.9", "--guide-release-m", "1.05", "--no-progress"]  # fmt: skip
     assert main(argv) == 0
     report = json.loads((out / "train_report.json").read_text())
     assert (report["perception"], report["teacher"]) == ("nearness", "reactive")
+    assert report["guide"] == {"trigger": 0.9, "release": 1.05}
     fits = report["lstm"]["fits"]
     assert [f["init_seed"] for f in fits] == [0, 1, 2]
     losses = [f["best_validation_loss"] for f in fits]
@@ -316,6 +317,13 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     argv = ["train", "hexapod", "--out", "x", "--teacher", "reactive", "--expert-side-bias", "1"]
     assert main(argv) == 2
     assert "--expert-side-bias" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--guide-trigger-m", "0.9"]) == 2
+    assert "--guide-trigger-m" in capsys.readouterr().err  # grey's teacher is the expert
+    argv = ["train", "hexapod", "--out", "x", "--perception", "nearness"]
+    assert main([*argv, "--guide-release-m", "-1"]) == 2
+    assert "--guide-release-m" in capsys.readouterr().err
+    assert main([*argv, "--guide-trigger-m", "1.2", "--guide-release-m", "1.0"]) == 2
+    assert "release" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2

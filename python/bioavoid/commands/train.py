@@ -157,6 +157,20 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "must beat a right one "
         "(1.0; 0 lets the geometry choose every time)",
     )
+    h.add_argument(
+        "--guide-trigger-m",
+        type=float,
+        default=None,
+        help="ReactiveGuide trigger (teacher reactive only): it turns when a hit in "
+        "either camera half is nearer than this, m from the trunk centre (0.75)",
+    )
+    h.add_argument(
+        "--guide-release-m",
+        type=float,
+        default=None,
+        help="ReactiveGuide release (teacher reactive only): it walks straight again "
+        "once both halves are clear beyond this, m (0.9)",
+    )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     h.set_defaults(func=_train_hexapod)
 
@@ -342,6 +356,25 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         side_bias = 1.0
     if not (math.isfinite(side_bias) and side_bias >= 0):
         raise CliError(f"--expert-side-bias: must be ≥ 0, got {side_bias}")
+    guide: dict[str, float] = {}
+    for flag, key, value in (
+        ("--guide-trigger-m", "trigger", args.guide_trigger_m),
+        ("--guide-release-m", "release", args.guide_release_m),
+    ):
+        if value is None:
+            continue
+        if teacher != "reactive":
+            raise CliError(f"{flag}: applies to --teacher reactive, not {teacher}")
+        if not (math.isfinite(value) and value > 0):
+            raise CliError(f"{flag}: must be > 0 m, got {value}")
+        guide[key] = value
+    if guide:
+        from bioavoid.experiments.expert import ReactiveGuide
+
+        try:
+            ReactiveGuide(**guide)
+        except ValueError as exc:
+            raise CliError(f"--guide-trigger-m/--guide-release-m: {exc}") from None
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
     except ValueError as exc:
@@ -359,7 +392,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         workers=args.workers,
         progress=not args.no_progress,
         camera_rate=camera_hz,
-        expert_kwargs={"side_bias": side_bias} if teacher == "expert" else None,
+        expert_kwargs={"side_bias": side_bias} if teacher == "expert" else guide or None,
         perception=args.perception,
         teacher=teacher,
     )
@@ -447,6 +480,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         "teacher": teacher,
         "camera_hz": camera_hz,
         "expert_side_bias": side_bias if teacher == "expert" else None,
+        "guide": guide or None,
         "samples": n,
         "trajectories": [
             {

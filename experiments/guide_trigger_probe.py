@@ -1,0 +1,54 @@
+"""Probe: does the nearness LSTM learn better from a guide that turns earlier?
+
+The shipped nearness weights learnt ``ReactiveGuide`` with trigger 0.75 m and
+release 0.9 m (fixed in the sixth session). Here the same pipeline as ``bioavoid
+train hexapod --perception nearness --fits 4 --select closed-loop`` — ten guided
+walks on training arenas 0–9, four fits on one held-out split, 20 aimed trials
+per fit on training-family arenas of trial seed 500 — runs with another trigger
+and release, and prints the selection trials only. The evaluation arenas are
+not used: this is a training-side comparison against the shipped run's 12, 11,
+8 and 11 of 20. Exploratory (≈ 7 min on 2 cores)::
+
+    MUJOCO_GL=egl python experiments/guide_trigger_probe.py TRIGGER_M RELEASE_M OUT
+
+Measured values are in ``sims/README.md`` ("The nearness perception in the package").
+"""
+
+import os
+import sys
+
+from bioavoid.experiments.collect import collect, save_trajectories
+from bioavoid.experiments.selection import closed_loop_successes, selection_seed
+from bioavoid.train import fit_lstm
+
+OPTIONS = {"hidden": 16, "iterations": 1000, "lr": 0.03, "head_activation": "sigmoid",
+           "clip_norm": 0.05, "progress": False}  # fmt: skip
+
+if __name__ == "__main__":
+    trigger, release, out = float(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
+    os.makedirs(out, exist_ok=True)
+    guide = {"trigger": trigger, "release": release}
+    walks = collect(10, 22530, seed=0, progress=False, camera_rate=5.0, perception="nearness",
+                    teacher="reactive", expert_kwargs=guide)  # fmt: skip
+    save_trajectories(os.path.join(out, "trajectories.npz"), walks)
+    dist, hits = sum(t.distance_m for t in walks), sum(t.collisions for t in walks)
+    print(f"guide {trigger:g}/{release:g} m: {dist:.1f} m, {hits} collisions", flush=True)
+    x, y = [t.inputs for t in walks], [t.targets for t in walks]
+    fits = [fit_lstm(x, y, seed=0, validation=0.2, **OPTIONS)]
+    held = sorted(set(fits[0][1].val_indices))
+    train = [k for k in range(len(x)) if k not in held]
+    for seed in range(1, 4):
+        fits.append(
+            fit_lstm(
+                [x[k] for k in train], [y[k] for k in train], seed=seed,
+                validation_data=([x[k] for k in held], [y[k] for k in held]), **OPTIONS,
+            )
+        )  # fmt: skip
+    paths = [os.path.join(out, f"fit{k}.npz") for k in range(len(fits))]
+    for path, (model, _) in zip(paths, fits, strict=True):
+        model.save(path)
+    wins = closed_loop_successes(
+        paths, perception="nearness", trials=20, seed=selection_seed(0), progress=False
+    )
+    for k, (_, h) in enumerate(fits):
+        print(f"fit {k}: best validation {float(h.val_loss.min()):.4f}, selection {wins[k]}/20")
