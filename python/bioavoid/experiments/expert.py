@@ -365,8 +365,10 @@ class ReactiveGuide(Expert):
 
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
     itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
-    nearness perception's LSTM trained on it passes 8–15/20 over four fits, the
-    shipped one 15/20 (2026-12-13).
+    nearness perception's LSTM trained on it passes 8–15/20 over four fits.
+    The shipped nearness weights were trained on it with trigger 0.9 m and
+    release 1.05 m (``--guide-trigger-m``/``--guide-release-m``): 16/20 and
+    14/20 on two sets of trial starts (2026-12-13).
     """
 
     def __init__(

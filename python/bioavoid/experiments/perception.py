@@ -13,8 +13,9 @@
   and sway removed, so the excitation comes mostly from what the robot walks
   towards (near edges change by many grey levels, far ones by a few).
   Measured in ``sims/README.md`` ("The nearness perception in the package": the
-  shipped weights pass 15/20 trials at seed 0 and 12/20 at seed 1, four fits
-  8–15/20, against 0–4/20 for the seed's controllers on every ``grey`` variant
+  shipped weights pass 16/20 trials at seed 0 and 14/20 at seed 1 and crawl
+  with 4.3 and 5.0 collisions per 100 m; with an earlier guide four fits gave
+  8–15/20; the seed's controllers give 0–4/20 on every ``grey`` variant
   measured).
 
 Both give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
