@@ -34,7 +34,7 @@ import sys
 import numpy as np
 from bioavoid.experiments.collect import load_trajectories, run_expert, save_trajectories
 from bioavoid.experiments.selection import closed_loop_successes, selection_seed
-from bioavoid.train import fit_lstm
+from bioavoid.train import fit_candidates
 
 BETA = 0.5
 ARENAS = range(100, 110)
@@ -73,16 +73,8 @@ if __name__ == "__main__":
     )
     walks += extra
     x, y = [t.inputs for t in walks], [t.targets for t in walks]
-    fits = [fit_lstm(x, y, seed=0, validation=0.2, **OPTIONS)]
+    fits = fit_candidates(x, y, fits=4, seed=0, validation=0.2, **OPTIONS)
     held = sorted(set(fits[0][1].val_indices))
-    train = [k for k in range(len(x)) if k not in held]
-    for seed in range(1, 4):
-        fits.append(
-            fit_lstm(
-                [x[k] for k in train], [y[k] for k in train], seed=seed,
-                validation_data=([x[k] for k in held], [y[k] for k in held]), **OPTIONS,
-            )
-        )  # fmt: skip
     paths = []
     for k, (model, _) in enumerate(fits):
         paths.append(os.path.join(out, f"fit{k}.npz"))

@@ -19,7 +19,7 @@ import sys
 
 from bioavoid.experiments.collect import collect, save_trajectories
 from bioavoid.experiments.selection import closed_loop_successes, selection_seed
-from bioavoid.train import fit_lstm
+from bioavoid.train import fit_candidates
 
 OPTIONS = {"hidden": 16, "iterations": 1000, "lr": 0.03, "head_activation": "sigmoid",
            "clip_norm": 0.05, "progress": False}  # fmt: skip
@@ -34,16 +34,7 @@ if __name__ == "__main__":
     dist, hits = sum(t.distance_m for t in walks), sum(t.collisions for t in walks)
     print(f"guide {trigger:g}/{release:g} m: {dist:.1f} m, {hits} collisions", flush=True)
     x, y = [t.inputs for t in walks], [t.targets for t in walks]
-    fits = [fit_lstm(x, y, seed=0, validation=0.2, **OPTIONS)]
-    held = sorted(set(fits[0][1].val_indices))
-    train = [k for k in range(len(x)) if k not in held]
-    for seed in range(1, 4):
-        fits.append(
-            fit_lstm(
-                [x[k] for k in train], [y[k] for k in train], seed=seed,
-                validation_data=([x[k] for k in held], [y[k] for k in held]), **OPTIONS,
-            )
-        )  # fmt: skip
+    fits = fit_candidates(x, y, fits=4, seed=0, validation=0.2, **OPTIONS)
     paths = [os.path.join(out, f"fit{k}.npz") for k in range(len(fits))]
     for path, (model, _) in zip(paths, fits, strict=True):
         model.save(path)

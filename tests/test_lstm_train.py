@@ -261,3 +261,27 @@ def test_history_reads_as_the_loss_per_iteration() -> None:
     assert len(history) == 5 and history[0] == float(history.loss[0])
     np.testing.assert_array_equal(np.asarray(history), history.loss)
     assert list(history) == [float(v) for v in history.loss]
+
+
+def test_fit_candidates_share_the_split_and_fit_zero_is_the_plain_fit() -> None:
+    from bioavoid.train import fit_candidates
+
+    xs, ts = leaky_integral_task([40] * 5, seed=3)
+    opts = {"hidden": 4, "iterations": 5, "lr": 0.01, "progress": False}
+    fits = fit_candidates(xs, ts, fits=3, seed=2, validation=0.4, **opts)
+    _, plain = fit_lstm(xs, ts, seed=2, validation=0.4, **opts)
+    assert len(fits) == 3
+    np.testing.assert_array_equal(fits[0][1].loss, plain.loss)  # fit 0 is the plain call
+    held = fits[0][1].val_indices
+    assert len(held) == 2
+    for model, history in fits:
+        # Each kept model's loss on fit 0's held-out sequences is close to its
+        # best validation loss (within 1 %; measured 0.04 % apart): all were
+        # validated on the same split.
+        mse = np.mean(np.concatenate([(model.forward(xs[k]) - ts[k]) ** 2 for k in held]).ravel())
+        assert mse == pytest.approx(float(history.val_loss.min()), rel=1e-2)
+    assert fits[1][1].loss[0] != plain.loss[0]  # other initial weights
+    with pytest.raises(ValueError, match="fits"):
+        fit_candidates(xs, ts, fits=0, **opts)
+    with pytest.raises(ValueError, match="validation"):
+        fit_candidates(xs, ts, fits=2, validation=0.0, **opts)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -17,7 +18,7 @@ from tqdm.auto import tqdm
 
 from bioavoid._core import Lstm
 
-__all__ = ["TrainingHistory", "adam_step", "fit_lstm", "leaky_integral_task"]
+__all__ = ["TrainingHistory", "adam_step", "fit_candidates", "fit_lstm", "leaky_integral_task"]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -265,3 +266,38 @@ def leaky_integral_task(
         inputs.append(u)
         targets.append((e + 0.5)[:, None])
     return inputs, targets
+
+
+def fit_candidates(
+    inputs: Sequence[npt.ArrayLike],
+    targets: Sequence[npt.ArrayLike],
+    *,
+    fits: int,
+    seed: int = 0,
+    validation: float = 0.2,
+    **options: Any,
+) -> list[tuple[Lstm, TrainingHistory]]:
+    """``fits`` networks on the same sequences and the same held-out split, to
+    choose among (``bioavoid train hexapod --fits``). Fit 0 is the plain
+    ``fit_lstm(inputs, targets, seed=seed, validation=validation, **options)``
+    (its seed draws the initial weights and the split); fit k ≥ 1 starts from
+    seed ``seed + k`` and is validated on fit 0's held-out sequences, so their
+    validation losses compare."""
+    if int(fits) != fits or fits < 1:
+        raise ValueError(f"fits: must be a positive integer, got {fits}")
+    if fits > 1 and not validation > 0:
+        raise ValueError("validation: choosing among fits needs a held-out split (> 0)")
+    out = [fit_lstm(inputs, targets, seed=seed, validation=validation, **options)]
+    held = sorted(set(out[0][1].val_indices))
+    train = [k for k in range(len(inputs)) if k not in set(held)]
+    for extra in range(1, fits):
+        out.append(
+            fit_lstm(
+                [inputs[k] for k in train],
+                [targets[k] for k in train],
+                seed=seed + extra,
+                validation_data=([inputs[k] for k in held], [targets[k] for k in held]),
+                **options,
+            )
+        )
+    return out

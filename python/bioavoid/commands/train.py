@@ -312,7 +312,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     import time
 
     from bioavoid.experiments.collect import arena_seeds, collect, save_trajectories
-    from bioavoid.train import fit_lstm
+    from bioavoid.train import fit_candidates
 
     for name, val, low in (
         ("--trajectories", args.trajectories, 1),
@@ -409,25 +409,11 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         "progress": not args.no_progress,
     }
     try:
-        # Fit 0 is the plain call (seed draws the initial weights and the split).
-        fits = [fit_lstm(inputs, targets, seed=args.seed, validation=args.validation,
-                         **fit_options)]  # fmt: skip
+        fits = fit_candidates(
+            inputs, targets, fits=args.fits, seed=args.seed, validation=args.validation,
+            **fit_options,
+        )  # fmt: skip
         held = set(fits[0][1].val_indices)
-        train_k = [k for k in range(len(trajs)) if k not in held]
-        for extra in range(1, args.fits):
-            # Same held-out walks for every fit, so their validation losses compare.
-            fits.append(
-                fit_lstm(
-                    [inputs[k] for k in train_k],
-                    [targets[k] for k in train_k],
-                    seed=args.seed + extra,
-                    validation_data=(
-                        [inputs[k] for k in sorted(held)],
-                        [targets[k] for k in sorted(held)],
-                    ),
-                    **fit_options,
-                )
-            )
     except (ValueError, TypeError, FloatingPointError) as exc:
         raise CliError(str(exc)) from None
     scores = [
