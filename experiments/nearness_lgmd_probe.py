@@ -5,7 +5,7 @@ Not seed 000's perception — an extension in the direction of its related work
 obstacle detector when what they difference is how near things are rather than
 how bright. The forward camera renders depth d (m) and the floor is removed (as a
 depth camera's ground-plane fit would), and the frame the LGMD gets is
-255 · min(1, NEAR_M / d) with NEAR_M = 0.25 m (floor pixels 0): near edges jump
+255 · min(1, NEAR_M / d) with NEAR_M = H.NEARNESS_RANGE_M m (floor pixels 0): near edges jump
 by a hundred grey levels, far ones by a few. Everything else is as in
 ``experiments/reactive_teacher_probe.py``: ``ReactiveGuide`` guides 10 walks on
 training arenas, the 2-16-1 LSTM learns its e from the two LGMD outputs, and the
@@ -24,7 +24,7 @@ import sys
 import numpy as np
 from bioavoid.envs import hexapod as H
 
-NEAR_M = 0.25
+NEAR_M = H.NEARNESS_RANGE_M
 MODE = sys.argv[1] if len(sys.argv) > 1 else "lstm"
 
 
@@ -41,11 +41,17 @@ def depth_and_geoms(env: H.HexapodArenaEnv) -> tuple[np.ndarray, np.ndarray]:
     return depth, geoms
 
 
+_observe = H.HexapodArenaEnv._observe
+
+
 def _nearness_observe(self: H.HexapodArenaEnv) -> np.ndarray:
-    depth, seg = depth_and_geoms(self)
-    near = np.minimum(1.0, NEAR_M / np.maximum(depth, 1e-6))
-    near[(seg == self.model.geom("floor").id) | (seg < 0)] = 0.0
-    return np.rint(255.0 * near).astype(np.uint8)
+    """The env's own ``camera="nearness"`` frame (NEAR_M is its NEARNESS_RANGE_M),
+    whatever camera the env was built with."""
+    camera, self.camera = self.camera, "nearness"
+    try:
+        return _observe(self)
+    finally:
+        self.camera = camera
 
 
 def patch() -> None:

@@ -28,7 +28,6 @@ Exploratory (not a test)::
 Measured values are in ``sims/README.md`` ("What the LGMD outputs encode").
 """
 
-import math
 import multiprocessing as mp
 import os
 import sys
@@ -40,28 +39,12 @@ TRIGGER_M, RELEASE_M, MARGIN_M = 0.75, 0.9, 0.1
 MODE = sys.argv[1] if len(sys.argv) > 1 else "guide"
 
 
-class ReactiveGuide(X.Expert):
-    def __init__(self, **_: object) -> None:
-        super().__init__(n_rays=37, fan_deg=39.0)
-        self.left = self.angles > math.radians(2.9)
-        self.right = self.angles < -math.radians(2.9)
+class ReactiveGuide(X.ReactiveGuide):
+    """The package's guide with this module's distances, read when it is built (a
+    caller may change them first; expert keyword arguments are ignored)."""
 
-    def step(self, env, dt=None):  # type: ignore[override]
-        raw = getattr(env, "unwrapped", env)
-        dist, _ = self.scan(raw.model, raw.data)
-        d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
-        self.last_clearance = min(d_left, d_right)
-        if self._turn == 0:
-            if min(d_left, d_right) >= TRIGGER_M:
-                self.last_error = 0.0
-                return 0.0
-            self._turn = -1 if d_right < d_left - MARGIN_M else +1  # +1: right
-        elif min(d_left, d_right) >= RELEASE_M:
-            self._turn = 0
-            self.last_error = 0.0
-            return 0.0
-        self.last_error = 0.5 * self._turn
-        return self.last_error
+    def __init__(self, **_: object) -> None:
+        super().__init__(trigger=TRIGGER_M, release=RELEASE_M, margin=MARGIN_M)
 
 
 def _patch() -> None:

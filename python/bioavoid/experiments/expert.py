@@ -383,9 +383,11 @@ class ReactiveGuide(Expert):
     ) -> None:
         if not (math.isfinite(fan_deg) and 0 < fan_deg <= 180):
             raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
-        for name, val in (("trigger", trigger), ("release", release), ("margin", margin)):
+        for name, val in (("trigger", trigger), ("release", release)):
             if not (math.isfinite(val) and val >= 0):
                 raise ValueError(f"{name}: must be a finite number ≥ 0, got {val}")
+        if math.isnan(margin) or margin < 0:  # inf: it always turns right
+            raise ValueError(f"margin: must be ≥ 0 (inf: always right), got {margin}")
         if release < trigger:
             raise ValueError(f"release: must be ≥ trigger ({trigger}), got {release}")
         if not (math.isfinite(inner_deg) and 0 <= inner_deg < fan_deg):
