@@ -11,6 +11,9 @@ not used: this is a training-side comparison against the shipped run's 12, 11,
 
     MUJOCO_GL=egl python experiments/guide_trigger_probe.py TRIGGER_M RELEASE_M OUT
 
+``GUIDE_RAYS=79`` sets the guide's ray count, ``GUIDE_SEE_CENTRE=1`` lets the
+rays within ±2.9° of straight ahead trigger it (``ReactiveGuide(blind_centre=False)``).
+
 Measured values are in ``sims/README.md`` ("The nearness perception in the package").
 """
 
@@ -27,7 +30,11 @@ OPTIONS = {"hidden": 16, "iterations": 1000, "lr": 0.03, "head_activation": "sig
 if __name__ == "__main__":
     trigger, release, out = float(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
     os.makedirs(out, exist_ok=True)
-    guide = {"trigger": trigger, "release": release}
+    guide: dict = {"trigger": trigger, "release": release}
+    if "GUIDE_RAYS" in os.environ:  # ray count of the guide's fan (37)
+        guide["n_rays"] = int(os.environ["GUIDE_RAYS"])
+    if os.environ.get("GUIDE_SEE_CENTRE") == "1":  # the centre rays trigger too
+        guide["blind_centre"] = False
     walks = collect(10, 22530, seed=0, progress=False, camera_rate=5.0, perception="nearness",
                     teacher="reactive", expert_kwargs=guide)  # fmt: skip
     save_trajectories(os.path.join(out, "trajectories.npz"), walks)

@@ -39,7 +39,9 @@ class _Scene:
 
     frame_dt = 0.05
 
-    def __init__(self, boxes: list[tuple[float, float]]) -> None:
+    def __init__(
+        self, boxes: list[tuple[float, float]], posts: list[tuple[float, float]] = ()
+    ) -> None:
         spec = mujoco.MjSpec.from_file(str(hexapod_xml_path()))
         floor = spec.worldbody.add_geom()
         floor.name = "floor"
@@ -52,6 +54,13 @@ class _Scene:
             g.type = mujoco.mjtGeom.mjGEOM_BOX
             g.pos = [x, y, 0.15]
             g.size = [0.12, 0.12, 0.15]
+            g.contype, g.conaffinity = 1, 2
+        for k, (x, y) in enumerate(posts):  # a table leg: 2 cm radius
+            g = spec.worldbody.add_geom()
+            g.name = f"post{k}"
+            g.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+            g.pos = [x, y, 0.3]
+            g.size = [0.02, 0.3, 0]
             g.contype, g.conaffinity = 1, 2
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
@@ -118,6 +127,20 @@ def test_reactive_guide_turns_away_from_the_nearer_half_and_holds_until_clear() 
             ReactiveGuide(**bad)
     assert isinstance(make_teacher("reactive"), ReactiveGuide)
     assert type(make_teacher("expert", side_bias=1.0)) is Expert
+
+
+def test_reactive_guide_blind_centre_misses_a_table_leg_dead_ahead() -> None:
+    # A 2 cm post 0.6 m straight ahead lies between the nearest rays of the two
+    # halves (±3.25° with 37 rays): the default guide walks on; seeing the centre
+    # rays, it turns (right: a tie). A post off to the left is seen either way.
+    ahead = _Scene([], posts=[(0.6, 0.0)])
+    assert ReactiveGuide().step(ahead) == 0.0
+    guide = ReactiveGuide(blind_centre=False)
+    assert guide.step(ahead) == 0.5
+    assert guide.last_clearance == pytest.approx(0.58, abs=0.01)
+    assert ReactiveGuide(blind_centre=False, n_rays=79).step(ahead) == 0.5
+    left = _Scene([], posts=[(0.6, 0.15)])
+    assert ReactiveGuide().step(left) == ReactiveGuide(blind_centre=False).step(left) == 0.5
     with pytest.raises(ValueError, match="teacher"):
         make_teacher("human")
 
@@ -324,6 +347,10 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     assert "--guide-release-m" in capsys.readouterr().err
     assert main([*argv, "--guide-trigger-m", "1.2", "--guide-release-m", "1.0"]) == 2
     assert "release" in capsys.readouterr().err
+    assert main([*argv, "--guide-rays", "2"]) == 2
+    assert "--guide-rays" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--guide-see-centre"]) == 2
+    assert "--guide-see-centre" in capsys.readouterr().err  # the expert has no such option
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2

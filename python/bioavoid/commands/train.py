@@ -171,6 +171,19 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="ReactiveGuide release (teacher reactive only): it walks straight again "
         "once both halves are clear beyond this, m (0.9)",
     )
+    h.add_argument(
+        "--guide-rays",
+        type=int,
+        default=None,
+        help="ReactiveGuide rays over the camera's ±39° (teacher reactive only; 37)",
+    )
+    h.add_argument(
+        "--guide-see-centre",
+        action="store_true",
+        help="ReactiveGuide also triggers on the rays within ±2.9° of straight ahead "
+        "(teacher reactive only; by default they count for neither half, so a thin "
+        "table leg dead ahead goes unseen)",
+    )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     h.set_defaults(func=_train_hexapod)
 
@@ -356,17 +369,21 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         side_bias = 1.0
     if not (math.isfinite(side_bias) and side_bias >= 0):
         raise CliError(f"--expert-side-bias: must be ≥ 0, got {side_bias}")
-    guide: dict[str, float] = {}
+    guide: dict[str, Any] = {}
     for flag, key, value in (
         ("--guide-trigger-m", "trigger", args.guide_trigger_m),
         ("--guide-release-m", "release", args.guide_release_m),
+        ("--guide-rays", "n_rays", args.guide_rays),
+        ("--guide-see-centre", "blind_centre", False if args.guide_see_centre else None),
     ):
         if value is None:
             continue
         if teacher != "reactive":
             raise CliError(f"{flag}: applies to --teacher reactive, not {teacher}")
-        if not (math.isfinite(value) and value > 0):
+        if key in ("trigger", "release") and not (math.isfinite(value) and value > 0):
             raise CliError(f"{flag}: must be > 0 m, got {value}")
+        if key == "n_rays" and value < 3:
+            raise CliError(f"{flag}: need at least 3 rays, got {value}")
         guide[key] = value
     if guide:
         from bioavoid.experiments.expert import ReactiveGuide

@@ -363,12 +363,22 @@ class ReactiveGuide(Expert):
     from that camera could learn to imitate. (:class:`Expert` remembers obstacles
     that have left the field and plans 4 s ahead, which the LSTM cannot see.)
 
+    ``blind_centre`` (default True, as the guide was first written): the rays
+    within ±``inner_deg`` of straight ahead count for neither half, so they never
+    trigger a turn, and with 37 rays a table leg dead ahead slips between the two
+    halves' nearest rays (±3.25°) until the trunk hits it. With
+    ``blind_centre=False`` every ray of the fan triggers and releases; the side
+    still comes from the two halves. On 40 aimed trials of training-family
+    arenas (trial seed 500, trigger 0.9 m), the guide by itself passes 33/40 as
+    first written and 37/40 with ``blind_centre=False, n_rays=79`` (2026-12-13).
+
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
     itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
     nearness perception's LSTM trained on it passes 8–15/20 over four fits.
-    The shipped nearness weights were trained on it with trigger 0.9 m and
-    release 1.05 m (``--guide-trigger-m``/``--guide-release-m``): 16/20 and
-    14/20 on two sets of trial starts (2026-12-13).
+    The shipped nearness weights were trained on it with trigger 0.9 m, release
+    1.05 m, 79 rays and ``blind_centre=False`` (``--guide-trigger-m``,
+    ``--guide-release-m``, ``--guide-rays``, ``--guide-see-centre``): 16/20 and
+    19/20 on two sets of trial starts (2026-12-13).
     """
 
     def __init__(
@@ -380,6 +390,7 @@ class ReactiveGuide(Expert):
         fan_deg: float = 39.0,
         n_rays: int = 37,
         inner_deg: float = 2.9,
+        blind_centre: bool = True,
     ) -> None:
         if not (math.isfinite(fan_deg) and 0 < fan_deg <= 180):
             raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
@@ -394,6 +405,7 @@ class ReactiveGuide(Expert):
             raise ValueError(f"inner_deg: expected 0 ≤ inner_deg < fan_deg, got {inner_deg}")
         super().__init__(n_rays=n_rays, fan_deg=fan_deg)  # its ray caster, not its planner
         self.guide_trigger, self.guide_release, self.margin = trigger, release, margin
+        self.blind_centre = bool(blind_centre)
         self.left = self.angles > math.radians(inner_deg)
         self.right = self.angles < -math.radians(inner_deg)
 
@@ -405,7 +417,9 @@ class ReactiveGuide(Expert):
             raise TypeError("env: expected a HexapodArenaEnv (with .model and .data)")
         dist, _ = self.scan(model, data)
         d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
-        self.last_clearance = min(d_left, d_right)
+        # With blind_centre the rays within ±inner_deg count for neither half and so
+        # never trigger: a table leg dead ahead goes unseen until the trunk hits it.
+        self.last_clearance = min(d_left, d_right) if self.blind_centre else float(np.min(dist))
         if self._turn == 0:
             if self.last_clearance >= self.guide_trigger:
                 self.last_error = 0.0

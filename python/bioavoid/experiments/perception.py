@@ -12,11 +12,11 @@
   Eqs. (1)–(8) then difference how *near* things are, with the robot's own turning
   and sway removed, so the excitation comes mostly from what the robot walks
   towards (near edges change by many grey levels, far ones by a few).
-  Measured in ``sims/README.md`` ("The nearness perception in the package": the
-  shipped weights pass 16/20 trials at seed 0 and 14/20 at seed 1 and crawl
-  with 4.3 and 5.0 collisions per 100 m; with an earlier guide four fits gave
-  8–15/20; the seed's controllers give 0–4/20 on every ``grey`` variant
-  measured).
+  Measured in ``sims/README.md`` ("The nearness perception in the package" and
+  "A guide that sees straight ahead": the shipped weights pass 16/20 trials at
+  seed 0 and 19/20 at seed 1 and crawl with 2.1 and 0.7 collisions per 100 m;
+  with earlier guides fits gave 8–16/20; the seed's controllers give 0–4/20 on
+  every ``grey`` variant measured).
 
 Both give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
 the 2-16-1 LSTM and the trial runner are the same for both; each perception has
