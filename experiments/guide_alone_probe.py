@@ -10,7 +10,8 @@ outcome, path, nearest obstacle)::
     MUJOCO_GL=egl python experiments/guide_alone_probe.py TRIGGER_M RELEASE_M [TRIALS]
 
 ``GUIDE_RAYS=79`` sets the ray count (37), ``GUIDE_SEE_CENTRE=1`` gives
-``blind_centre=False``, ``GUIDE_REVERSE=1`` adds a rule tried once and dropped:
+``blind_centre=False``, ``GUIDE_TURN_E=0.3`` turns at that |e| instead of 0.5
+(gentler), ``GUIDE_REVERSE=1`` adds a rule tried once and dropped:
 while turning, reverse when the half turned towards is nearer than the other by
 the margin and nearer than the trigger. ≈ 45 s per 20 trials on 2 cores.
 Measured values are in ``sims/README.md`` ("A guide that sees straight ahead").
@@ -24,6 +25,8 @@ import numpy as np
 
 TRIGGER_M, RELEASE_M = float(sys.argv[1]), float(sys.argv[2])
 TRIALS = int(sys.argv[3]) if len(sys.argv) > 3 else 40
+# GUIDE_TURN_E=0.3: the guide's |e| while turning (0.5, the tightest turn, Φ = 100 mm).
+TURN_SCALE = float(os.environ.get("GUIDE_TURN_E", "0.5")) / 0.5
 
 
 def _guide_class():
@@ -42,7 +45,8 @@ def _guide_class():
 
         def step(self, env, dt=None):  # type: ignore[no-untyped-def]
             turn_before = self._turn
-            e = super().step(env, dt)
+            e = super().step(env, dt) * TURN_SCALE
+            self.last_error = e
             if not (reverse and turn_before != 0 and self._turn == turn_before):
                 return e
             raw = env.unwrapped
@@ -51,7 +55,7 @@ def _guide_class():
             towards, away = (d_right, d_left) if self._turn > 0 else (d_left, d_right)
             if min(d_left, d_right) < self.guide_trigger and towards < away - self.margin:
                 self._turn = -self._turn
-                self.last_error = 0.5 * self._turn
+                self.last_error = 0.5 * TURN_SCALE * self._turn
             return self.last_error
 
     return X, Guide
