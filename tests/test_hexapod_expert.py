@@ -131,7 +131,7 @@ def test_reactive_guide_turns_away_from_the_nearer_half_and_holds_until_clear() 
 
 def test_reactive_guide_blind_centre_misses_a_table_leg_dead_ahead() -> None:
     # A 2 cm post 0.6 m straight ahead lies between the nearest rays of the two
-    # halves (±3.25° with 37 rays): the default guide walks on; seeing the centre
+    # halves (±4.33° with 37 rays): the default guide walks on; seeing the centre
     # rays, it turns (right: a tie). A post off to the left is seen either way.
     ahead = _Scene([], posts=[(0.6, 0.0)])
     assert ReactiveGuide().step(ahead) == 0.0

@@ -366,7 +366,7 @@ class ReactiveGuide(Expert):
     ``blind_centre`` (default True, as the guide was first written): the rays
     within ±``inner_deg`` of straight ahead count for neither half, so they never
     trigger a turn, and with 37 rays a table leg dead ahead slips between the two
-    halves' nearest rays (±3.25°) until the trunk hits it. With
+    halves' nearest rays (±4.33°) until the trunk hits it. With
     ``blind_centre=False`` every ray of the fan triggers and releases; the side
     still comes from the two halves. On 40 aimed trials of training-family
     arenas (trial seed 500, trigger 0.9 m), the guide by itself passes 33/40 as
