@@ -26,7 +26,10 @@ import numpy as np
 TRIGGER_M, RELEASE_M = float(sys.argv[1]), float(sys.argv[2])
 TRIALS = int(sys.argv[3]) if len(sys.argv) > 3 else 40
 # GUIDE_TURN_E=0.3: the guide's |e| while turning (0.5, the tightest turn, Φ = 100 mm).
-TURN_SCALE = float(os.environ.get("GUIDE_TURN_E", "0.5")) / 0.5
+TURN_E = float(os.environ.get("GUIDE_TURN_E", "0.5"))
+if not 0.2 <= TURN_E <= 0.5:  # below 0.2 eq. (9) walks straight; 0.5 is the tightest turn
+    sys.exit(f"GUIDE_TURN_E: expected 0.2 ≤ |e| ≤ 0.5, got {TURN_E}")
+TURN_SCALE = TURN_E / 0.5
 
 
 def _guide_class():

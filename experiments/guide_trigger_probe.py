@@ -1,20 +1,22 @@
-"""Probe: does the nearness LSTM learn better from a guide that turns earlier?
+"""Probe: does the nearness LSTM learn better from a guide with other settings?
 
-The shipped nearness weights learnt ``ReactiveGuide`` with trigger 0.75 m and
-release 0.9 m (fixed in the sixth session). Here the same pipeline as ``bioavoid
-train hexapod --perception nearness --fits 4 --select closed-loop`` — ten guided
-walks on training arenas 0–9, four fits on one held-out split, 20 aimed trials
-per fit on training-family arenas of trial seed 500 — runs with another trigger
-and release, and prints the selection trials only. The evaluation arenas are
-not used: this is a training-side comparison against the shipped run's 12, 11,
-8 and 11 of 20. Exploratory (≈ 7 min on 2 cores)::
+The same pipeline as ``bioavoid train hexapod --perception nearness --fits 4
+--select closed-loop`` — ten guided walks on training arenas 0–9, four fits on one
+held-out split, 20 aimed trials per fit on training-family arenas of trial seed
+500 — runs with the given trigger and release (and the guide options below), and
+prints the selection trials only. The evaluation arenas are not used: a
+training-side comparison. The guide's first distances (0.75 m / 0.9 m) gave 12,
+11, 8 and 11 of 20; 0.9 / 1.05 m gave 16, 15, 14, 17 (the seventh session's
+shipped weights). Exploratory (≈ 7 min on 2 cores)::
 
     MUJOCO_GL=egl python experiments/guide_trigger_probe.py TRIGGER_M RELEASE_M OUT
 
 ``GUIDE_RAYS=79`` sets the guide's ray count, ``GUIDE_SEE_CENTRE=1`` lets the
-rays within ±2.9° of straight ahead trigger it (``ReactiveGuide(blind_centre=False)``).
+rays within ±2.9° of straight ahead trigger it (``ReactiveGuide(blind_centre=False)``;
+with both, 0.9 / 1.05 m gives the shipped weights' walks and fits).
 
-Measured values are in ``sims/README.md`` ("The nearness perception in the package").
+Measured values are in ``sims/README.md`` ("The nearness perception in the
+package" and "A guide that sees straight ahead").
 """
 
 import os

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +41,7 @@ class _Scene:
     frame_dt = 0.05
 
     def __init__(
-        self, boxes: list[tuple[float, float]], posts: list[tuple[float, float]] = ()
+        self, boxes: list[tuple[float, float]], posts: Sequence[tuple[float, float]] = ()
     ) -> None:
         spec = mujoco.MjSpec.from_file(str(hexapod_xml_path()))
         floor = spec.worldbody.add_geom()
@@ -127,6 +128,8 @@ def test_reactive_guide_turns_away_from_the_nearer_half_and_holds_until_clear() 
             ReactiveGuide(**bad)
     assert isinstance(make_teacher("reactive"), ReactiveGuide)
     assert type(make_teacher("expert", side_bias=1.0)) is Expert
+    with pytest.raises(ValueError, match="teacher"):
+        make_teacher("human")
 
 
 def test_reactive_guide_blind_centre_misses_a_table_leg_dead_ahead() -> None:
@@ -138,11 +141,12 @@ def test_reactive_guide_blind_centre_misses_a_table_leg_dead_ahead() -> None:
     guide = ReactiveGuide(blind_centre=False)
     assert guide.step(ahead) == 0.5
     assert guide.last_clearance == pytest.approx(0.58, abs=0.01)
+    assert guide.step(ahead) == 0.5  # the centre rays hold the turn too (not released)
     assert ReactiveGuide(blind_centre=False, n_rays=79).step(ahead) == 0.5
     left = _Scene([], posts=[(0.6, 0.15)])
     assert ReactiveGuide().step(left) == ReactiveGuide(blind_centre=False).step(left) == 0.5
-    with pytest.raises(ValueError, match="teacher"):
-        make_teacher("human")
+    settings = ReactiveGuide(blind_centre=False, n_rays=79).settings()
+    assert (settings["blind_centre"], settings["n_rays"], settings["trigger"]) == (False, 79, 0.75)
 
 
 def test_expert_sees_the_box_with_its_rays() -> None:
@@ -260,11 +264,14 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
     out = tmp_path / "near"
     argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
             "--iterations", "4", "--workers", "1", "--perception", "nearness", "--fits", "3",
-            "--guide-trigger-m", "0.9", "--guide-release-m", "1.05", "--no-progress"]  # fmt: skip
+            "--guide-trigger-m", "0.9", "--guide-release-m", "1.05", "--guide-rays", "41",
+            "--guide-see-centre", "--no-progress"]  # fmt: skip
     assert main(argv) == 0
     report = json.loads((out / "train_report.json").read_text())
     assert (report["perception"], report["teacher"]) == ("nearness", "reactive")
-    assert report["guide"] == {"trigger": 0.9, "release": 1.05}
+    guide = report["guide"]  # every setting of the guide the walks were collected with
+    assert (guide["trigger"], guide["release"], guide["margin"]) == (0.9, 1.05, 0.1)
+    assert (guide["n_rays"], guide["blind_centre"], guide["inner_deg"]) == (41, False, 2.9)
     fits = report["lstm"]["fits"]
     assert [f["init_seed"] for f in fits] == [0, 1, 2]
     losses = [f["best_validation_loss"] for f in fits]

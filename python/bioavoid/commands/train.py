@@ -370,6 +370,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     if not (math.isfinite(side_bias) and side_bias >= 0):
         raise CliError(f"--expert-side-bias: must be ≥ 0, got {side_bias}")
     guide: dict[str, Any] = {}
+    guide_flags: list[str] = []
     for flag, key, value in (
         ("--guide-trigger-m", "trigger", args.guide_trigger_m),
         ("--guide-release-m", "release", args.guide_release_m),
@@ -385,13 +386,16 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         if key == "n_rays" and value < 3:
             raise CliError(f"{flag}: need at least 3 rays, got {value}")
         guide[key] = value
-    if guide:
+        guide_flags.append(flag)
+    guide_used: dict[str, Any] | None = None  # every setting of the guide, for the report
+    if teacher == "reactive":
         from bioavoid.experiments.expert import ReactiveGuide
 
         try:
-            ReactiveGuide(**guide)
-        except ValueError as exc:
-            raise CliError(f"--guide-trigger-m/--guide-release-m: {exc}") from None
+            made = ReactiveGuide(**guide)
+        except (ValueError, TypeError) as exc:
+            raise CliError(f"{'/'.join(guide_flags)}: {exc}") from None
+        guide_used = made.settings()
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
     except ValueError as exc:
@@ -483,7 +487,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         "teacher": teacher,
         "camera_hz": camera_hz,
         "expert_side_bias": side_bias if teacher == "expert" else None,
-        "guide": guide or None,
+        "guide": guide_used,
         "samples": n,
         "trajectories": [
             {

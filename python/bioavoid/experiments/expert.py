@@ -353,8 +353,9 @@ class ReactiveGuide(Expert):
     """A teacher that steers only from what lies in the forward camera's field.
 
     The nearest ray hit (the expert's ray caster, 0.06 m up, from 0.34 m out) in
-    each camera half, +3…+39° (left) and −39…−3° (right), ``n_rays`` = 37 over the
-    camera's ±39°. When either is nearer than ``trigger`` (0.75 m, trunk centre)
+    each camera half, the rays beyond ``inner_deg`` = 2.9° on either side of
+    straight ahead (with ``n_rays`` = 37 over the camera's ±39°: +4.33…+39° left,
+    −39…−4.33° right). When either is nearer than ``trigger`` (0.75 m, trunk centre)
     it turns at the tightest turn (e = ±0.5) away from the nearer half, to the
     right when the two are within ``margin`` (0.1 m) of each other (a guide with a
     habit, like :class:`Expert`'s ``side_bias``), and keeps that direction until
@@ -366,9 +367,10 @@ class ReactiveGuide(Expert):
     ``blind_centre`` (default True, as the guide was first written): the rays
     within ±``inner_deg`` of straight ahead count for neither half, so they never
     trigger a turn, and with 37 rays a table leg dead ahead slips between the two
-    halves' nearest rays (±4.33°) until the trunk hits it. With
-    ``blind_centre=False`` every ray of the fan triggers and releases; the side
-    still comes from the two halves. On 40 aimed trials of training-family
+    halves' nearest rays (±4.33°) until the camera mount at the trunk's front
+    hits it. With ``blind_centre=False`` every ray of the fan triggers and
+    releases; the side still comes from the two halves, so an obstacle only the
+    centre rays see is a tie, and the guide turns right. On 40 aimed trials of training-family
     arenas (trial seed 500, trigger 0.9 m), the guide by itself passes 33/40 as
     first written and 37/40 with ``blind_centre=False, n_rays=79`` (2026-12-13).
 
@@ -406,8 +408,21 @@ class ReactiveGuide(Expert):
         super().__init__(n_rays=n_rays, fan_deg=fan_deg)  # its ray caster, not its planner
         self.guide_trigger, self.guide_release, self.margin = trigger, release, margin
         self.blind_centre = bool(blind_centre)
+        self.fan_deg, self.inner_deg = float(fan_deg), float(inner_deg)
         self.left = self.angles > math.radians(inner_deg)
         self.right = self.angles < -math.radians(inner_deg)
+
+    def settings(self) -> dict[str, Any]:
+        """Every option this guide was built with (for reports)."""
+        return {
+            "trigger": self.guide_trigger,
+            "release": self.guide_release,
+            "margin": self.margin,
+            "fan_deg": self.fan_deg,
+            "n_rays": len(self.angles),
+            "inner_deg": self.inner_deg,
+            "blind_centre": self.blind_centre,
+        }
 
     def step(self, env: Any, dt: float | None = None) -> float:
         """e ∈ {−0.5, 0, 0.5} for the env's current state (privileged ray casts)."""
@@ -418,7 +433,7 @@ class ReactiveGuide(Expert):
         dist, _ = self.scan(model, data)
         d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
         # With blind_centre the rays within ±inner_deg count for neither half and so
-        # never trigger: a table leg dead ahead goes unseen until the trunk hits it.
+        # never trigger: a table leg dead ahead goes unseen until the robot hits it.
         self.last_clearance = min(d_left, d_right) if self.blind_centre else float(np.min(dist))
         if self._turn == 0:
             if self.last_clearance >= self.guide_trigger:
