@@ -36,7 +36,8 @@ from bioavoid.experiments.weights import weights_path  # noqa: E402
 
 
 class _Scene:
-    """The robot standing at the origin facing +x, with boxes at given places."""
+    """The robot standing at the origin facing +x, with boxes (0.24 m) and posts
+    (2 cm radius, a table leg) at given places."""
 
     frame_dt = 0.05
 
@@ -44,25 +45,16 @@ class _Scene:
         self, boxes: list[tuple[float, float]], posts: Sequence[tuple[float, float]] = ()
     ) -> None:
         spec = mujoco.MjSpec.from_file(str(hexapod_xml_path()))
-        floor = spec.worldbody.add_geom()
-        floor.name = "floor"
-        floor.type = mujoco.mjtGeom.mjGEOM_PLANE
-        floor.size = [5, 5, 0.1]
-        floor.contype, floor.conaffinity = 1, 2
-        for k, (x, y) in enumerate(boxes):
-            g = spec.worldbody.add_geom()
-            g.name = f"box{k}"
-            g.type = mujoco.mjtGeom.mjGEOM_BOX
-            g.pos = [x, y, 0.15]
-            g.size = [0.12, 0.12, 0.15]
-            g.contype, g.conaffinity = 1, 2
-        for k, (x, y) in enumerate(posts):  # a table leg: 2 cm radius
-            g = spec.worldbody.add_geom()
-            g.name = f"post{k}"
-            g.type = mujoco.mjtGeom.mjGEOM_CYLINDER
-            g.pos = [x, y, 0.3]
-            g.size = [0.02, 0.3, 0]
-            g.contype, g.conaffinity = 1, 2
+        g = mujoco.mjtGeom
+        solids = [("floor", g.mjGEOM_PLANE, [0, 0, 0], [5, 5, 0.1])]
+        solids += [(f"box{k}", g.mjGEOM_BOX, [x, y, 0.15], [0.12, 0.12, 0.15])
+                   for k, (x, y) in enumerate(boxes)]  # fmt: skip
+        solids += [(f"post{k}", g.mjGEOM_CYLINDER, [x, y, 0.3], [0.02, 0.3, 0])
+                   for k, (x, y) in enumerate(posts)]  # fmt: skip
+        for name, kind, pos, size in solids:
+            geom = spec.worldbody.add_geom()
+            geom.name, geom.type, geom.pos, geom.size = name, kind, pos, size
+            geom.contype, geom.conaffinity = 1, 2
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("stand").id)
