@@ -162,14 +162,16 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         type=float,
         default=None,
         help="ReactiveGuide trigger (teacher reactive only): it turns when a hit in "
-        "either camera half is nearer than this, m from the trunk centre (0.75)",
+        "either camera half (with --guide-see-centre: any ray) is nearer than this, m "
+        "from the trunk centre (0.75)",
     )
     h.add_argument(
         "--guide-release-m",
         type=float,
         default=None,
         help="ReactiveGuide release (teacher reactive only): it walks straight again "
-        "once both halves are clear beyond this, m (0.9)",
+        "once both halves (with --guide-see-centre: every ray) are clear beyond this, "
+        "m (0.9)",
     )
     h.add_argument(
         "--guide-rays",
@@ -180,8 +182,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     h.add_argument(
         "--guide-see-centre",
         action="store_true",
-        help="ReactiveGuide also triggers on the rays within ±2.9° of straight ahead "
-        "(teacher reactive only; by default they count for neither half, so a thin "
+        help="ReactiveGuide also triggers and holds turns on the rays within ±2.9° of "
+        "straight ahead (teacher reactive only; by default they count for neither half, so a thin "
         "table leg dead ahead goes unseen)",
     )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")

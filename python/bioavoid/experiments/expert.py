@@ -369,9 +369,11 @@ class ReactiveGuide(Expert):
     trigger a turn, and with 37 rays a table leg dead ahead slips between the two
     halves' nearest rays (±4.33°) until the camera mount at the trunk's front
     hits it. With ``blind_centre=False`` every ray of the fan triggers and
-    releases; the side still comes from the two halves, so an obstacle only the
-    centre rays see is a tie, and the guide turns right. On 40 aimed trials of training-family
-    arenas (trial seed 500, trigger 0.9 m), the guide by itself passes 33/40 as
+    releases; the side still comes from the two halves' own hits, so an obstacle
+    only the centre rays see turns the guide away from the nearer half, or to the
+    right when the halves are within ``margin`` (a tie). On 40 aimed trials of
+    training-family arenas (trial seed 500, trigger 0.9 m;
+    ``experiments/guide_alone_probe.py``), the guide by itself passes 33/40 as
     first written and 37/40 with ``blind_centre=False, n_rays=79`` (2026-12-13).
 
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
