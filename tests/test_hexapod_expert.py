@@ -326,6 +326,15 @@ def test_nearness_collection_differs_from_grey_and_is_deterministic() -> None:
         collect(1, 10, workers=1, progress=False, teacher="human")
 
 
+def test_guide_options_reach_the_walks_guide() -> None:
+    # The same walk start: a guide triggered from 3 m turns on almost every frame,
+    # the default one (0.75 m) on few, so expert_kwargs reach the guide that walks.
+    default = run_expert(2, 25, lgmd=False, teacher="reactive")
+    eager = run_expert(2, 25, lgmd=False, teacher="reactive",
+                       expert_kwargs={"trigger": 3.0, "release": 3.0})  # fmt: skip
+    assert np.count_nonzero(eager.arrays["e"]) > np.count_nonzero(default.arrays["e"]) + 10
+
+
 def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["train", "hexapod", "--out", "x", "--fits", "0"]) == 2
     assert "--fits" in capsys.readouterr().err
