@@ -35,11 +35,10 @@ TURN_SCALE = TURN_E / 0.5
 def _guide_class():
     from bioavoid.experiments import expert as X
 
-    options = {"trigger": TRIGGER_M, "release": RELEASE_M}
-    if "GUIDE_RAYS" in os.environ:
-        options["n_rays"] = int(os.environ["GUIDE_RAYS"])
-    if os.environ.get("GUIDE_SEE_CENTRE") == "1":
-        options["blind_centre"] = False
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from guide_trigger_probe import guide_options
+
+    options = guide_options(TRIGGER_M, RELEASE_M)
     reverse = os.environ.get("GUIDE_REVERSE") == "1"
 
     class Guide(X.ReactiveGuide):

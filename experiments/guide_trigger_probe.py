@@ -29,14 +29,22 @@ from bioavoid.train import fit_candidates
 OPTIONS = {"hidden": 16, "iterations": 1000, "lr": 0.03, "head_activation": "sigmoid",
            "clip_norm": 0.05, "progress": False}  # fmt: skip
 
-if __name__ == "__main__":
-    trigger, release, out = float(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
-    os.makedirs(out, exist_ok=True)
+
+def guide_options(trigger: float, release: float) -> dict:
+    """``ReactiveGuide`` options: the distances, plus ``GUIDE_RAYS`` and
+    ``GUIDE_SEE_CENTRE`` from the environment (also read by guide_alone_probe)."""
     guide: dict = {"trigger": trigger, "release": release}
     if "GUIDE_RAYS" in os.environ:  # ray count of the guide's fan (37)
         guide["n_rays"] = int(os.environ["GUIDE_RAYS"])
     if os.environ.get("GUIDE_SEE_CENTRE") == "1":  # the centre rays trigger too
         guide["blind_centre"] = False
+    return guide
+
+
+if __name__ == "__main__":
+    trigger, release, out = float(sys.argv[1]), float(sys.argv[2]), sys.argv[3]
+    os.makedirs(out, exist_ok=True)
+    guide = guide_options(trigger, release)
     walks = collect(10, 22530, seed=0, progress=False, camera_rate=5.0, perception="nearness",
                     teacher="reactive", expert_kwargs=guide)  # fmt: skip
     save_trajectories(os.path.join(out, "trajectories.npz"), walks)

@@ -289,7 +289,7 @@ def fit_candidates(
         raise ValueError("validation: choosing among fits needs a held-out split (> 0)")
     out = [fit_lstm(inputs, targets, seed=seed, validation=validation, **options)]
     held = sorted(set(out[0][1].val_indices))
-    train = [k for k in range(len(inputs)) if k not in set(held)]
+    train = [k for k in range(len(inputs)) if k not in held]
     for extra in range(1, fits):
         out.append(
             fit_lstm(

@@ -385,9 +385,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             raise CliError(f"{flag}: applies to --teacher reactive, not {teacher}")
         if key in ("trigger", "release") and not (math.isfinite(value) and value > 0):
             raise CliError(f"{flag}: must be > 0 m, got {value}")
-        if key == "n_rays" and value < 3:
-            raise CliError(f"{flag}: need at least 3 rays, got {value}")
-        guide[key] = value
+        guide[key] = value  # the rest is checked by ReactiveGuide itself, below
         guide_flags.append(flag)
     guide_used: dict[str, Any] | None = None  # every setting of the guide, for the report
     if teacher == "reactive":
