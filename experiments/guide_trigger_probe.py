@@ -38,6 +38,8 @@ def guide_options(trigger: float, release: float) -> dict:
         guide["n_rays"] = int(os.environ["GUIDE_RAYS"])
     if os.environ.get("GUIDE_SEE_CENTRE") == "1":  # the centre rays trigger too
         guide["blind_centre"] = False
+    if "GUIDE_SIDE_DEG" in os.environ:  # the side also weighs rays out to ±this (0: off)
+        guide["side_deg"] = float(os.environ["GUIDE_SIDE_DEG"])
     return guide
 
 

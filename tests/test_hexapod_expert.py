@@ -141,6 +141,33 @@ def test_reactive_guide_blind_centre_misses_a_table_leg_dead_ahead() -> None:
     assert (settings["blind_centre"], settings["n_rays"], settings["trigger"]) == (False, 79, 0.75)
 
 
+def test_reactive_guide_side_rays_keep_it_from_turning_into_an_obstacle_beside_it() -> None:
+    # A box ahead on the right (face 0.48 m) triggers a turn; another box beside the
+    # robot on the left (face 0.35 m, bearing 90°, nearer by more than the 0.1 m
+    # margin) is outside the camera's field.
+    # The camera-only guide turns left, into it; with side rays out to ±120° it
+    # turns right. The box beside it alone triggers nothing (trigger: camera only).
+    scene = _Scene([(0.6, -0.15), (0.0, 0.47)])
+    assert ReactiveGuide().step(scene) == -0.5
+    sided = ReactiveGuide(side_deg=120.0)
+    assert sided.step(scene) == 0.5
+    assert sided.last_clearance == pytest.approx(0.48, abs=0.02)  # camera rays only
+    beside = _Scene([(0.0, 0.47)])
+    assert ReactiveGuide(side_deg=120.0).step(beside) == 0.0
+    # On the right beside it instead: both guides turn left, away from it.
+    mirrored = _Scene([(0.6, 0.15), (0.0, -0.47)])
+    assert ReactiveGuide().step(mirrored) == 0.5
+    assert ReactiveGuide(side_deg=120.0).step(mirrored) == -0.5
+    settings = sided.settings()
+    assert (settings["side_deg"], settings["n_rays"]) == (120.0, 37)
+    assert len(sided.angles) == 37 + 2 * math.ceil((120 - 39) / 2.5)
+    for bad in (30.0, 181.0, -1.0, float("nan")):  # must lie beyond the camera's 39°
+        with pytest.raises(ValueError, match="side_deg"):
+            ReactiveGuide(side_deg=bad)
+    with pytest.raises(ValueError, match="side_step_deg"):
+        ReactiveGuide(side_deg=90.0, side_step_deg=0.0)
+
+
 def test_expert_sees_the_box_with_its_rays() -> None:
     scene = _Scene([(0.65, 0.0)])
     dist, pose = Expert().scan(scene.model, scene.data)
@@ -257,13 +284,14 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
     argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
             "--iterations", "4", "--workers", "1", "--perception", "nearness", "--fits", "3",
             "--guide-trigger-m", "0.9", "--guide-release-m", "1.05", "--guide-rays", "41",
-            "--guide-see-centre", "--no-progress"]  # fmt: skip
+            "--guide-see-centre", "--guide-side-deg", "100", "--no-progress"]  # fmt: skip
     assert main(argv) == 0
     report = json.loads((out / "train_report.json").read_text())
     assert (report["perception"], report["teacher"]) == ("nearness", "reactive")
     guide = report["guide"]  # every setting of the guide the walks were collected with
     assert (guide["trigger"], guide["release"], guide["margin"]) == (0.9, 1.05, 0.1)
     assert (guide["n_rays"], guide["blind_centre"], guide["inner_deg"]) == (41, False, 2.9)
+    assert guide["side_deg"] == 100.0
     fits = report["lstm"]["fits"]
     assert [f["init_seed"] for f in fits] == [0, 1, 2]
     losses = [f["best_validation_loss"] for f in fits]
@@ -359,6 +387,10 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     assert "--guide-rays" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--guide-see-centre"]) == 2
     assert "--guide-see-centre" in capsys.readouterr().err  # the expert has no such option
+    assert main(["train", "hexapod", "--out", "x", "--guide-side-deg", "120"]) == 2
+    assert "--guide-side-deg" in capsys.readouterr().err
+    assert main([*argv, "--guide-side-deg", "20"]) == 2
+    assert "--guide-side-deg: side_deg" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2

@@ -186,6 +186,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "straight ahead (teacher reactive only; by default they count for neither half, so a thin "
         "table leg dead ahead goes unseen)",
     )
+    h.add_argument(
+        "--guide-side-deg",
+        type=float,
+        default=None,
+        help="ReactiveGuide chooses the side of a turn from rays out to ±this many "
+        "degrees, beyond the camera's field, so it does not turn into an obstacle "
+        "beside it (teacher reactive only; 0 = off, the default: the camera halves "
+        "alone); the trigger and release still come from the camera's field",
+    )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     h.set_defaults(func=_train_hexapod)
 
@@ -378,6 +387,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         ("--guide-release-m", "release", args.guide_release_m),
         ("--guide-rays", "n_rays", args.guide_rays),
         ("--guide-see-centre", "blind_centre", False if args.guide_see_centre else None),
+        ("--guide-side-deg", "side_deg", args.guide_side_deg),
     ):
         if value is None:
             continue

@@ -395,9 +395,19 @@ class ReactiveGuide(Expert):
         n_rays: int = 37,
         inner_deg: float = 2.9,
         blind_centre: bool = True,
+        side_deg: float = 0.0,
+        side_step_deg: float = 2.5,
     ) -> None:
         if not (math.isfinite(fan_deg) and 0 < fan_deg <= 180):
             raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
+        if not (math.isfinite(side_deg) and side_deg >= 0 and (side_deg == 0 or side_deg > fan_deg)):
+            raise ValueError(
+                f"side_deg: expected 0 (off) or fan_deg ({fan_deg}) < side_deg ≤ 180, got {side_deg}"
+            )
+        if side_deg > 180:
+            raise ValueError(f"side_deg: expected at most 180, got {side_deg}")
+        if not (math.isfinite(side_step_deg) and side_step_deg > 0):
+            raise ValueError(f"side_step_deg: must be a finite number > 0, got {side_step_deg}")
         for name, val in (("trigger", trigger), ("release", release)):
             if not (math.isfinite(val) and val >= 0):
                 raise ValueError(f"{name}: must be a finite number ≥ 0, got {val}")
@@ -411,8 +421,18 @@ class ReactiveGuide(Expert):
         self.guide_trigger, self.guide_release, self.margin = trigger, release, margin
         self.blind_centre = bool(blind_centre)
         self.fan_deg, self.inner_deg = float(fan_deg), float(inner_deg)
-        self.left = self.angles > math.radians(inner_deg)
-        self.right = self.angles < -math.radians(inner_deg)
+        self.side_deg, self.side_step_deg = float(side_deg), float(side_step_deg)
+        if side_deg > 0:
+            # Side rays beyond the camera's field, out to ±side_deg, for choosing the side.
+            n_side = max(1, math.ceil((side_deg - fan_deg) / side_step_deg))
+            side = np.linspace(fan_deg, side_deg, n_side + 1)[1:]
+            self.angles = np.concatenate([np.radians(-side[::-1]), self.angles, np.radians(side)])
+        camera = np.abs(self.angles) <= math.radians(fan_deg) + 1e-12
+        self.camera = camera
+        self.left = camera & (self.angles > math.radians(inner_deg))
+        self.right = camera & (self.angles < -math.radians(inner_deg))
+        self.left_wide = self.angles > math.radians(inner_deg)
+        self.right_wide = self.angles < -math.radians(inner_deg)
 
     def settings(self) -> dict[str, Any]:
         """Every option this guide was built with (for reports)."""
@@ -421,9 +441,11 @@ class ReactiveGuide(Expert):
             "release": self.guide_release,
             "margin": self.margin,
             "fan_deg": self.fan_deg,
-            "n_rays": len(self.angles),
+            "n_rays": int(np.count_nonzero(self.camera)),
             "inner_deg": self.inner_deg,
             "blind_centre": self.blind_centre,
+            "side_deg": self.side_deg,
+            "side_step_deg": self.side_step_deg,
         }
 
     def step(self, env: Any, dt: float | None = None) -> float:
@@ -436,11 +458,18 @@ class ReactiveGuide(Expert):
         d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
         # With blind_centre the rays within ±inner_deg count for neither half and so
         # never trigger: a table leg dead ahead goes unseen until the robot hits it.
-        self.last_clearance = min(d_left, d_right) if self.blind_centre else float(np.min(dist))
+        self.last_clearance = (
+            min(d_left, d_right) if self.blind_centre else float(np.min(dist[self.camera]))
+        )
         if self._turn == 0:
             if self.last_clearance >= self.guide_trigger:
                 self.last_error = 0.0
                 return 0.0
+            if self.side_deg > 0:
+                # The side also weighs what is beside the robot, out of the camera's field
+                # (seed 000 §1: obstacles avoided earlier are hit later from the side).
+                d_left = float(np.min(dist[self.left_wide]))
+                d_right = float(np.min(dist[self.right_wide]))
             # +1 turns right (away from the left half), as e > 0 does.
             self._turn = -1 if d_right < d_left - self.margin else +1
         elif self.last_clearance >= self.guide_release:
