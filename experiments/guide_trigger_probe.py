@@ -40,6 +40,8 @@ def guide_options(trigger: float, release: float) -> dict:
         guide["blind_centre"] = False
     if "GUIDE_SIDE_DEG" in os.environ:  # the side also weighs rays out to ±this (0: off)
         guide["side_deg"] = float(os.environ["GUIDE_SIDE_DEG"])
+    if "GUIDE_SIDE_MEMORY_S" in os.environ:  # ... or from camera hits of the last N s
+        guide["side_memory_s"] = float(os.environ["GUIDE_SIDE_MEMORY_S"])
     return guide
 
 

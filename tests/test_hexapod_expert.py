@@ -168,6 +168,26 @@ def test_reactive_guide_side_rays_keep_it_from_turning_into_an_obstacle_beside_i
         ReactiveGuide(side_deg=90.0, side_step_deg=0.0)
 
 
+def test_reactive_guide_side_memory_remembers_what_the_camera_saw() -> None:
+    # Walking past a box on the left: from x = −1 the camera sees it (≈ 22° left)
+    # and nothing triggers; at x = 0 it is beside the robot, out of the camera's
+    # field, and a box ahead on the right triggers a turn. Remembering what the
+    # camera saw, the guide turns right, away from the passed box; without memory,
+    # or once the memory has expired, it turns left, into it.
+    def walk(guide: ReactiveGuide, dt: float) -> float:
+        scene = _at(_Scene([(0.6, -0.15), (0.0, 0.47)]), -1.0)
+        assert guide.step(scene, dt=0.2) == 0.0
+        return guide.step(_at(scene, 0.0), dt=dt)
+
+    assert walk(ReactiveGuide(side_memory_s=4.0), 0.2) == 0.5
+    assert walk(ReactiveGuide(), 0.2) == -0.5
+    assert walk(ReactiveGuide(side_memory_s=4.0), 5.0) == -0.5  # forgotten after 4 s
+    assert ReactiveGuide(side_memory_s=4.0).settings()["side_memory_s"] == 4.0
+    for bad in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="side_memory_s"):
+            ReactiveGuide(side_memory_s=bad)
+
+
 def test_expert_sees_the_box_with_its_rays() -> None:
     scene = _Scene([(0.65, 0.0)])
     dist, pose = Expert().scan(scene.model, scene.data)
@@ -391,6 +411,8 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     assert "--guide-side-deg" in capsys.readouterr().err
     assert main([*argv, "--guide-side-deg", "20"]) == 2
     assert "--guide-side-deg: side_deg" in capsys.readouterr().err
+    assert main([*argv, "--guide-side-memory-s", "-2"]) == 2
+    assert "--guide-side-memory-s: side_memory_s" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2

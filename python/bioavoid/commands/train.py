@@ -195,6 +195,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "beside it (teacher reactive only; 0 = off, the default: the camera halves "
         "alone); the trigger and release still come from the camera's field",
     )
+    h.add_argument(
+        "--guide-side-memory-s",
+        type=float,
+        default=None,
+        help="ReactiveGuide chooses the side of a turn also from what its camera-field "
+        "rays hit in the last this many seconds, now possibly beside the robot "
+        "(teacher reactive only; 0 = off, the default)",
+    )
     h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
     h.set_defaults(func=_train_hexapod)
 
@@ -388,6 +396,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         ("--guide-rays", "n_rays", args.guide_rays),
         ("--guide-see-centre", "blind_centre", False if args.guide_see_centre else None),
         ("--guide-side-deg", "side_deg", args.guide_side_deg),
+        ("--guide-side-memory-s", "side_memory_s", args.guide_side_memory_s),
     ):
         if value is None:
             continue

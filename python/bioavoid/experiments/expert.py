@@ -376,6 +376,17 @@ class ReactiveGuide(Expert):
     ``experiments/guide_alone_probe.py``), the guide by itself passes 33/40 as
     first written and 37/40 with ``blind_centre=False, n_rays=79`` (2026-12-13).
 
+    ``side_deg`` (default 0, off): when a turn starts, its side comes from the
+    nearest hit on each side over a wider fan, out to ±``side_deg`` (extra rays
+    every ``side_step_deg`` = 2.5° beyond the camera's ±``fan_deg``), so the
+    guide does not turn into an obstacle beside it that has left the camera's
+    field (seed 000 §1: "hits an obstacle from the side that has successfully
+    avoided earlier"); a student has to carry that from memory. The trigger and
+    the release still come from the camera's field only. On 80 aimed trials of
+    training-family arenas (as above, ``blind_centre=False, n_rays=79``) the guide
+    by itself passes 73/80 without side rays and 77/80 with ``side_deg`` 120 or
+    180 (2026-12-13).
+
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
     itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
     nearness perception's LSTM trained on it passes 8–15/20 over four fits.
@@ -397,6 +408,7 @@ class ReactiveGuide(Expert):
         blind_centre: bool = True,
         side_deg: float = 0.0,
         side_step_deg: float = 2.5,
+        side_memory_s: float = 0.0,
     ) -> None:
         if not (math.isfinite(fan_deg) and 0 < fan_deg <= 180):
             raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
@@ -408,6 +420,8 @@ class ReactiveGuide(Expert):
             raise ValueError(f"side_deg: expected at most 180, got {side_deg}")
         if not (math.isfinite(side_step_deg) and side_step_deg > 0):
             raise ValueError(f"side_step_deg: must be a finite number > 0, got {side_step_deg}")
+        if not (math.isfinite(side_memory_s) and side_memory_s >= 0):
+            raise ValueError(f"side_memory_s: must be a finite number ≥ 0, got {side_memory_s}")
         for name, val in (("trigger", trigger), ("release", release)):
             if not (math.isfinite(val) and val >= 0):
                 raise ValueError(f"{name}: must be a finite number ≥ 0, got {val}")
@@ -422,6 +436,9 @@ class ReactiveGuide(Expert):
         self.blind_centre = bool(blind_centre)
         self.fan_deg, self.inner_deg = float(fan_deg), float(inner_deg)
         self.side_deg, self.side_step_deg = float(side_deg), float(side_step_deg)
+        self.side_memory_s = float(side_memory_s)
+        if side_memory_s > 0:
+            self.memory_s = self.side_memory_s  # Expert._remember's horizon
         if side_deg > 0:
             # Side rays beyond the camera's field, out to ±side_deg, for choosing the side.
             n_side = max(1, math.ceil((side_deg - fan_deg) / side_step_deg))
@@ -446,6 +463,7 @@ class ReactiveGuide(Expert):
             "blind_centre": self.blind_centre,
             "side_deg": self.side_deg,
             "side_step_deg": self.side_step_deg,
+            "side_memory_s": self.side_memory_s,
         }
 
     def step(self, env: Any, dt: float | None = None) -> float:
@@ -454,7 +472,12 @@ class ReactiveGuide(Expert):
         model, data = getattr(raw, "model", None), getattr(raw, "data", None)
         if not isinstance(model, mujoco.MjModel) or not isinstance(data, mujoco.MjData):
             raise TypeError("env: expected a HexapodArenaEnv (with .model and .data)")
-        dist, _ = self.scan(model, data)
+        dist, pose = self.scan(model, data)
+        remembered = np.zeros((0, 2))
+        if self.side_memory_s > 0:
+            # What the camera's rays hit in the last side_memory_s seconds, robot frame.
+            step_dt = float(getattr(raw, "frame_dt", 0.05) if dt is None else dt)
+            remembered = self._remember(np.where(self.camera, dist, np.inf), pose, step_dt)
         d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
         # With blind_centre the rays within ±inner_deg count for neither half and so
         # never trigger: a table leg dead ahead goes unseen until the robot hits it.
@@ -470,6 +493,15 @@ class ReactiveGuide(Expert):
                 # (seed 000 §1: obstacles avoided earlier are hit later from the side).
                 d_left = float(np.min(dist[self.left_wide]))
                 d_right = float(np.min(dist[self.right_wide]))
+            if len(remembered):
+                # ... or from what the camera saw before and the robot has since passed.
+                bearing = np.arctan2(remembered[:, 1], remembered[:, 0])
+                reach = np.hypot(remembered[:, 0], remembered[:, 1])
+                inner = math.radians(self.inner_deg)
+                if (bearing > inner).any():
+                    d_left = min(d_left, float(reach[bearing > inner].min()))
+                if (bearing < -inner).any():
+                    d_right = min(d_right, float(reach[bearing < -inner].min()))
             # +1 turns right (away from the left half), as e > 0 does.
             self._turn = -1 if d_right < d_left - self.margin else +1
         elif self.last_clearance >= self.guide_release:
