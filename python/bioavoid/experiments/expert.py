@@ -382,10 +382,14 @@ class ReactiveGuide(Expert):
     guide does not turn into an obstacle beside it that has left the camera's
     field (seed 000 §1: "hits an obstacle from the side that has successfully
     avoided earlier"); a student has to carry that from memory. The trigger and
-    the release still come from the camera's field only. On 80 aimed trials of
+    the release still come from the camera's field only. ``side_memory_s``
+    (default 0, off) does the same from what the camera's rays hit in the last
+    ``side_memory_s`` seconds (world points, seen from the current pose), which a
+    student with memory could in principle know. On 80 aimed trials of
     training-family arenas (as above, ``blind_centre=False, n_rays=79``) the guide
-    by itself passes 73/80 without side rays and 77/80 with ``side_deg`` 120 or
-    180 (2026-12-13).
+    by itself passes 73/80 without either, 77/80 with ``side_deg`` 120 or 180 and
+    75/80 with ``side_memory_s`` 4; but the nearness LSTMs trained on those pass
+    fewer selection trials (59–68 and 72–86 of 100, against 77–92; 2026-12-13).
 
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
     itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
@@ -412,12 +416,10 @@ class ReactiveGuide(Expert):
     ) -> None:
         if not (math.isfinite(fan_deg) and 0 < fan_deg <= 180):
             raise ValueError(f"fan_deg: expected (0, 180], got {fan_deg}")
-        if not (math.isfinite(side_deg) and side_deg >= 0 and (side_deg == 0 or side_deg > fan_deg)):
+        if not (side_deg == 0 or fan_deg < side_deg <= 180):  # NaN fails both
             raise ValueError(
-                f"side_deg: expected 0 (off) or fan_deg ({fan_deg}) < side_deg ≤ 180, got {side_deg}"
+                f"side_deg: expected 0 (off) or {fan_deg} < side_deg ≤ 180, got {side_deg}"
             )
-        if side_deg > 180:
-            raise ValueError(f"side_deg: expected at most 180, got {side_deg}")
         if not (math.isfinite(side_step_deg) and side_step_deg > 0):
             raise ValueError(f"side_step_deg: must be a finite number > 0, got {side_step_deg}")
         if not (math.isfinite(side_memory_s) and side_memory_s >= 0):
