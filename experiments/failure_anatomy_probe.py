@@ -6,7 +6,10 @@ each prints the outcome, the robot and world bodies in contact at the end, and
 the last turn (|steering| ≥ 0.4, one direction): its side, its length, and the
 nearest low obstacle (``info["nearest_obstacle"]``'s geom, its distance from
 the trunk centre and its bearing, + = left, camera field ±39°) at the turn's
-first frame and at the last frame::
+first frame and at the last frame (the controller's last frame, one camera
+frame before the contact or the timeout). The loop is a copy of
+``run_trial``'s (same start, warm-up, limits and outcome order) that also reads
+the simulation state each frame::
 
     MUJOCO_GL=egl python experiments/failure_anatomy_probe.py [--seed S] [--perception P] INDEX...
 
@@ -30,6 +33,9 @@ from bioavoid import Lstm  # noqa: E402
 from bioavoid.experiments import trials as T  # noqa: E402
 from bioavoid.experiments.perception import WEIGHTS  # noqa: E402
 from bioavoid.experiments.weights import weights_path  # noqa: E402
+
+#: Camera (= controller) frame interval at the 5 Hz of ``bioavoid run``.
+FRAME_DT = 1 / 5.0
 
 
 def nearest(env: T.HexapodArenaEnv) -> tuple[str, float, float]:
@@ -118,7 +124,7 @@ def main() -> None:
         _, n0, d0, b0 = rows[first]
         _, n1, d1, b1 = rows[-1]
         print(f"trial {index}: {outcome} {touching}; last turn {side}, frames {first}-{end} "
-              f"({(end - first + 1) * 0.2:.1f} s); at its start nearest {n0} {d0:.2f} m "
+              f"({(end - first + 1) * FRAME_DT:.1f} s); at its start nearest {n0} {d0:.2f} m "
               f"bearing {b0:+.0f} deg; at the end {n1} {d1:.2f} m bearing {b1:+.0f} deg",
               flush=True)  # fmt: skip
 

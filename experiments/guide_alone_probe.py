@@ -13,8 +13,10 @@ outcome, path, nearest obstacle)::
 ``blind_centre=False``, ``GUIDE_TURN_E=0.3`` turns at that |e| instead of 0.5
 (gentler), ``GUIDE_REVERSE=1`` adds a rule tried once and dropped:
 while turning, reverse when the half turned towards is nearer than the other by
-the margin and nearer than the trigger. ≈ 45 s per 20 trials on 2 cores.
-Measured values are in ``sims/README.md`` ("A guide that sees straight ahead").
+the margin and nearer than the trigger. ``GUIDE_SIDE_DEG`` and
+``GUIDE_SIDE_MEMORY_S`` as in ``guide_trigger_probe.py``. ≈ 45 s per 20 trials
+on 2 cores. Measured values are in ``sims/README.md`` ("A guide that sees
+straight ahead" and "Turning into what it passed").
 """
 
 import multiprocessing as mp

@@ -14,9 +14,12 @@ shipped weights). Exploratory (≈ 7 min on 2 cores)::
 ``GUIDE_RAYS=79`` sets the guide's ray count, ``GUIDE_SEE_CENTRE=1`` lets the
 rays within ±2.9° of straight ahead trigger it (``ReactiveGuide(blind_centre=False)``;
 with both, 0.9 / 1.05 m gives the shipped weights' walks and fits).
+``GUIDE_SIDE_DEG=120`` chooses a turn's side from rays out to ±120° too
+(``side_deg``), ``GUIDE_SIDE_MEMORY_S=4`` from the camera's hits of the last
+4 s (``side_memory_s``).
 
 Measured values are in ``sims/README.md`` ("The nearness perception in the
-package" and "A guide that sees straight ahead").
+package", "A guide that sees straight ahead" and "Turning into what it passed").
 """
 
 import os
@@ -31,17 +34,25 @@ OPTIONS = {"hidden": 16, "iterations": 1000, "lr": 0.03, "head_activation": "sig
 
 
 def guide_options(trigger: float, release: float) -> dict:
-    """``ReactiveGuide`` options: the distances, plus ``GUIDE_RAYS`` and
-    ``GUIDE_SEE_CENTRE`` from the environment (also read by guide_alone_probe)."""
+    """``ReactiveGuide`` options: the distances, plus ``GUIDE_RAYS``,
+    ``GUIDE_SEE_CENTRE``, ``GUIDE_SIDE_DEG`` and ``GUIDE_SIDE_MEMORY_S`` from the
+    environment (also read by guide_alone_probe)."""
     guide: dict = {"trigger": trigger, "release": release}
+
+    def number(name: str, kind: type) -> float:
+        try:
+            return kind(os.environ[name])
+        except ValueError:
+            sys.exit(f"{name}: expected a {kind.__name__}, got {os.environ[name]!r}")
+
     if "GUIDE_RAYS" in os.environ:  # ray count of the guide's fan (37)
-        guide["n_rays"] = int(os.environ["GUIDE_RAYS"])
+        guide["n_rays"] = number("GUIDE_RAYS", int)
     if os.environ.get("GUIDE_SEE_CENTRE") == "1":  # the centre rays trigger too
         guide["blind_centre"] = False
     if "GUIDE_SIDE_DEG" in os.environ:  # the side also weighs rays out to ±this (0: off)
-        guide["side_deg"] = float(os.environ["GUIDE_SIDE_DEG"])
-    if "GUIDE_SIDE_MEMORY_S" in os.environ:  # ... or from camera hits of the last N s
-        guide["side_memory_s"] = float(os.environ["GUIDE_SIDE_MEMORY_S"])
+        guide["side_deg"] = number("GUIDE_SIDE_DEG", float)
+    if "GUIDE_SIDE_MEMORY_S" in os.environ:  # ... or camera hits of the last N s
+        guide["side_memory_s"] = number("GUIDE_SIDE_MEMORY_S", float)
     return guide
 
 

@@ -143,8 +143,9 @@ def test_reactive_guide_blind_centre_misses_a_table_leg_dead_ahead() -> None:
 
 def test_reactive_guide_side_rays_keep_it_from_turning_into_an_obstacle_beside_it() -> None:
     # A box ahead on the right (face 0.48 m) triggers a turn; another box beside the
-    # robot on the left (face 0.35 m, bearing 90°, nearer by more than the 0.1 m
-    # margin) is outside the camera's field.
+    # robot on the left (face 0.35 m, bearing 90°) is outside the camera's field.
+    # Mirrored, the box beside must be nearer than the one ahead by more than the
+    # 0.1 m margin (0.35 < 0.48 − 0.1), or the tie would turn right anyway.
     # The camera-only guide turns left, into it; with side rays out to ±120° it
     # turns right. The box beside it alone triggers nothing (trigger: camera only).
     scene = _Scene([(0.6, -0.15), (0.0, 0.47)])
@@ -154,6 +155,12 @@ def test_reactive_guide_side_rays_keep_it_from_turning_into_an_obstacle_beside_i
     assert sided.last_clearance == pytest.approx(0.48, abs=0.02)  # camera rays only
     beside = _Scene([(0.0, 0.47)])
     assert ReactiveGuide(side_deg=120.0).step(beside) == 0.0
+    seeing_centre = ReactiveGuide(side_deg=120.0, blind_centre=False)
+    assert seeing_centre.step(beside) == 0.0  # nor with every camera ray triggering
+    # ... and it releases a turn with the camera's field clear, whatever is beside it.
+    for guide in (sided, seeing_centre):
+        assert guide.step(scene) == 0.5
+        assert guide.step(beside) == 0.0
     # On the right beside it instead: both guides turn left, away from it.
     mirrored = _Scene([(0.6, 0.15), (0.0, -0.47)])
     assert ReactiveGuide().step(mirrored) == 0.5
@@ -181,7 +188,18 @@ def test_reactive_guide_side_memory_remembers_what_the_camera_saw() -> None:
 
     assert walk(ReactiveGuide(side_memory_s=4.0), 0.2) == 0.5
     assert walk(ReactiveGuide(), 0.2) == -0.5
+    assert walk(ReactiveGuide(side_memory_s=4.0), 3.5) == 0.5  # still remembered
     assert walk(ReactiveGuide(side_memory_s=4.0), 5.0) == -0.5  # forgotten after 4 s
+
+    # Mirrored (box passed on the right, box ahead on the left): left with the
+    # memory, right (away from the box ahead) without; not the tie's right turn.
+    def walk_mirrored(guide: ReactiveGuide) -> float:
+        scene = _at(_Scene([(0.6, 0.15), (0.0, -0.47)]), -1.0)
+        assert guide.step(scene, dt=0.2) == 0.0
+        return guide.step(_at(scene, 0.0), dt=0.2)
+
+    assert walk_mirrored(ReactiveGuide(side_memory_s=4.0)) == -0.5
+    assert walk_mirrored(ReactiveGuide()) == 0.5
     assert ReactiveGuide(side_memory_s=4.0).settings()["side_memory_s"] == 4.0
     for bad in (-1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="side_memory_s"):

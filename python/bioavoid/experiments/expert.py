@@ -350,7 +350,9 @@ class ExpertController:
 
 
 class ReactiveGuide(Expert):
-    """A teacher that steers only from what lies in the forward camera's field.
+    """A teacher that steers only from what lies in the forward camera's field
+    (by default; ``side_deg`` and ``side_memory_s`` below let it choose a turn's
+    side from more).
 
     The nearest ray hit (the expert's ray caster, 0.06 m up, from 0.34 m out) in
     each camera half, the rays beyond ``inner_deg`` = 2.9° on either side of
@@ -359,8 +361,8 @@ class ReactiveGuide(Expert):
     it turns at the tightest turn (e = ±0.5) away from the nearer half, to the
     right when the two are within ``margin`` (0.1 m) of each other (a guide with a
     habit, like :class:`Expert`'s ``side_bias``), and keeps that direction until
-    both halves are clear beyond ``release`` (0.9 m). No memory beyond that, no
-    lookahead, nothing outside the camera's field: what a reactive network fed
+    both halves are clear beyond ``release`` (0.9 m). By default no memory beyond
+    that, no lookahead, nothing outside the camera's field: what a reactive network fed
     from that camera could learn to imitate. (:class:`Expert` remembers obstacles
     that have left the field and plans 4 s ahead, which the LSTM cannot see.)
 
@@ -378,18 +380,21 @@ class ReactiveGuide(Expert):
 
     ``side_deg`` (default 0, off): when a turn starts, its side comes from the
     nearest hit on each side over a wider fan, out to ±``side_deg`` (extra rays
-    every ``side_step_deg`` = 2.5° beyond the camera's ±``fan_deg``), so the
+    at most ``side_step_deg`` = 2.5° apart beyond the camera's ±``fan_deg``), so the
     guide does not turn into an obstacle beside it that has left the camera's
     field (seed 000 §1: "hits an obstacle from the side that has successfully
     avoided earlier"); a student has to carry that from memory. The trigger and
     the release still come from the camera's field only. ``side_memory_s``
     (default 0, off) does the same from what the camera's rays hit in the last
-    ``side_memory_s`` seconds (world points, seen from the current pose), which a
-    student with memory could in principle know. On 80 aimed trials of
+    ``side_memory_s`` seconds (world points within 1.5 m of where they were seen, at
+    any bearing from the current pose, behind included; ``step``'s ``dt`` advances
+    its clock), which a student with memory could in principle know. On 80 aimed trials of
     training-family arenas (as above, ``blind_centre=False, n_rays=79``) the guide
     by itself passes 73/80 without either, 77/80 with ``side_deg`` 120 or 180 and
-    75/80 with ``side_memory_s`` 4; but the nearness LSTMs trained on those pass
-    fewer selection trials (59–68 and 72–86 of 100, against 77–92; 2026-12-13).
+    75/80 with ``side_memory_s`` 4 (gains of 2–4 trials, not significant at 80);
+    the nearness LSTMs trained on the side rays pass fewer selection trials (59–68
+    of 100, against 77–92 for the shipped weights' teacher), those trained on the
+    memory no more (72–86; 2026-12-13).
 
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
     itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
@@ -441,15 +446,20 @@ class ReactiveGuide(Expert):
         self.side_memory_s = float(side_memory_s)
         if side_memory_s > 0:
             self.memory_s = self.side_memory_s  # Expert._remember's horizon
+        in_camera_field = np.ones(len(self.angles), bool)
         if side_deg > 0:
-            # Side rays beyond the camera's field, out to ±side_deg, for choosing the side.
+            # Side rays beyond the camera's field, out to ±side_deg (at most side_step_deg
+            # apart), for choosing the side; at 180° the two sides share one ray.
             n_side = max(1, math.ceil((side_deg - fan_deg) / side_step_deg))
-            side = np.linspace(fan_deg, side_deg, n_side + 1)[1:]
-            self.angles = np.concatenate([np.radians(-side[::-1]), self.angles, np.radians(side)])
-        camera = np.abs(self.angles) <= math.radians(fan_deg) + 1e-12
-        self.camera = camera
-        self.left = camera & (self.angles > math.radians(inner_deg))
-        self.right = camera & (self.angles < -math.radians(inner_deg))
+            side = np.radians(np.linspace(fan_deg, side_deg, n_side + 1)[1:])
+            left_side = side[:-1] if side_deg == 180 else side
+            self.angles = np.concatenate([-side[::-1], self.angles, left_side])
+            in_camera_field = np.concatenate(
+                [np.zeros(len(side), bool), in_camera_field, np.zeros(len(left_side), bool)]
+            )
+        self.in_camera_field = in_camera_field
+        self.left = in_camera_field & (self.angles > math.radians(inner_deg))
+        self.right = in_camera_field & (self.angles < -math.radians(inner_deg))
         self.left_wide = self.angles > math.radians(inner_deg)
         self.right_wide = self.angles < -math.radians(inner_deg)
 
@@ -460,7 +470,7 @@ class ReactiveGuide(Expert):
             "release": self.guide_release,
             "margin": self.margin,
             "fan_deg": self.fan_deg,
-            "n_rays": int(np.count_nonzero(self.camera)),
+            "n_rays": int(np.count_nonzero(self.in_camera_field)),
             "inner_deg": self.inner_deg,
             "blind_centre": self.blind_centre,
             "side_deg": self.side_deg,
@@ -469,7 +479,9 @@ class ReactiveGuide(Expert):
         }
 
     def step(self, env: Any, dt: float | None = None) -> float:
-        """e ∈ {−0.5, 0, 0.5} for the env's current state (privileged ray casts)."""
+        """e ∈ {−0.5, 0, 0.5} for the env's current state (privileged ray casts).
+        ``dt`` (default the env's ``frame_dt``) is the time since the last step, used
+        only by ``side_memory_s``."""
         raw = getattr(env, "unwrapped", env)
         model, data = getattr(raw, "model", None), getattr(raw, "data", None)
         if not isinstance(model, mujoco.MjModel) or not isinstance(data, mujoco.MjData):
@@ -479,12 +491,12 @@ class ReactiveGuide(Expert):
         if self.side_memory_s > 0:
             # What the camera's rays hit in the last side_memory_s seconds, robot frame.
             step_dt = float(getattr(raw, "frame_dt", 0.05) if dt is None else dt)
-            remembered = self._remember(np.where(self.camera, dist, np.inf), pose, step_dt)
+            remembered = self._remember(np.where(self.in_camera_field, dist, np.inf), pose, step_dt)
         d_left, d_right = float(np.min(dist[self.left])), float(np.min(dist[self.right]))
         # With blind_centre the rays within ±inner_deg count for neither half and so
         # never trigger: a table leg dead ahead goes unseen until the robot hits it.
         self.last_clearance = (
-            min(d_left, d_right) if self.blind_centre else float(np.min(dist[self.camera]))
+            min(d_left, d_right) if self.blind_centre else float(np.min(dist[self.in_camera_field]))
         )
         if self._turn == 0:
             if self.last_clearance >= self.guide_trigger:
