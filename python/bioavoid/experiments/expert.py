@@ -394,7 +394,7 @@ class ReactiveGuide(Expert):
     75/80 with ``side_memory_s`` 4 (gains of 2–4 trials, not significant at 80);
     the nearness LSTMs trained on the side rays pass fewer selection trials (59–68
     of 100, against 77–92 for the shipped weights' teacher), those trained on the
-    memory no more (72–86; 2026-12-13).
+    memory no more (72–86 with 4 s, 71–74 with 8 s; 2026-12-13).
 
     Measured (the 20 trials of ``bioavoid run``; ``sims/README.md``): 12/20 by
     itself (``experiments/reactive_teacher_probe.py guide``, 2026-12-12); the
