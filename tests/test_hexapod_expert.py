@@ -200,6 +200,28 @@ def test_reactive_guide_side_memory_remembers_what_the_camera_saw() -> None:
 
     assert walk_mirrored(ReactiveGuide(side_memory_s=4.0)) == -0.5
     assert walk_mirrored(ReactiveGuide()) == 0.5
+
+    # The same walk with the whole scene turned by 2 rad (robot heading included),
+    # with posts (round, so the turn changes nothing the rays see): the memory is
+    # kept in world coordinates and must be turned back into the robot's frame
+    # (read without the heading, the passed post would lie behind on the right).
+    heading = 2.0
+    c, s_ = math.cos(heading), math.sin(heading)
+
+    def turned_walk(guide: ReactiveGuide) -> float:
+        posts = [(c * x - s_ * y, s_ * x + c * y) for x, y in ((0.6, -0.15), (0.0, 0.4))]
+        scene = _Scene([], posts=posts)
+        scene.data.qpos[3:7] = [math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)]
+        steps = []
+        for along in (-1.0, 0.0):
+            scene.data.qpos[0:2] = [c * along, s_ * along]
+            mujoco.mj_forward(scene.model, scene.data)
+            steps.append(guide.step(scene, dt=0.2))
+        assert steps[0] == 0.0
+        return steps[1]
+
+    assert turned_walk(ReactiveGuide(side_memory_s=4.0, n_rays=79)) == 0.5
+    assert turned_walk(ReactiveGuide(n_rays=79)) == -0.5
     assert ReactiveGuide(side_memory_s=4.0).settings()["side_memory_s"] == 4.0
     for bad in (-1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="side_memory_s"):
