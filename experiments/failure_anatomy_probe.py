@@ -39,26 +39,20 @@ FRAME_DT = 1 / 5.0
 
 
 def nearest(env: T.HexapodArenaEnv) -> tuple[str, float, float]:
-    """(geom name, distance m, bearing deg) of the nearest low obstacle, the same
-    footprints as ``HexapodArenaEnv._nearest_obstacle``."""
-    ids, d = env._near_ids, env.data
-    rel = d.qpos[0:2] - d.geom_xpos[ids, :2]
-    rot = d.geom_xmat[ids].reshape(-1, 3, 3)
-    ax, ay = rot[:, :2, 0], rot[:, :2, 1]
-    local = np.stack([np.einsum("ni,ni->n", rel, ax), np.einsum("ni,ni->n", rel, ay)], axis=1)
-    q = np.abs(local) - env._near_half
-    box = np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
-    circle = np.linalg.norm(rel, axis=1) - env._near_radius
-    dist = np.where(env._near_box, box, circle)
+    """(geom name, distance m, bearing deg) of the nearest low obstacle, from the
+    env's own footprint distances (``info["nearest_obstacle"]``)."""
+    dist = env._obstacle_distances()
     k = int(np.argmin(dist))
+    geom, d = int(env._near_ids[k]), env.data
+    centre = d.geom_xpos[geom, :2]
     if env._near_box[k]:  # the box's nearest point (the trunk's own if it is inside)
-        clamp = np.clip(local[k], -env._near_half[k], env._near_half[k])
-        point = d.geom_xpos[ids[k], :2] + clamp[0] * ax[k] + clamp[1] * ay[k]
+        axes = d.geom_xmat[geom].reshape(3, 3)[:2, :2]  # columns: the box's x and y
+        local = axes.T @ (d.qpos[0:2] - centre)
+        point = centre + axes @ np.clip(local, -env._near_half[k], env._near_half[k])
     else:
-        point = d.geom_xpos[ids[k], :2]
-    yaw = T._yaw(env)
-    bearing = math.atan2(point[1] - d.qpos[1], point[0] - d.qpos[0]) - yaw
-    name = mujoco.mj_id2name(env.model, mujoco.mjtObj.mjOBJ_GEOM, int(ids[k])) or str(ids[k])
+        point = centre
+    bearing = math.atan2(point[1] - d.qpos[1], point[0] - d.qpos[0]) - T._yaw(env)
+    name = mujoco.mj_id2name(env.model, mujoco.mjtObj.mjOBJ_GEOM, geom) or str(geom)
     return name, float(dist[k]), math.degrees(math.remainder(bearing, 2 * math.pi))
 
 

@@ -381,9 +381,14 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
     def _nearest_obstacle(self) -> float:
         """Horizontal distance from the trunk centre to the nearest low obstacle or wall
         footprint (class docstring), negative inside one; inf if there is none."""
-        ids = self._near_ids
-        if ids.size == 0:
+        if self._near_ids.size == 0:
             return math.inf
+        return float(self._obstacle_distances().min())
+
+    def _obstacle_distances(self) -> npt.NDArray[np.float64]:
+        """Horizontal distance from the trunk centre to each footprint of
+        ``_near_ids`` (same order), negative inside one."""
+        ids = self._near_ids
         d = self.data
         rel = d.qpos[0:2] - d.geom_xpos[ids, :2]
         rot = d.geom_xmat[ids].reshape(-1, 3, 3)
@@ -395,7 +400,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         q = np.abs(local) - self._near_half
         box = np.linalg.norm(np.maximum(q, 0.0), axis=1) + np.minimum(q.max(axis=1), 0.0)
         circle = np.linalg.norm(rel, axis=1) - self._near_radius
-        return float(np.where(self._near_box, box, circle).min())
+        return np.where(self._near_box, box, circle)
 
     def _info(self, collided: bool) -> dict[str, Any]:
         q = self.data.qpos
