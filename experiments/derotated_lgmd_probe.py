@@ -31,7 +31,8 @@ normalisation), ``DEROT_TR`` (T_r, 10), ``DEROT_INTERP=linear|cubic``,
   the derotation;
 - ``depth``: excitation per pixel by the depth it comes from, the expert walking
   training arenas 0–2 for 30 s each, with and without the derotation;
-- ``info``: the read-outs of ``experiments/lgmd_information_probe.py``;
+- ``info``: the read-outs of ``experiments/lgmd_information_probe.py``
+  (``INFO_LIGHTING=room``: under room lamps);
 - ``direct``: eq. (9) on this LGMD, the 20 trials of ``bioavoid run``;
 - ``rule THETA HOLD_S right|lgmd``: the sum-rise reference rule of
   ``experiments/lgmd_detector_ceiling.py`` on this LGMD;

@@ -29,7 +29,8 @@ Exploratory (not a test; ≈ 3 min on 2 cores)::
 
     MUJOCO_GL=egl python experiments/lgmd_information_probe.py [CAMERA_HZ]
 
-(``INFO_RIDGE_ONLY=1`` stops after the ridge read-outs.)
+(``INFO_RIDGE_ONLY=1`` stops after the ridge read-outs; ``INFO_LIGHTING=room``
+lights the arenas by their lamps, :func:`bioavoid.envs.arena.build_arena`.)
 
 Measured values are in ``sims/README.md`` ("What the LGMD outputs encode").
 """
@@ -41,6 +42,7 @@ import sys
 import numpy as np
 
 RATE = float(sys.argv[1]) if len(sys.argv) > 1 else 5.0
+LIGHTING = os.environ.get("INFO_LIGHTING", "headlight")
 ARENAS = range(6)
 FRAMES = 2253
 HISTORY = 16
@@ -75,7 +77,11 @@ def walk(arena: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     from bioavoid.experiments.expert import Expert
 
     env = HexapodArenaEnv(
-        family="train", arena_seed=arena, camera_rate=RATE, max_episode_steps=10**6
+        family="train",
+        arena_seed=arena,
+        camera_rate=RATE,
+        max_episode_steps=10**6,
+        lighting=LIGHTING,
     )
     obs, _ = env.reset(seed=0)
     expert = Expert(side_bias=1.0)

@@ -188,3 +188,24 @@ def test_room_has_a_ceiling_the_camera_sees() -> None:
         img = renderer.render()
     # No black void above the walls: the top rows show wall or ceiling.
     assert img[:10].mean() > 40
+
+
+def test_room_lighting_changes_only_the_lights() -> None:
+    """``lighting="room"``: the same layout and textures, lit by the room's lamps
+    (hung under the ceiling, wide cones) with only the headlight's ambient left."""
+    from bioavoid.envs.arena import LIGHTINGS, WALL_HEIGHT
+
+    assert LIGHTINGS == ("headlight", "room")
+    lamp, room = build_arena(4, "eval").compile(), build_arena(4, "eval", "room").compile()
+    for x, y in zip(fingerprint(lamp), fingerprint(room), strict=True):
+        np.testing.assert_array_equal(x, y)
+    assert lamp.nlight == room.nlight >= 1
+    np.testing.assert_array_equal(lamp.light_pos[:, :2], room.light_pos[:, :2])
+    np.testing.assert_array_equal(lamp.light_diffuse, room.light_diffuse)
+    assert np.all(room.light_pos[:, 2] < WALL_HEIGHT) and np.all(room.light_pos[:, 2] >= 2.25)
+    assert np.all(room.light_cutoff == 85.0) and np.all(lamp.light_cutoff == 45.0)
+    np.testing.assert_array_equal(room.vis.headlight.ambient, lamp.vis.headlight.ambient)
+    assert np.all(room.vis.headlight.diffuse == 0) and np.all(room.vis.headlight.specular == 0)
+    assert np.all(lamp.vis.headlight.diffuse == 0.3)
+    with pytest.raises(ValueError, match="lighting"):
+        build_arena(0, "eval", "sun")

@@ -264,6 +264,27 @@ def test_nearness_camera_is_depth_based_with_the_floor_removed() -> None:
     env.close()
 
 
+def test_room_lighting_relights_the_grey_frame_only() -> None:
+    """lighting="room": the grey frame is lit by the room's lamps instead of the
+    camera's (most pixels change); the nearness image is depth only and comes out
+    identical."""
+    lamp, _ = HexapodArenaEnv(family="eval", arena_seed=1).reset(seed=0)
+    env = HexapodArenaEnv(family="eval", arena_seed=1, lighting="room")
+    room, _ = env.reset(seed=0)
+    assert env.lighting == "room" and room.dtype == np.uint8 and room.shape == lamp.shape
+    assert np.mean(room != lamp) > 0.5
+    near = [
+        HexapodArenaEnv(camera="nearness", family="eval", arena_seed=1, lighting=light).reset(
+            seed=0
+        )[0]
+        for light in ("headlight", "room")
+    ]
+    np.testing.assert_array_equal(near[0], near[1])
+    with pytest.raises(ValueError, match="lighting"):
+        HexapodArenaEnv(lighting="sun")
+    env.close()
+
+
 def test_check_env_passes_with_the_nearness_camera() -> None:
     from gymnasium.utils.env_checker import check_env
 

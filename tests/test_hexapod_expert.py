@@ -464,9 +464,10 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
 
 
 def test_shipped_weights_are_found_and_load() -> None:
-    from bioavoid.experiments.perception import WEIGHTS
+    from bioavoid.experiments.perception import PERCEPTIONS, SHIPPED, WEIGHTS
 
-    for name in WEIGHTS.values():  # one file per perception
+    assert set(SHIPPED) <= set(PERCEPTIONS) and "grey" in SHIPPED
+    for name in (WEIGHTS[p] for p in SHIPPED):  # one file per shipped perception
         model = Lstm.load(weights_path(name))
         assert (model.input_size, model.hidden_size, model.output_size) == (2, 16, 1)
     assert weights_path() == weights_path(WEIGHTS["grey"])

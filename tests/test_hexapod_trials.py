@@ -366,3 +366,52 @@ def test_worker_weights_cache_reloads_a_rewritten_file(tmp_path):
     y = second.step(x)
     np.testing.assert_array_equal(y, bioavoid.Lstm(2, 16, 1, seed=2).step(x))
     assert not np.array_equal(y, bioavoid.Lstm(2, 16, 1, seed=1).step(x))
+
+
+def test_grey_derotated_perception_and_room_lighting_reach_the_trials(tmp_path, weights):
+    """--perception grey-derotated: grey frames into the derotated LGMD (not the
+    plain one); --lighting room: the trials' env is room-lit; results.json records
+    both; a perception whose camera the env lacks is refused, naming perception."""
+    from bioavoid import BinocularLgmd, DerotatedBinocularLgmd
+
+    lstm = bioavoid.Lstm(2, 16, 1)
+    env = T.make_env()
+    assert env.lighting == "headlight" and env.camera == "grey"
+    assert isinstance(T._Brain("direct", lstm, env).lgmd.lgmd, BinocularLgmd)
+    brain = T._Brain("direct", lstm, env, "grey-derotated")
+    assert isinstance(brain.lgmd.lgmd, DerotatedBinocularLgmd)
+    with pytest.raises(ValueError, match="perception"):
+        T._Brain("direct", lstm, env, "nearness")
+    cols = [T.FRAME_KEYS.index("u_left"), T.FRAME_KEYS.index("u_right")]
+    plain = T.run_trial(env, "direct", lstm, seed=0, index=0, path_m=0.3)["frames"][:, cols]
+    derot = T.run_trial(env, "direct", lstm, seed=0, index=0, path_m=0.3,
+                        perception="grey-derotated")["frames"][:, cols]  # fmt: skip
+    n = min(len(plain), len(derot))
+    assert derot.max() > 0.5 and not np.allclose(plain[:n], derot[:n])
+    room = T.make_env(lighting="room")
+    assert room.lighting == "room"
+    lit = T.run_trial(room, "direct", lstm, seed=0, index=0, path_m=0.3)["frames"][:, cols]
+    n = min(len(plain), len(lit))
+    assert not np.allclose(plain[:n], lit[:n])
+    res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
+                                crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
+                                timeout_s=5.0, workers=1, progress=False, plots=False,
+                                perception="grey-derotated", lighting="room")  # fmt: skip
+    assert res["config"]["perception"] == "grey-derotated"
+    assert res["config"]["lighting"] == "room"
+    assert "grey-derotated LGMD, room lighting" in runner.format_table(res)
+    with pytest.raises(ValueError, match="lighting"):
+        runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
+                              crawl_controllers=(), trials=1, crawl_m=0.0, workers=1,
+                              progress=False, plots=False, lighting="sun")  # fmt: skip
+
+
+def test_run_grey_derotated_without_weights_says_how_to_train(tmp_path, capsys):
+    from bioavoid.commands.run import shipped_weights
+
+    assert not shipped_weights("grey-derotated").is_file()
+    out = tmp_path / "r"
+    assert main(["run", "--perception", "grey-derotated", "--out", str(out)]) == 2
+    assert not (out / "results.json").exists()
+    err = capsys.readouterr().err
+    assert "--weights" in err and "bioavoid train hexapod --perception grey-derotated" in err

@@ -68,15 +68,25 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default=None,
         metavar="PATH",
         help="LSTM weights .npz (default: the shipped weights of --perception: "
-        "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness)",
+        "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness; none is "
+        "shipped for grey-derotated)",
     )
     p.add_argument(
         "--perception",
-        choices=("grey", "nearness"),
+        choices=("grey", "grey-derotated", "nearness"),
         default="grey",
-        help="what the LGMD sees: grey = seed 000's camera frames (default); nearness = "
-        "a depth-derived nearness image with the camera's rotation removed (an "
-        "extension, not the seed's perception; see bioavoid.experiments.perception)",
+        help="what the LGMD sees: grey = seed 000's camera frames (default); "
+        "grey-derotated = the same frames with the camera's rotation removed; nearness = "
+        "a depth-derived nearness image with the camera's rotation removed (both "
+        "extensions, not the seed's perception; see bioavoid.experiments.perception)",
+    )
+    p.add_argument(
+        "--lighting",
+        choices=("headlight", "room"),
+        default="headlight",
+        help="how the rooms are lit: headlight = mostly by a lamp on the camera "
+        "(default, what every shipped result was measured under); room = by room "
+        "lamps under the ceiling (bioavoid.envs.arena.build_arena)",
     )
     p.add_argument("--path-m", type=float, default=4.0, help="trial path length in m (4)")
     p.add_argument(
@@ -99,6 +109,14 @@ def _resolve_weights(arg: str | None, perception: str = "grey") -> str:
 
     if arg is None:
         path = shipped_weights(perception)
+        from bioavoid.experiments.perception import SHIPPED, WEIGHTS
+
+        if perception not in SHIPPED and not path.is_file():
+            raise CliError(
+                f"--weights: no weights are shipped for --perception {perception}; train "
+                f"them with `bioavoid train hexapod --perception {perception} --out DIR` "
+                f"and pass --weights DIR/{WEIGHTS[perception]}"
+            )
         if not path.is_file():
             raise CliError(
                 f"no trained LSTM weights at {path}; run `bioavoid train hexapod "
@@ -180,6 +198,7 @@ def _run(args: argparse.Namespace) -> int:
             plots=not args.no_plots,
             camera_rate=args.camera_hz,
             perception=args.perception,
+            lighting=args.lighting,
         )
     except OSError as exc:
         raise CliError(f"--out: {args.out}: {exc.strerror or exc}") from None

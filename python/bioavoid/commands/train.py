@@ -101,14 +101,24 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default=None,
         metavar="PATH",
         help="weights file to write (default DIR/lstm_seed000.npz, or "
-        "DIR/lstm_nearness_seed000.npz with --perception nearness)",
+        "DIR/lstm_nearness_seed000.npz with --perception nearness, "
+        "DIR/lstm_grey_derotated_seed000.npz with grey-derotated)",
     )
     h.add_argument(
         "--perception",
-        choices=("grey", "nearness"),
+        choices=("grey", "grey-derotated", "nearness"),
         default="grey",
-        help="what the LGMD sees: grey = seed 000's camera frames (default); nearness = "
+        help="what the LGMD sees: grey = seed 000's camera frames (default); "
+        "grey-derotated = the same frames with the camera's rotation removed; nearness = "
         "a depth-derived nearness image with the camera's rotation removed",
+    )
+    h.add_argument(
+        "--lighting",
+        choices=("headlight", "room"),
+        default="headlight",
+        help="how the rooms are lit: headlight = mostly by a lamp on the camera "
+        "(default, what every shipped result was measured under); room = by room "
+        "lamps under the ceiling (bioavoid.envs.arena.build_arena)",
     )
     h.add_argument(
         "--teacher",
@@ -117,7 +127,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="who guides the walks: expert = the privileged planner (memory, 4 s "
         "lookahead, --expert-side-bias); reactive = ReactiveGuide, which reacts only "
         "to what is in the camera's field (default: expert for grey, reactive for "
-        "nearness)",
+        "grey-derotated and nearness)",
     )
     h.add_argument(
         "--fits",
@@ -435,6 +445,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         expert_kwargs={"side_bias": side_bias} if teacher == "expert" else guide or None,
         perception=args.perception,
         teacher=teacher,
+        lighting=args.lighting,
     )
     t_collect = time.perf_counter() - t0
     save_trajectories(os.path.join(args.out, "trajectories.npz"), trajs)
@@ -474,6 +485,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             successes = closed_loop_successes(
                 fit_paths,
                 perception=args.perception,
+                lighting=args.lighting,
                 trials=args.select_trials,
                 seed=selection_seed(args.seed),
                 camera_rate=camera_hz,
@@ -503,6 +515,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         "command": "bioavoid train hexapod",
         "seed": args.seed,
         "perception": args.perception,
+        "lighting": args.lighting,
         "teacher": teacher,
         "camera_hz": camera_hz,
         "expert_side_bias": side_bias if teacher == "expert" else None,

@@ -31,6 +31,9 @@ and its inner line is where the walls' inner faces stood (:data:`RING_INSET_M`),
 so the furniture on the floor and every trial start are unchanged; only the
 shelves, which stood on the floor against the old walls, moved behind the ring.
 
+Rooms are lit mostly by MuJoCo's headlight, a lamp fixed to the camera, unless
+``lighting="room"`` (:func:`build_arena`), which lights them by their lamps.
+
 Training and evaluation layouts come from disjoint seed ranges: ``family="train"``
 maps seed k to layout k, ``family="eval"`` to layout EVAL_OFFSET + k, so no
 evaluation layout is ever one used to collect training data.
@@ -53,6 +56,7 @@ from bioavoid.stimuli import pink_noise
 
 __all__ = [
     "EVAL_OFFSET",
+    "LIGHTINGS",
     "OVERVIEW_HIDDEN_GROUP",
     "RING_GAP_M",
     "RING_INSET_M",
@@ -63,11 +67,14 @@ __all__ = [
     "Arena",
     "Obstacle",
     "build_arena",
+    "check_lighting",
     "hexapod_xml_path",
 ]
 
 #: Layout seeds of the evaluation family start here; training seeds stay below it.
 EVAL_OFFSET = 1_000_000
+#: How a room is lit (:func:`build_arena`): by a lamp on the camera, or by room lamps.
+LIGHTINGS = ("headlight", "room")
 #: Collision bits: robot geoms are contype 2 / conaffinity 1, the world the reverse,
 #: so the robot touches the world but never itself.
 WORLD_CONTYPE, WORLD_CONAFFINITY = 1, 2
@@ -323,10 +330,27 @@ def _furniture_ring(spec: mujoco.MjSpec, arena: Arena, rng: np.random.Generator)
     row(ix, -iy, iy, (-1.0, 0.0), (0.0, 1.0))
 
 
-def build_arena(seed: int, family: str = "train") -> Arena:
-    """A room with furniture and background clutter, deterministic in (seed, family)."""
+def check_lighting(lighting: str) -> str:
+    """``lighting`` if it is one of :data:`LIGHTINGS`, else ValueError naming it."""
+    if lighting not in LIGHTINGS:
+        raise ValueError(f"lighting: expected one of {LIGHTINGS}, got {lighting!r}")
+    return lighting
+
+
+def build_arena(seed: int, family: str = "train", lighting: str = "headlight") -> Arena:
+    """A room with furniture and background clutter, deterministic in (seed, family).
+
+    ``lighting`` (:data:`LIGHTINGS`): ``"headlight"`` lights the room mostly by
+    MuJoCo's headlight, a lamp fixed to the camera, with 1–2 narrow spot lights
+    2.2–3.0 m up; ``"room"`` lights it by those room lamps (hung 2.25–2.5 m up,
+    just under the ceiling, with wide cones, 85° cutoff and exponent 1) and keeps
+    only the headlight's ambient part. Both draw the same random numbers, so the
+    layouts and textures are the same. See ``sims/README.md``, "Room lights
+    instead of a camera lamp".
+    """
     if family not in ("train", "eval"):
         raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
+    check_lighting(lighting)
     if not 0 <= seed < EVAL_OFFSET:
         raise ValueError(f"seed: expected 0 ≤ seed < {EVAL_OFFSET}, got {seed}")
     layout = seed if family == "train" else EVAL_OFFSET + seed
@@ -360,6 +384,14 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         light.dir = [rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), -1.0]
         light.diffuse = [float(rng.uniform(0.5, 0.9))] * 3
         light.castshadow = False
+        if lighting == "room":
+            # The same draw, mapped from 2.2–3.0 m to just under the 2.6 m ceiling
+            # (MuJoCo lights shine through geometry without shadows), with a cone
+            # wide enough to light the room rather than the floor under it.
+            x, y, z = (float(v) for v in light.pos)
+            light.pos = [x, y, 2.25 + (z - 2.2) / 0.8 * 0.25]
+            light.cutoff = 85.0
+            light.exponent = 1.0
 
     wall_mat = _texture(
         spec, "wall_mat", rng, str(rng.choice(["photo", "gradient", "flat"])), "wall"
@@ -484,7 +516,13 @@ def build_arena(seed: int, family: str = "train") -> Arena:
         arena.obstacles.append(Obstacle("barrier", x, y, 0.5, ("barrier",)))
 
     spec.visual.headlight.ambient = [float(rng.uniform(0.25, 0.4))] * 3
-    spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
+    if lighting == "room":
+        # Only ambient light stays with the camera: a lamp that turns with the
+        # camera reshades every surface in every turn and sway of the gait.
+        spec.visual.headlight.diffuse = [0.0, 0.0, 0.0]
+        spec.visual.headlight.specular = [0.0, 0.0, 0.0]
+    else:
+        spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
     _furniture_ring(spec, arena, np.random.default_rng([layout, 0x41A6]))
     overview = world.add_camera()
     overview.name = "overview"

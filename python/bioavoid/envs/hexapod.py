@@ -41,6 +41,11 @@ type as its bounding circle. Walls count by their inner faces. The distance is
 negative (minus the depth to the nearest edge) when the centre is inside a
 footprint.
 
+``lighting`` (:data:`bioavoid.envs.arena.LIGHTINGS`): ``"headlight"`` (the
+default) lights the room mostly by a lamp on the camera, ``"room"`` by room lamps
+(:func:`bioavoid.envs.arena.build_arena`). The nearness image is depth only, so
+lighting does not change it.
+
 ``reset`` options: ``arena_seed`` (rebuild on another layout), ``gait_period``,
 and ``start_pose`` = (x, y, yaw) (m, m, rad) to start there instead of at
 ``arena.start``: the standing keyframe at the usual trunk height, the centre
@@ -69,7 +74,7 @@ from gymnasium import spaces
 
 from bioavoid._core import HexapodGait
 from bioavoid.control import STRAIGHT_MM
-from bioavoid.envs.arena import OVERVIEW_HIDDEN_GROUP, Arena, build_arena
+from bioavoid.envs.arena import OVERVIEW_HIDDEN_GROUP, Arena, build_arena, check_lighting
 
 __all__ = [
     "CAMERAS",
@@ -152,9 +157,11 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         family: str = "train",
         max_episode_steps: int = 600,
         camera: str = "grey",
+        lighting: str = "headlight",
     ) -> None:
         if camera not in CAMERAS:
             raise ValueError(f"camera: expected one of {CAMERAS}, got {camera!r}")
+        check_lighting(lighting)
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         if not (math.isfinite(camera_rate) and camera_rate > 0):
@@ -167,6 +174,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             raise ValueError(f"max_episode_steps: must be ≥ 1, got {max_episode_steps}")
         self.render_mode = render_mode
         self.camera = camera
+        self.lighting = lighting
         self.gait_period = int(gait_period)
         self.camera_rate = float(camera_rate)
         self.cpg_step = float(cpg_step)
@@ -183,7 +191,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
 
     # -- model -----------------------------------------------------------------
     def _build(self, arena_seed: int) -> None:
-        self.arena: Arena = build_arena(arena_seed, self.family)
+        self.arena: Arena = build_arena(arena_seed, self.family, self.lighting)
         self.model = self.arena.compile()
         self.data = mujoco.MjData(self.model)
         self._renderer = mujoco.Renderer(self.model, HEIGHT, WIDTH)

@@ -7,7 +7,8 @@ arenas (``family="train"``; the evaluation family is disjoint), and every camera
 frame (:data:`bioavoid.experiments.CAMERA_HZ`, 5 Hz) gives one sample: u_left, u_right from a fresh
 ``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)`` (§3.2, §4), the
 expert's e for the same instant, the trunk pose and the collision record. With
-``perception="nearness"`` the LGMD is the derotated one on the nearness image
+``perception="nearness"`` the LGMD is the derotated one on the nearness image,
+with ``"grey-derotated"`` the derotated one on the grey frame
 (:mod:`bioavoid.experiments.perception`); with ``teacher="reactive"``
 :class:`~bioavoid.experiments.expert.ReactiveGuide` guides instead of the expert.
 
@@ -106,6 +107,7 @@ def run_expert(
     perturb_s: float = 1.5,
     perception: str = "grey",
     teacher: str = "expert",
+    lighting: str = "headlight",
 ) -> Trajectory:
     """Walk ``n_samples`` camera frames of one arena under the expert.
 
@@ -129,14 +131,15 @@ def run_expert(
     ``camera_rate`` (Hz): frames per second, default the experiment's
     :data:`bioavoid.experiments.CAMERA_HZ` (train at the rate you run at).
 
-    ``perception`` (``grey`` or ``nearness``, :mod:`bioavoid.experiments.perception`)
+    ``perception`` (:data:`~bioavoid.experiments.perception.PERCEPTIONS`)
     sets the camera mode and the LGMD that gives u_left, u_right; ``teacher``
     (``expert`` or ``reactive``, :func:`bioavoid.experiments.expert.make_teacher`)
-    who guides, with ``expert_kwargs`` as its options.
+    who guides, with ``expert_kwargs`` as its options; ``lighting`` how the rooms
+    are lit (:func:`bioavoid.envs.arena.build_arena`).
     """
     from bioavoid.envs.hexapod import HexapodArenaEnv
     from bioavoid.experiments.expert import make_teacher
-    from bioavoid.experiments.perception import BinocularEye, check_perception
+    from bioavoid.experiments.perception import CAMERA, BinocularEye, check_perception
 
     if n_samples < 1:
         raise ValueError(f"n_samples: must be ≥ 1, got {n_samples}")
@@ -147,7 +150,8 @@ def run_expert(
         arena_seed=arena_seed,
         camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=n_samples + 1,
-        camera=check_perception(perception),
+        camera=CAMERA[check_perception(perception)],
+        lighting=lighting,
     )
     try:
         obs, info = env.reset(seed=seed)
@@ -219,9 +223,12 @@ def run_expert(
 
 
 def _job(
-    args: tuple[int, int, str, int, bool, float | None, dict[str, Any] | None, float, str, str],
+    args: tuple[
+        int, int, str, int, bool, float | None, dict[str, Any] | None, float, str, str, str
+    ],
 ) -> tuple[int, Trajectory]:
-    k, arena, family, n, lgmd, rate, expert_kwargs, perturb_every_s, perception, teacher = args
+    (k, arena, family, n, lgmd, rate, expert_kwargs, perturb_every_s, perception, teacher,
+     lighting) = args  # fmt: skip
     os.environ.setdefault("MUJOCO_GL", "egl")
     return k, run_expert(
         arena,
@@ -233,6 +240,7 @@ def _job(
         perturb_every_s=perturb_every_s,
         perception=perception,
         teacher=teacher,
+        lighting=lighting,
     )
 
 
@@ -251,13 +259,14 @@ def collect(
     perturb_every_s: float = 0.0,
     perception: str = "grey",
     teacher: str = "expert",
+    lighting: str = "headlight",
 ) -> list[Trajectory]:
     """Collect ``trajectories`` expert-guided walks with ``samples`` frames in all
     (seed 000 §4.1: 10 and 22530), one per arena of :func:`arena_seeds` (or the
     given ``arenas``), in parallel over ``workers`` processes (default: all cores)
     with a tqdm bar. Returns them in arena order; deterministic for a seed.
-    ``camera_rate``, ``expert_kwargs``, ``perturb_every_s``, ``perception`` and
-    ``teacher`` go to :func:`run_expert`."""
+    ``camera_rate``, ``expert_kwargs``, ``perturb_every_s``, ``perception``,
+    ``teacher`` and ``lighting`` go to :func:`run_expert`."""
     from tqdm.auto import tqdm
 
     from bioavoid.experiments.expert import TEACHERS
@@ -265,7 +274,10 @@ def collect(
 
     if family not in ("train", "eval"):
         raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
+    from bioavoid.envs.arena import check_lighting
+
     check_perception(perception)
+    check_lighting(lighting)
     if teacher not in TEACHERS:
         raise ValueError(f"teacher: expected one of {TEACHERS}, got {teacher!r}")
     seeds = list(arenas) if arenas is not None else arena_seeds(seed, trajectories)
@@ -277,7 +289,19 @@ def collect(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     jobs = [
-        (k, a, family, n, lgmd, camera_rate, expert_kwargs, perturb_every_s, perception, teacher)
+        (
+            k,
+            a,
+            family,
+            n,
+            lgmd,
+            camera_rate,
+            expert_kwargs,
+            perturb_every_s,
+            perception,
+            teacher,
+            lighting,
+        )
         for k, (a, n) in enumerate(zip(seeds, lengths, strict=True))
     ]
     out: dict[int, Trajectory] = {}

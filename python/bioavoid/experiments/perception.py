@@ -1,8 +1,14 @@
-"""What the seed 000 controllers see: the binocular LGMD on one of two perceptions.
+"""What the seed 000 controllers see: the binocular LGMD on one of three perceptions.
 
 - ``grey`` (the default, seed 000 §3.2, §4): the forward camera's grey frame into
   ``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)``, eqs. (1)–(8)
   on raw consecutive frames.
+- ``grey-derotated`` (an extension): the grey frame into
+  :class:`~bioavoid.DerotatedBinocularLgmd`, the previous frame registered to the
+  current one by the camera's rotation as for ``nearness`` below; no shipped
+  weights (measured in ``sims/README.md``, "Room lamps and the derotated grey
+  LGMD": 2/20 trials, under the headlight or room lamps, with the guide that
+  gives the nearness weights).
 - ``nearness`` (an extension, not seed 000's perception): the same camera's
   nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
   floor removed; walls, ceiling and furniture stay) into
@@ -15,12 +21,12 @@
   Measured in ``sims/README.md`` ("The nearness perception in the package" and
   "A guide that sees straight ahead": the shipped weights pass 16/20 trials at
   seed 0 and 19/20 at seed 1 and crawl with 2.1 and 0.7 collisions per 100 m;
-  with earlier guides fits gave 8–16/20; the seed's controllers give 0–4/20 on
-  every ``grey`` variant measured).
+  with earlier guides fits gave 8–16/20; the seed's controllers give 0–5/20 on
+  every grey variant measured).
 
-Both give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
-the 2-16-1 LSTM and the trial runner are the same for both; each perception has
-its own shipped weights (:data:`WEIGHTS`).
+All give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
+the 2-16-1 LSTM and the trial runner are the same for all; each perception has
+its own weights file (:data:`WEIGHTS`), shipped for ``grey`` and ``nearness``.
 """
 
 from __future__ import annotations
@@ -32,15 +38,32 @@ import numpy as np
 from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
 from bioavoid.lgmd import rotation_homography
 
-__all__ = ["DEFAULT_TEACHER", "PERCEPTIONS", "WEIGHTS", "BinocularEye", "check_perception"]
+__all__ = [
+    "CAMERA",
+    "DEFAULT_TEACHER",
+    "PERCEPTIONS",
+    "SHIPPED",
+    "WEIGHTS",
+    "BinocularEye",
+    "check_perception",
+]
 
-PERCEPTIONS = ("grey", "nearness")
-#: Shipped LSTM weights per perception (``bioavoid/sims/hexapod/weights/``).
-WEIGHTS = {"grey": "lstm_seed000.npz", "nearness": "lstm_nearness_seed000.npz"}
+PERCEPTIONS = ("grey", "grey-derotated", "nearness")
+#: The env's camera mode (``HexapodArenaEnv(camera=...)``) per perception.
+CAMERA = {"grey": "grey", "grey-derotated": "grey", "nearness": "nearness"}
+#: LSTM weights per perception (``bioavoid/sims/hexapod/weights/``; the
+#: ``grey-derotated`` file is not shipped, ``bioavoid train hexapod`` writes it).
+WEIGHTS = {
+    "grey": "lstm_seed000.npz",
+    "grey-derotated": "lstm_grey_derotated_seed000.npz",
+    "nearness": "lstm_nearness_seed000.npz",
+}
+#: The perceptions whose weights the package ships.
+SHIPPED = ("grey", "nearness")
 #: The teacher ``bioavoid train hexapod`` uses by default per perception: the
-#: privileged planner for seed 000's default; for nearness the reactive guide
-#: it was measured with (``sims/README.md``).
-DEFAULT_TEACHER = {"grey": "expert", "nearness": "reactive"}
+#: privileged planner for seed 000's default; for the extensions the reactive
+#: guide they were measured with (``sims/README.md``).
+DEFAULT_TEACHER = {"grey": "expert", "grey-derotated": "reactive", "nearness": "reactive"}
 HEIGHT, WIDTH, OVERLAP = 144, 176, 0.10
 
 
@@ -66,7 +89,7 @@ class BinocularEye:
         params = LgmdParams.cizek2017()
         # Looked up at call time from this module, so a probe can put a drop-in
         # with the same step(frame) here (experiments/range_input_probe.py does).
-        self.derotate = perception == "nearness"
+        self.derotate = perception in ("grey-derotated", "nearness")
         self.lgmd: Any
         if self.derotate:
             self.lgmd = DerotatedBinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
@@ -82,7 +105,9 @@ class BinocularEye:
         if not self.derotate:
             return self.lgmd.step(obs)
         if "camera_rotation" not in info:
-            raise ValueError("info: the nearness perception needs info['camera_rotation']")
+            raise ValueError(
+                f"info: the {self.perception} perception needs info['camera_rotation']"
+            )
         rotation = np.asarray(info["camera_rotation"], dtype=np.float64)
         homography = None
         if self._previous_rotation is not None:

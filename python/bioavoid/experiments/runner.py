@@ -79,6 +79,7 @@ class Job:
     video: str | None = None
     camera_rate: float = CAMERA_HZ
     perception: str = "grey"
+    lighting: str = "headlight"
 
 
 def crawl_segments(crawl_m: float) -> int:
@@ -100,6 +101,7 @@ def plan_jobs(
     video: str | None = None,
     camera_rate: float = CAMERA_HZ,
     perception: str = "grey",
+    lighting: str = "headlight",
 ) -> list[Job]:
     """All jobs, longest first (crawl segments, then trials), for load balance."""
     if trials < 0:
@@ -115,7 +117,7 @@ def plan_jobs(
                 jobs.append(
                     Job(
                         "crawl", c, k, seed, weights, distance_m=dist, camera_rate=camera_rate,
-                        perception=perception,
+                        perception=perception, lighting=lighting,
                     )
                 )  # fmt: skip
     for i in range(trials):
@@ -133,6 +135,7 @@ def plan_jobs(
                     video=v,
                     camera_rate=camera_rate,
                     perception=perception,
+                    lighting=lighting,
                 )
             )
     return jobs
@@ -148,6 +151,7 @@ def crawl_topup(
     weights: str,
     camera_rate: float = CAMERA_HZ,
     perception: str = "grey",
+    lighting: str = "headlight",
 ) -> list[Job]:
     """One extra crawl segment per controller whose crawl has walked less than
     ``crawl_m`` (``walked_m``), while its ``budget`` of extra segments lasts and the
@@ -163,7 +167,7 @@ def crawl_topup(
         jobs.append(
             Job(
                 "crawl", c, index, seed, weights, distance_m=dist, camera_rate=camera_rate,
-                perception=perception,
+                perception=perception, lighting=lighting,
             )
         )  # fmt: skip
         next_segment[c] += 1
@@ -185,9 +189,12 @@ def run_job(job: Job) -> dict[str, Any]:
     from bioavoid.experiments.weights import load_lstm_cached
 
     t0 = time.perf_counter()
-    if _WORKER.get("env_key") != (job.camera_rate, job.perception):
-        _WORKER["env"] = T.make_env(camera_rate=job.camera_rate, perception=job.perception)
-        _WORKER["env_key"] = (job.camera_rate, job.perception)
+    env_key = (job.camera_rate, job.perception, job.lighting)
+    if _WORKER.get("env_key") != env_key:
+        _WORKER["env"] = T.make_env(
+            camera_rate=job.camera_rate, perception=job.perception, lighting=job.lighting
+        )
+        _WORKER["env_key"] = env_key
     lstm = load_lstm_cached(job.weights, _WORKER)
     if job.kind == "trial":
         if job.video:
@@ -201,6 +208,7 @@ def run_job(job: Job) -> dict[str, Any]:
                 index=job.index,
                 path_m=job.path_m,
                 timeout_s=job.timeout_s,
+                perception=job.perception,
             )
     elif job.kind == "crawl":
         rec = T.run_crawl_segment(
@@ -210,6 +218,7 @@ def run_job(job: Job) -> dict[str, Any]:
             seed=job.seed,
             segment=job.index,
             distance_m=job.distance_m,
+            perception=job.perception,
         )
     else:
         raise ValueError(f"job.kind: expected 'trial' or 'crawl', got {job.kind!r}")
@@ -223,7 +232,9 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
 
     from bioavoid.experiments import trials as T
 
-    env = T.make_env(render=True, camera_rate=job.camera_rate, perception=job.perception)
+    env = T.make_env(
+        render=True, camera_rate=job.camera_rate, perception=job.perception, lighting=job.lighting
+    )
     writer: list[Any] = []
     # Render between camera frames (every `every` gait ticks) so the video runs at
     # ≈ VIDEO_FPS whatever the camera rate (5 Hz would be a slide show).
@@ -256,6 +267,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
             index=job.index,
             path_m=job.path_m,
             timeout_s=job.timeout_s,
+            perception=job.perception,
         )
     finally:
         if writer:
@@ -376,6 +388,7 @@ def run_experiment(
     log: Callable[[str], None] | None = None,
     camera_rate: float | None = None,
     perception: str = "grey",
+    lighting: str = "headlight",
 ) -> dict[str, Any]:
     """Run the seed 000 §4.2 experiment and write the report folder ``out``
     (module docstring). Returns the results dictionary written to results.json."""
@@ -391,6 +404,9 @@ def run_experiment(
     T._check_seed(seed)
     rate = camera_rate_or_default(camera_rate)
     check_perception(perception)
+    from bioavoid.envs.arena import check_lighting
+
+    check_lighting(lighting)
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     video_path = str(outdir / "trial_video.mp4") if video else None
@@ -406,6 +422,7 @@ def run_experiment(
         video=video_path,
         camera_rate=rate,
         perception=perception,
+        lighting=lighting,
     )
     recs, wall = _execute(jobs, workers, progress)
     planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
@@ -428,6 +445,7 @@ def run_experiment(
             weights=str(weights),
             camera_rate=rate,
             perception=perception,
+            lighting=lighting,
         )
         if not extra:
             break
@@ -463,6 +481,7 @@ def run_experiment(
             "arena_family": "eval",
             "camera_hz": rate,
             "perception": perception,
+            "lighting": lighting,
             "frame_dt_s": _frame_dt(recs),
             "workers": workers,
         },
@@ -588,7 +607,7 @@ def format_table(results: dict[str, Any]) -> str:
         f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "
         f"{cfg['start_distance_m'][0]:g}-{cfg['start_distance_m'][1]:g} m from an obstacle; "
         f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz, "
-        f"{cfg.get('perception', 'grey')} LGMD; "
+        f"{cfg.get('perception', 'grey')} LGMD, {cfg.get('lighting', 'headlight')} lighting; "
         f"{tm['wall_s']:.0f} s wall on "
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
     )

@@ -31,17 +31,19 @@ def selection_seed(train_seed: int) -> int:
     return (train_seed + 500) % 1000
 
 
-def _trial(job: tuple[str, str, float, int, int]) -> tuple[str, int, bool]:
+def _trial(job: tuple[str, str, str, float, int, int]) -> tuple[str, int, bool]:
     from bioavoid.experiments import trials as T
     from bioavoid.experiments.weights import load_lstm_cached
 
-    weights, perception, rate, seed, index = job
+    weights, perception, lighting, rate, seed, index = job
     os.environ.setdefault("MUJOCO_GL", "egl")
-    if _WORKER.get("env_key") != (perception, rate):
-        _WORKER["env"] = T.make_env(camera_rate=rate, perception=perception, family="train")
-        _WORKER["env_key"] = (perception, rate)
+    if _WORKER.get("env_key") != (perception, lighting, rate):
+        _WORKER["env"] = T.make_env(
+            camera_rate=rate, perception=perception, family="train", lighting=lighting
+        )
+        _WORKER["env_key"] = (perception, lighting, rate)
     lstm = load_lstm_cached(weights, _WORKER)
-    rec = T.run_trial(_WORKER["env"], "lstm", lstm, seed=seed, index=index)
+    rec = T.run_trial(_WORKER["env"], "lstm", lstm, seed=seed, index=index, perception=perception)
     return weights, index, bool(rec["success"])
 
 
@@ -49,6 +51,7 @@ def closed_loop_successes(
     weights: Sequence[str | os.PathLike[str]],
     *,
     perception: str = "grey",
+    lighting: str = "headlight",
     trials: int = 20,
     seed: int,
     camera_rate: float | None = None,
@@ -57,18 +60,21 @@ def closed_loop_successes(
 ) -> list[int]:
     """Successes of each LSTM weights file in ``trials`` aimed trials (LSTM
     controller) on training-family arenas of trial seed ``seed``, spread over
-    ``workers`` processes (default: all cores). Deterministic for a seed."""
+    ``workers`` processes (default: all cores), lit by ``lighting``
+    (:func:`bioavoid.envs.arena.build_arena`). Deterministic for a seed."""
     from tqdm.auto import tqdm
 
+    from bioavoid.envs.arena import check_lighting
     from bioavoid.experiments import camera_rate_or_default
     from bioavoid.experiments.perception import check_perception
 
     check_perception(perception)
+    check_lighting(lighting)
     if not 1 <= trials <= 100:  # trial indices 0 … 99 (trials.trial_arena_seed)
         raise ValueError(f"trials: expected 1 … 100, got {trials}")
     rate = camera_rate_or_default(camera_rate)
     paths = [str(w) for w in weights]
-    jobs = [(w, perception, rate, seed, i) for w in paths for i in range(trials)]
+    jobs = [(w, perception, lighting, rate, seed, i) for w in paths for i in range(trials)]
     workers = workers or os.cpu_count() or 1
     wins = dict.fromkeys(paths, 0)
     bar = tqdm(total=len(jobs), unit="trial", desc="select", disable=not progress)

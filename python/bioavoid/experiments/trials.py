@@ -55,7 +55,7 @@ from bioavoid._core import Lstm
 from bioavoid.control import DirectController, LstmController
 from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
-from bioavoid.experiments.perception import BinocularEye, check_perception
+from bioavoid.experiments.perception import CAMERA, BinocularEye, check_perception
 
 __all__ = [
     "BACKOFF_S",
@@ -124,12 +124,14 @@ def make_env(
     camera_rate: float | None = None,
     perception: str = "grey",
     family: str = "eval",
+    lighting: str = "headlight",
 ) -> HexapodArenaEnv:
     """The seed 000 hexapod on the evaluation family, without episode truncation
     (the trials and the crawl apply their own limits). Env timing: CPG step 0.25 s
     (tripod ≈ 0.12 m/s), camera (= LGMD and controller) rate ``camera_rate``,
     default :data:`CAMERA_HZ`. ``perception`` (:mod:`bioavoid.experiments.perception`)
-    sets the camera mode; the trials' LGMD follows the env's ``camera``.
+    sets the camera mode (pass the same ``perception`` to :func:`run_trial`);
+    ``lighting`` how the rooms are lit (:func:`bioavoid.envs.arena.build_arena`).
     ``family="train"`` is for closed-loop model selection during training
     (:mod:`bioavoid.experiments.selection`), never for reported results."""
     if family not in ("train", "eval"):
@@ -139,7 +141,8 @@ def make_env(
         family=family,
         camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=2**31 - 1,
-        camera=check_perception(perception),
+        camera=CAMERA[check_perception(perception)],
+        lighting=lighting,
     )
 
 
@@ -353,15 +356,24 @@ def arena_map(env: HexapodArenaEnv) -> dict[str, Any]:
 # -- controllers ------------------------------------------------------------------
 class _Brain:
     """LGMD + every controller, stepped together on each frame (Fig. 7 compares
-    e_rnn with e_direct whatever steers). The LGMD is the perception of the env's
-    camera mode (``grey`` or ``nearness``, :mod:`bioavoid.experiments.perception`)."""
+    e_rnn with e_direct whatever steers). The LGMD is ``perception``
+    (:mod:`bioavoid.experiments.perception`); None: the one named by the env's
+    camera mode (``grey`` or ``nearness``)."""
 
-    def __init__(self, controller: str, lstm: Lstm, env: HexapodArenaEnv) -> None:
+    def __init__(
+        self, controller: str, lstm: Lstm, env: HexapodArenaEnv, perception: str | None = None
+    ) -> None:
         if controller not in CONTROLLERS:
             raise ValueError(f"controller: expected one of {CONTROLLERS}, got {controller!r}")
         self.controller = controller
         raw = env.unwrapped if hasattr(env, "unwrapped") else env
-        self.lgmd = BinocularEye(raw.camera, fovy_deg=raw.camera_fovy_deg)
+        perception = raw.camera if perception is None else check_perception(perception)
+        if CAMERA[perception] != raw.camera:
+            raise ValueError(
+                f"perception: {perception!r} needs the env's camera={CAMERA[perception]!r}, "
+                f"got {raw.camera!r}"
+            )
+        self.lgmd = BinocularEye(perception, fovy_deg=raw.camera_fovy_deg)
         self.direct = DirectController()
         self.lstm = LstmController(lstm)
         self.expert: Any = None
@@ -441,8 +453,10 @@ def run_trial(
     index: int,
     path_m: float = TRIAL_PATH_M,
     timeout_s: float = TRIAL_TIMEOUT_S,
+    perception: str | None = None,
 ) -> dict[str, Any]:
-    """One seed 000 §4.2 trial (see the module docstring). Returns a record with
+    """One seed 000 §4.2 trial (see the module docstring); ``perception`` is the
+    LGMD's (default: the env's camera mode, ``grey`` or ``nearness``). Returns a record with
     the start, ``outcome`` ("success" | "collision" | "fallen" | "timeout"),
     ``success``, ``path_m``, ``sim_time_s``, ``frames`` (FRAME_KEYS columns) and the
     arena map. For a video, set ``env.tick_hook`` (the runner's ``--video`` does)."""
@@ -456,7 +470,7 @@ def run_trial(
         seed=seed,
         options={"arena_seed": start.arena_seed, "start_pose": (start.x, start.y, start.yaw)},
     )
-    brain = _Brain(controller, lstm, env)
+    brain = _Brain(controller, lstm, env, perception)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
     brain.reset()
     obs, info, _ = _warm_up(env, brain, obs, info)  # ≥ 1 m from anything: no contact
@@ -523,11 +537,13 @@ def run_crawl_segment(
     segment: int,
     distance_m: float,
     max_sim_s: float | None = None,
+    perception: str | None = None,
 ) -> dict[str, Any]:
     """One segment of the continuous crawl (module docstring): walk ``distance_m``
     of controlled path on evaluation arena :func:`crawl_arena_seed`, recovering
     from each collision. ``max_sim_s`` (default distance / 0.04 m/s, a third of
-    the tripod's speed) caps the simulated time. Returns distance, collisions,
+    the tripod's speed) caps the simulated time; ``perception`` as for
+    :func:`run_trial`. Returns distance, collisions,
     stuck and fallen counts, ``sim_time_s``, the frames (FRAME_KEYS) with a
     ``recovery`` marker list and the arena map."""
     if not distance_m > 0:
@@ -535,7 +551,7 @@ def run_crawl_segment(
     cap = distance_m / 0.04 if max_sim_s is None else float(max_sim_s)
     rng = np.random.default_rng([int(seed), int(segment), 0xC4A])
     env.reset(seed=seed, options={"arena_seed": crawl_arena_seed(seed, segment)})
-    brain = _Brain(controller, lstm, env)
+    brain = _Brain(controller, lstm, env, perception)
     dt = env.frame_dt
     backoff = max(1, round(BACKOFF_S / dt))
     stuck_n = max(1, round(STUCK_S / dt))
