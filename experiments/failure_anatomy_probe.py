@@ -75,7 +75,7 @@ def replay(index: int, seed: int, perception: str) -> tuple[list[tuple], list, s
     start = T.find_trial_start(env, seed, index)
     env.reset(seed=seed, options={"arena_seed": start.arena_seed,
                                   "start_pose": (start.x, start.y, start.yaw)})  # fmt: skip
-    brain = T._Brain("lstm", lstm, env)
+    brain = T._Brain("lstm", lstm, env, perception)
     obs, _, _, _, info = env.step(T._act(0.0))
     brain.reset()
     obs, info, _ = T._warm_up(env, brain, obs, info)
@@ -97,7 +97,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("index", type=int, nargs="+", help="trial indices of bioavoid run")
     ap.add_argument("--seed", type=int, default=0, help="bioavoid run's --seed (0)")
-    ap.add_argument("--perception", default="nearness", help="grey | nearness (nearness)")
+    ap.add_argument(
+        "--perception", default="nearness", help="grey | grey-derotated | nearness (nearness)"
+    )
     args = ap.parse_args()
     for index in args.index:
         rows, touching, outcome = replay(index, args.seed, args.perception)

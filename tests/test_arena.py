@@ -196,16 +196,18 @@ def test_room_lighting_changes_only_the_lights() -> None:
     from bioavoid.envs.arena import LIGHTINGS, WALL_HEIGHT
 
     assert LIGHTINGS == ("headlight", "room")
-    lamp, room = build_arena(4, "eval").compile(), build_arena(4, "eval", "room").compile()
-    for x, y in zip(fingerprint(lamp), fingerprint(room), strict=True):
+    headlight, room = build_arena(4, "eval").compile(), build_arena(4, "eval", "room").compile()
+    for x, y in zip(fingerprint(headlight), fingerprint(room), strict=True):
         np.testing.assert_array_equal(x, y)
-    assert lamp.nlight == room.nlight >= 1
-    np.testing.assert_array_equal(lamp.light_pos[:, :2], room.light_pos[:, :2])
-    np.testing.assert_array_equal(lamp.light_diffuse, room.light_diffuse)
+    assert headlight.nlight == room.nlight >= 1
+    np.testing.assert_array_equal(headlight.light_pos[:, :2], room.light_pos[:, :2])
+    np.testing.assert_array_equal(headlight.light_diffuse, room.light_diffuse)
     assert np.all(room.light_pos[:, 2] < WALL_HEIGHT) and np.all(room.light_pos[:, 2] >= 2.25)
-    assert np.all(room.light_cutoff == 85.0) and np.all(lamp.light_cutoff == 45.0)
-    np.testing.assert_array_equal(room.vis.headlight.ambient, lamp.vis.headlight.ambient)
+    assert np.all(room.light_cutoff == 85.0) and np.all(headlight.light_cutoff == 45.0)
+    np.testing.assert_array_equal(room.vis.headlight.ambient, headlight.vis.headlight.ambient)
     assert np.all(room.vis.headlight.diffuse == 0) and np.all(room.vis.headlight.specular == 0)
-    assert np.all(lamp.vis.headlight.diffuse == 0.3)
+    # The headlight's own settings are what every earlier result was measured under.
+    assert np.all(headlight.vis.headlight.diffuse == 0.3)
+    assert np.all(headlight.vis.headlight.specular == 0.5)
     with pytest.raises(ValueError, match="lighting"):
         build_arena(0, "eval", "sun")

@@ -268,11 +268,11 @@ def test_room_lighting_relights_the_grey_frame_only() -> None:
     """lighting="room": the grey frame is lit by the room's lamps instead of the
     camera's (most pixels change); the nearness image is depth only and comes out
     identical."""
-    lamp, _ = HexapodArenaEnv(family="eval", arena_seed=1).reset(seed=0)
+    headlight, _ = HexapodArenaEnv(family="eval", arena_seed=1).reset(seed=0)
     env = HexapodArenaEnv(family="eval", arena_seed=1, lighting="room")
     room, _ = env.reset(seed=0)
-    assert env.lighting == "room" and room.dtype == np.uint8 and room.shape == lamp.shape
-    assert np.mean(room != lamp) > 0.5
+    assert env.lighting == "room" and room.dtype == np.uint8 and room.shape == headlight.shape
+    assert np.mean(room != headlight) > 0.5
     near = [
         HexapodArenaEnv(camera="nearness", family="eval", arena_seed=1, lighting=light).reset(
             seed=0

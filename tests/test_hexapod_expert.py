@@ -464,10 +464,10 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
 
 
 def test_shipped_weights_are_found_and_load() -> None:
-    from bioavoid.experiments.perception import PERCEPTIONS, SHIPPED, WEIGHTS
+    from bioavoid.experiments.perception import PERCEPTIONS, SHIPPED_PERCEPTIONS, WEIGHTS
 
-    assert set(SHIPPED) <= set(PERCEPTIONS) and "grey" in SHIPPED
-    for name in (WEIGHTS[p] for p in SHIPPED):  # one file per shipped perception
+    assert set(SHIPPED_PERCEPTIONS) <= set(PERCEPTIONS) and "grey" in SHIPPED_PERCEPTIONS
+    for name in (WEIGHTS[p] for p in SHIPPED_PERCEPTIONS):  # one file per shipped perception
         model = Lstm.load(weights_path(name))
         assert (model.input_size, model.hidden_size, model.output_size) == (2, 16, 1)
     assert weights_path() == weights_path(WEIGHTS["grey"])
@@ -519,3 +519,68 @@ def test_expert_controller_adapter_matches_the_runner_interface() -> None:
     ref.reset()
     assert ctl.step(info) == turn_radius_from_error(ref.step(env))
     env.close()
+
+
+def test_lighting_and_grey_derotated_reach_the_collection() -> None:
+    """collect(lighting=..., perception=...) walks room-lit arenas with that LGMD:
+    the same inputs as run_expert given them, different from the defaults'."""
+    grey = run_expert(2, 25, seed=0)
+    room = run_expert(2, 25, seed=0, lighting="room")
+    derotated = run_expert(2, 25, seed=0, perception="grey-derotated")
+    assert not np.allclose(grey.inputs, room.inputs)
+    assert not np.allclose(grey.inputs, derotated.inputs)
+    np.testing.assert_array_equal(grey.targets, room.targets)  # the teacher sees rays
+    both = run_expert(2, 25, seed=0, lighting="room", perception="grey-derotated")
+    (walk,) = collect(1, 25, arenas=[2], workers=1, progress=False, lighting="room",
+                      perception="grey-derotated")  # fmt: skip
+    np.testing.assert_array_equal(walk.inputs, both.inputs)
+    with pytest.raises(ValueError, match="lighting"):
+        collect(1, 25, arenas=[2], workers=1, progress=False, lighting="sun")
+
+
+def test_train_and_run_pass_lighting_and_perception_on(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """--lighting and --perception reach the collection, the closed-loop selection
+    and the experiment runner (each replaced by a recorder here)."""
+    from bioavoid.experiments import collect as collect_module
+    from bioavoid.experiments import runner, selection
+
+    class Stop(Exception):
+        pass
+
+    seen: dict[str, dict] = {}
+    real_collect = collect_module.collect
+
+    def recording_collect(*a, **kw):
+        seen["collect"] = kw
+        return real_collect(*a, **kw)
+
+    def recording_selection(paths, **kw):
+        seen["selection"] = kw
+        return [0] * len(paths)
+
+    def recording_run(out, **kw):
+        seen["run"] = kw
+        raise Stop
+
+    monkeypatch.setattr(collect_module, "collect", recording_collect)
+    monkeypatch.setattr(selection, "closed_loop_successes", recording_selection)
+    monkeypatch.setattr(runner, "run_experiment", recording_run)
+    out = tmp_path / "t"
+    argv = ["train", "hexapod", "--trajectories", "2", "--samples", "40", "--iterations", "2",
+            "--workers", "1", "--fits", "2", "--select", "closed-loop", "--no-progress",
+            "--lighting", "room", "--perception", "grey-derotated", "--out", str(out)]  # fmt: skip
+    assert main(argv) == 0
+    assert seen["collect"]["lighting"] == "room"
+    assert seen["collect"]["perception"] == "grey-derotated"
+    assert seen["selection"]["lighting"] == "room"
+    assert seen["selection"]["perception"] == "grey-derotated"
+    report = json.loads((out / "train_report.json").read_text())
+    assert report["lighting"] == "room" and report["perception"] == "grey-derotated"
+    weights = out / "lstm_grey_derotated_seed000.npz"
+    assert weights.is_file()
+    with pytest.raises(Stop):
+        main(["run", "--weights", str(weights), "--lighting", "room", "--perception",
+              "grey-derotated", "--out", str(tmp_path / "r"), "--no-progress"])  # fmt: skip
+    assert seen["run"]["lighting"] == "room" and seen["run"]["perception"] == "grey-derotated"

@@ -393,13 +393,27 @@ def test_grey_derotated_perception_and_room_lighting_reach_the_trials(tmp_path, 
     lit = T.run_trial(room, "direct", lstm, seed=0, index=0, path_m=0.3)["frames"][:, cols]
     n = min(len(plain), len(lit))
     assert not np.allclose(plain[:n], lit[:n])
+    # Through the runner (a trial and a crawl segment): the same frames as the
+    # trial and the segment run directly on a room-lit env with that perception.
     res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
-                                crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
-                                timeout_s=5.0, workers=1, progress=False, plots=False,
-                                perception="grey-derotated", lighting="room")  # fmt: skip
+                                crawl_controllers=("direct",), trials=1, crawl_m=0.2,
+                                path_m=0.2, timeout_s=5.0, workers=1, progress=False,
+                                plots=False, perception="grey-derotated",
+                                lighting="room")  # fmt: skip
     assert res["config"]["perception"] == "grey-derotated"
     assert res["config"]["lighting"] == "room"
     assert "grey-derotated LGMD, room lighting" in runner.format_table(res)
+    saved = np.load(res["files"]["frames_npz"])
+    shipped = bioavoid.Lstm.load(weights)  # e_rnn is recorded whatever steers
+    trial = T.run_trial(room, "direct", shipped, seed=0, index=0, path_m=0.2, timeout_s=5.0,
+                        perception="grey-derotated")  # fmt: skip
+    np.testing.assert_array_equal(saved["direct_trial00"], trial["frames"])
+    segment = T.run_crawl_segment(room, "direct", shipped, seed=0, segment=0, distance_m=0.2,
+                                  perception="grey-derotated")  # fmt: skip
+    np.testing.assert_array_equal(saved["direct_crawl00"], segment["frames"])
+    plain = T.run_crawl_segment(env, "direct", shipped, seed=0, segment=0, distance_m=0.2)
+    n = min(len(plain["frames"]), len(segment["frames"]))
+    assert not np.allclose(plain["frames"][:n, cols], segment["frames"][:n, cols])
     with pytest.raises(ValueError, match="lighting"):
         runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
                               crawl_controllers=(), trials=1, crawl_m=0.0, workers=1,
@@ -415,3 +429,31 @@ def test_run_grey_derotated_without_weights_says_how_to_train(tmp_path, capsys):
     assert not (out / "results.json").exists()
     err = capsys.readouterr().err
     assert "--weights" in err and "bioavoid train hexapod --perception grey-derotated" in err
+
+
+def test_closed_loop_selection_uses_the_lighting_and_perception(weights, monkeypatch):
+    """closed_loop_successes(lighting=..., perception=...): the selection trials
+    run on envs lit that way, with that perception's LGMD."""
+    from bioavoid.experiments import selection
+    from bioavoid.experiments.selection import closed_loop_successes
+
+    made, ran = [], []
+    make_env, run_trial = T.make_env, T.run_trial
+
+    def recording_make_env(*a, **kw):
+        made.append(kw)
+        return make_env(*a, **kw)
+
+    def recording_run_trial(*a, **kw):
+        ran.append(kw)
+        return run_trial(*a, **kw)
+
+    monkeypatch.setattr(T, "make_env", recording_make_env)
+    monkeypatch.setattr(T, "run_trial", recording_run_trial)
+    monkeypatch.setattr(selection, "_WORKER", {})
+    closed_loop_successes([weights], trials=1, seed=0, workers=1, progress=False,
+                          lighting="room", perception="grey-derotated")  # fmt: skip
+    assert made and made[0]["lighting"] == "room" and made[0]["perception"] == "grey-derotated"
+    assert ran and ran[0]["perception"] == "grey-derotated"
+    with pytest.raises(ValueError, match="lighting"):
+        closed_loop_successes([weights], trials=1, seed=0, workers=1, lighting="sun")

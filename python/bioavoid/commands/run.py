@@ -9,7 +9,10 @@ to operate" in clutter) and writes the report folder (see
 
 ``--perception nearness`` runs the same experiment on the depth-aware LGMD
 (:mod:`bioavoid.experiments.perception`; not seed 000's perception) with its own
-shipped weights.
+shipped weights; ``--perception grey-derotated`` on the grey frames with the
+camera's rotation removed (no shipped weights: pass ``--weights``).
+``--lighting room`` lights the rooms by their lamps instead of mostly by a lamp
+on the camera (:func:`bioavoid.envs.arena.build_arena`).
 """
 
 from __future__ import annotations
@@ -109,9 +112,9 @@ def _resolve_weights(arg: str | None, perception: str = "grey") -> str:
 
     if arg is None:
         path = shipped_weights(perception)
-        from bioavoid.experiments.perception import SHIPPED, WEIGHTS
+        from bioavoid.experiments.perception import SHIPPED_PERCEPTIONS, WEIGHTS
 
-        if perception not in SHIPPED and not path.is_file():
+        if perception not in SHIPPED_PERCEPTIONS and not path.is_file():
             raise CliError(
                 f"--weights: no weights are shipped for --perception {perception}; train "
                 f"them with `bioavoid train hexapod --perception {perception} --out DIR` "

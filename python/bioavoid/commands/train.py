@@ -70,8 +70,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
             "(cizek2017, 10 percent overlap) and the expert's e, fit the 2-16-1 LSTM (sigmoid "
             "head) on e + 0.5, and write the weights, a loss-curve PNG, the data and "
             "train_report.json. --perception nearness trains the depth-aware LGMD's "
-            "weights instead (not seed 000's perception; see "
-            "bioavoid.experiments.perception)."
+            "weights instead, --perception grey-derotated the grey LGMD's with the "
+            "camera's rotation removed (neither is seed 000's perception; see "
+            "bioavoid.experiments.perception); --lighting room lights the rooms by their "
+            "lamps instead of mostly by a lamp on the camera."
         ),
     )
     h.add_argument("--out", required=True, metavar="DIR", help="report folder to write")
@@ -586,7 +588,8 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         print(f"per fit (init seed: best validation loss) {listed}; kept fit {chosen}")
     print(
         f"collected {n} samples on {len(trajs)} training arenas ({distance:.1f} m, "
-        f"{collisions} {teacher} collisions; {args.perception} LGMD) in {t_collect:.0f} s; "
+        f"{collisions} {teacher} collisions; {args.perception} LGMD, {args.lighting} "
+        f"lighting) in {t_collect:.0f} s; "
         f"trained 2-{args.hidden}-1 in {report['seconds']['train']:.0f} s: loss "
         f"{history.loss[0]:.4g} -> {history.loss[-1]:.4g} (mean-target baseline "
         f"{baseline:.4g}); wrote {weights}, {plot} and "

@@ -139,7 +139,7 @@ def run_expert(
     """
     from bioavoid.envs.hexapod import HexapodArenaEnv
     from bioavoid.experiments.expert import make_teacher
-    from bioavoid.experiments.perception import CAMERA, BinocularEye, check_perception
+    from bioavoid.experiments.perception import CAMERA_MODE, BinocularEye, check_perception
 
     if n_samples < 1:
         raise ValueError(f"n_samples: must be ≥ 1, got {n_samples}")
@@ -150,7 +150,7 @@ def run_expert(
         arena_seed=arena_seed,
         camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=n_samples + 1,
-        camera=CAMERA[check_perception(perception)],
+        camera=CAMERA_MODE[check_perception(perception)],
         lighting=lighting,
     )
     try:

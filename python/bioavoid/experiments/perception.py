@@ -39,10 +39,10 @@ from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
 from bioavoid.lgmd import rotation_homography
 
 __all__ = [
-    "CAMERA",
+    "CAMERA_MODE",
     "DEFAULT_TEACHER",
     "PERCEPTIONS",
-    "SHIPPED",
+    "SHIPPED_PERCEPTIONS",
     "WEIGHTS",
     "BinocularEye",
     "check_perception",
@@ -50,7 +50,7 @@ __all__ = [
 
 PERCEPTIONS = ("grey", "grey-derotated", "nearness")
 #: The env's camera mode (``HexapodArenaEnv(camera=...)``) per perception.
-CAMERA = {"grey": "grey", "grey-derotated": "grey", "nearness": "nearness"}
+CAMERA_MODE = {"grey": "grey", "grey-derotated": "grey", "nearness": "nearness"}
 #: LSTM weights per perception (``bioavoid/sims/hexapod/weights/``; the
 #: ``grey-derotated`` file is not shipped, ``bioavoid train hexapod`` writes it).
 WEIGHTS = {
@@ -59,7 +59,7 @@ WEIGHTS = {
     "nearness": "lstm_nearness_seed000.npz",
 }
 #: The perceptions whose weights the package ships.
-SHIPPED = ("grey", "nearness")
+SHIPPED_PERCEPTIONS = ("grey", "nearness")
 #: The teacher ``bioavoid train hexapod`` uses by default per perception: the
 #: privileged planner for seed 000's default; for the extensions the reactive
 #: guide they were measured with (``sims/README.md``).

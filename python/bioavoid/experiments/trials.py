@@ -55,7 +55,7 @@ from bioavoid._core import Lstm
 from bioavoid.control import DirectController, LstmController
 from bioavoid.envs.hexapod import HexapodArenaEnv, turn_to_steering
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
-from bioavoid.experiments.perception import CAMERA, BinocularEye, check_perception
+from bioavoid.experiments.perception import CAMERA_MODE, BinocularEye, check_perception
 
 __all__ = [
     "BACKOFF_S",
@@ -141,7 +141,7 @@ def make_env(
         family=family,
         camera_rate=camera_rate_or_default(camera_rate),
         max_episode_steps=2**31 - 1,
-        camera=CAMERA[check_perception(perception)],
+        camera=CAMERA_MODE[check_perception(perception)],
         lighting=lighting,
     )
 
@@ -368,9 +368,9 @@ class _Brain:
         self.controller = controller
         raw = env.unwrapped if hasattr(env, "unwrapped") else env
         perception = raw.camera if perception is None else check_perception(perception)
-        if CAMERA[perception] != raw.camera:
+        if CAMERA_MODE[perception] != raw.camera:
             raise ValueError(
-                f"perception: {perception!r} needs the env's camera={CAMERA[perception]!r}, "
+                f"perception: {perception!r} needs the env's camera={CAMERA_MODE[perception]!r}, "
                 f"got {raw.camera!r}"
             )
         self.lgmd = BinocularEye(perception, fovy_deg=raw.camera_fovy_deg)
