@@ -20,6 +20,7 @@ Variants, from the environment (defaults = the plain derotated grey LGMD):
 normalisation), ``DEROT_TR`` (T_r, 10), ``DEROT_INTERP=linear|cubic``,
 ``DEROT_SAVE`` (where ``lstm``/``expert`` save the weights),
 ``DEROT_GUIDE_MARGIN`` (the guide's MARGIN_M; ``inf``: it always turns right),
+``DEROT_LIGHTING=room`` (arenas lit by their lamps, every mode),
 ``FIT_SEEDS`` (``0,1,2,3``: one fit per seed on the same walks for ``lstm``,
 ``expert`` and ``rulelabels``; default ``0``, as shipped). Modes::
 
@@ -89,6 +90,8 @@ _MASK: list[np.ndarray] = []
 #: pixel) and scales it by 10, so S is image speed in 0.1 px per frame: after the
 #: derotation, translation only, i.e. nearness × sin(angle from the heading).
 NORM_G0 = float(os.environ.get("DEROT_NORM", "0"))
+#: DEROT_LIGHTING=room: every mode's arenas lit by their lamps (build_arena).
+LIGHTING = os.environ.get("DEROT_LIGHTING", "headlight")
 _CAM: list[np.ndarray] = []
 _observe = H.HexapodArenaEnv._observe
 
@@ -215,14 +218,16 @@ def patch() -> None:
 def _collect_expert(arena: int):
     from bioavoid.experiments import collect as C
 
-    return C.run_expert(arena, 2253, camera_rate=5.0, expert_kwargs={"side_bias": 1.0})
+    return C.run_expert(
+        arena, 2253, camera_rate=5.0, expert_kwargs={"side_bias": 1.0}, lighting=LIGHTING
+    )
 
 
 def _trial(args: tuple[str, str, int]) -> dict:
     from bioavoid import Lstm
 
     controller, weights, index = args
-    env = T.make_env(camera_rate=5.0)
+    env = T.make_env(camera_rate=5.0, lighting=LIGHTING)
     lstm = Lstm.load(weights) if weights else Lstm(2, 16, 1, seed=0)
     rec = T.run_trial(env, controller, lstm, seed=0, index=index)
     frames = rec["frames"]
@@ -244,7 +249,7 @@ def _crawl_segment(args: tuple[str, int]) -> dict:
     from bioavoid import Lstm
 
     weights, segment = args
-    env = T.make_env(camera_rate=5.0)
+    env = T.make_env(camera_rate=5.0, lighting=LIGHTING)
     rec = T.run_crawl_segment(
         env, "lstm", Lstm.load(weights), seed=0, segment=segment, distance_m=10.0
     )
@@ -324,7 +329,7 @@ def _train_and_trial(mode: str) -> None:
 
 
 def _warp_check() -> None:
-    env = T.make_env(camera_rate=5.0).unwrapped
+    env = T.make_env(camera_rate=5.0, lighting=LIGHTING).unwrapped
     env.reset(seed=0, options={"arena_seed": 0})
     m, d = env.model, env.data
     cam = m.camera("forward").id
@@ -360,7 +365,7 @@ def _warp_check() -> None:
 def _depth_check() -> None:
     from bioavoid.experiments.expert import Expert
 
-    env = T.make_env(camera_rate=5.0)
+    env = T.make_env(camera_rate=5.0, lighting=LIGHTING)
     raw = env.unwrapped
     floor = raw.model.geom("floor").id
     bands = (0.0, 0.5, 1.0, 2.0, math.inf)
@@ -392,7 +397,7 @@ def _depth_check() -> None:
 
 
 def _check() -> None:
-    env = T.make_env(camera_rate=5.0)
+    env = T.make_env(camera_rate=5.0, lighting=LIGHTING)
     for steering in (0.0, 1.0):
         for derotate in (False, True):
             lg = DerotatedBinocularLgmd(144, 176)
@@ -424,6 +429,7 @@ if __name__ == "__main__":
     elif MODE == "check":
         _check()
     elif MODE == "info":
+        os.environ.setdefault("INFO_LIGHTING", LIGHTING)
         sys.argv = [os.path.join(here, "lgmd_information_probe.py")]
         runpy.run_path(sys.argv[0], run_name="__main__")
     elif MODE == "direct":
@@ -431,6 +437,7 @@ if __name__ == "__main__":
             runs = pool.map(_trial, [("direct", "", i) for i in range(20)])
         _report(f"{INPUT} LGMD, derotated {DEROTATE} -> eq. (9)", runs)
     elif MODE == "rule":  # rule THETA HOLD_S right|lgmd: lgmd_detector_ceiling.py's rule
+        os.environ.setdefault("CEILING_LIGHTING", LIGHTING)
         sys.argv = [os.path.join(here, "lgmd_detector_ceiling.py"), "5", *sys.argv[2:]]
         runpy.run_path(sys.argv[0], run_name="__main__")
     elif MODE in ("lstm", "expert", "rulelabels"):

@@ -16,7 +16,8 @@ through the trial runner's own code, at CAMERA_HZ frames per second::
 The rule each trial steers with is built by ``MAKE_DETECTOR[0](trial index)``;
 ``experiments/smoothed_direct_probe.py`` puts its own rule there and reuses
 ``job``. The printed "turning" share is the mean over trials of each trial's
-share of frames with the rule turning. Measured values are in ``sims/README.md``
+share of frames with the rule turning. ``CEILING_LIGHTING=room`` lights the arenas
+by their lamps (:func:`bioavoid.envs.arena.build_arena`). Measured values are in ``sims/README.md``
 ("The LGMD rate, and what the two LGMD outputs can carry", and later sections).
 """
 
@@ -32,6 +33,7 @@ from bioavoid.experiments import trials as T
 
 #: Set from the command line in __main__ (fork workers inherit it).
 CONFIG = {"rate": 5.0, "theta": 0.05, "hold_s": 2.0, "side": "right"}
+LIGHTING = os.environ.get("CEILING_LIGHTING", "headlight")
 
 
 class LoomingSumDetector:
@@ -103,7 +105,7 @@ _INDEX = [0]
 def job(index: int) -> tuple[str, str, float, float]:
     _INDEX[0] = index
     T._Brain.step, T._Brain.reset = _brain_step, _brain_reset
-    env = T.make_env(camera_rate=CONFIG["rate"])
+    env = T.make_env(camera_rate=CONFIG["rate"], lighting=LIGHTING)
     rec = T.run_trial(env, "direct", Lstm(2, 16, 1, seed=0), seed=0, index=index)
     e = rec["frames"][:, T.FRAME_KEYS.index("e_control")]
     return rec["start"]["target_kind"], rec["outcome"], rec["path_m"], float(np.mean(e != 0))
