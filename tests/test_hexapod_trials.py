@@ -457,3 +457,25 @@ def test_closed_loop_selection_uses_the_lighting_and_perception(weights, monkeyp
     assert ran and ran[0]["perception"] == "grey-derotated"
     with pytest.raises(ValueError, match="lighting"):
         closed_loop_successes([weights], trials=1, seed=0, workers=1, lighting="sun")
+
+
+def test_cli_lighting_choices_are_the_arenas(capsys):
+    """--lighting lists the choices by hand (so --help does not load MuJoCo): they
+    must be bioavoid.envs.arena.LIGHTINGS, and anything else is refused."""
+    import argparse
+
+    from bioavoid.commands import add_lighting_option
+    from bioavoid.envs.arena import LIGHTINGS
+
+    parser = argparse.ArgumentParser()
+    add_lighting_option(parser)
+    (action,) = [a for a in parser._actions if a.dest == "lighting"]
+    assert tuple(action.choices) == LIGHTINGS and action.default == LIGHTINGS[0]
+    for argv in (
+        ["run", "--lighting", "sun"],
+        ["train", "hexapod", "--out", "x", "--lighting", "sun"],
+    ):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2
+        assert "--lighting" in capsys.readouterr().err

@@ -23,7 +23,7 @@ import os
 import sys
 from pathlib import Path
 
-from bioavoid.commands import CliError
+from bioavoid.commands import CliError, add_lighting_option
 
 CONTROLLER_CHOICES = ("lstm", "direct", "expert", "all")
 
@@ -83,14 +83,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "a depth-derived nearness image with the camera's rotation removed (both "
         "extensions, not the seed's perception; see bioavoid.experiments.perception)",
     )
-    p.add_argument(
-        "--lighting",
-        choices=("headlight", "room"),
-        default="headlight",
-        help="how the rooms are lit: headlight = mostly by a lamp on the camera "
-        "(default, what every shipped result was measured under); room = by room "
-        "lamps under the ceiling (bioavoid.envs.arena.build_arena)",
-    )
+    add_lighting_option(p)
     p.add_argument("--path-m", type=float, default=4.0, help="trial path length in m (4)")
     p.add_argument(
         "--timeout-s", type=float, default=75.0, help="trial timeout in simulated s (75)"

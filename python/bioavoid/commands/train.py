@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from bioavoid.cli import CliError
+from bioavoid.commands import add_lighting_option
 
 _KEY = re.compile(r"^(inputs|targets)_(\d+)$")
 
@@ -114,14 +115,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "grey-derotated = the same frames with the camera's rotation removed; nearness = "
         "a depth-derived nearness image with the camera's rotation removed",
     )
-    h.add_argument(
-        "--lighting",
-        choices=("headlight", "room"),
-        default="headlight",
-        help="how the rooms are lit: headlight = mostly by a lamp on the camera "
-        "(default, what every shipped result was measured under); room = by room "
-        "lamps under the ceiling (bioavoid.envs.arena.build_arena)",
-    )
+    add_lighting_option(h)
     h.add_argument(
         "--teacher",
         choices=("expert", "reactive"),
