@@ -346,7 +346,7 @@ def build_arena(seed: int, family: str = "train", lighting: str = "headlight") -
     just under the ceiling, with wide cones, 85° cutoff and exponent 1) and keeps
     only the headlight's ambient part. Both draw the same random numbers, so the
     layouts and textures are the same. See ``sims/README.md``, "Room lights
-    instead of a camera lamp".
+    instead of a camera lamp" and "Room lamps and the derotated grey LGMD".
     """
     if family not in ("train", "eval"):
         raise ValueError(f"family: expected 'train' or 'eval', got {family!r}")
