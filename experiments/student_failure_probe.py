@@ -15,7 +15,7 @@ every failure by the last 2 s (10 frames) before it ends:
 - ``turning``: |steering| ≥ 0.5 in at least 6 of the 10;
 - ``straight``: steering exactly 0 (|e| < 0.2, eq. (9) walks straight) in at
   least 6 of the 10;
-- ``mixed``: neither; ``timeout`` apart.
+- ``mixed``: neither; ``timeout`` and ``fallen`` apart.
 
 It also prints, over all frames of all trials with the nearest obstacle within
 0.4 m of the trunk centre, the share walked straight::
@@ -23,7 +23,7 @@ It also prints, over all frames of all trials with the nearest obstacle within
     MUJOCO_GL=egl python experiments/student_failure_probe.py [--trials N] \
         [--perception P] WEIGHTS...
 
-Training-side trials only (no evaluation arena). ≈ 2.5 min per 100 trials on 2
+Training-side trials only (no evaluation arena). ≈ 3 min per 100 trials on 2
 cores. Measured values are in ``sims/README.md`` ("Room lamps and the
 derotated grey LGMD", last part).
 """
@@ -61,8 +61,8 @@ def _trial(job: tuple[str, str, int]) -> tuple[str, int, str, str, float, int, i
     tail = steer[-LAST:]
     if rec["outcome"] == "success":
         kind = "success"
-    elif rec["outcome"] == "timeout":
-        kind = "timeout"
+    elif rec["outcome"] in ("timeout", "fallen"):
+        kind = rec["outcome"]
     elif np.sum(np.abs(tail) >= 0.5) >= NEED:
         kind = "turning"
     elif np.sum(tail == 0.0) >= NEED:
@@ -87,12 +87,12 @@ if __name__ == "__main__":
     for w in args.weights:
         mine = [r for r in recs if r[0] == w]
         kinds = {k: sum(r[3] == k for r in mine) for k in
-                 ("success", "turning", "straight", "mixed", "timeout")}  # fmt: skip
+                 ("success", "turning", "straight", "mixed", "timeout", "fallen")}  # fmt: skip
         close = sum(r[5] for r in mine)
         straight = sum(r[6] for r in mine)
         fails = [f"{r[1]}:{r[3]}@{r[4]:.2f}m" for r in mine if r[3] != "success"]
         print(f"{w}: {kinds['success']}/{len(mine)}; failures turning {kinds['turning']}, "
               f"straight {kinds['straight']}, mixed {kinds['mixed']}, timeout "
-              f"{kinds['timeout']}; frames within {NEAR_M} m walked straight "
-              f"{straight}/{close} = {straight / max(close, 1):.2f}")  # fmt: skip
+              f"{kinds['timeout']}, fallen {kinds['fallen']}; frames within {NEAR_M} m "
+              f"walked straight {straight}/{close} = {straight / max(close, 1):.2f}")  # fmt: skip
         print("   ", " ".join(fails))
