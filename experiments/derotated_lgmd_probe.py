@@ -57,6 +57,7 @@ own rotation").
 
 from __future__ import annotations
 
+import functools
 import math
 import multiprocessing as mp
 import os
@@ -223,15 +224,6 @@ def _collect_expert(arena: int):
     )
 
 
-def _collect_guide(arena: int):
-    """reactive_teacher_probe's guided walk (``collect_one``), under LIGHTING."""
-    import reactive_teacher_probe as RT
-    from bioavoid.experiments import collect as C
-
-    RT._patch()
-    return C.run_expert(arena, 2253, camera_rate=5.0, lighting=LIGHTING)
-
-
 def _trial(args: tuple[str, str, int]) -> dict:
     from bioavoid import Lstm
 
@@ -313,7 +305,8 @@ def _train_and_trial(mode: str) -> None:
     seeds = R.fit_seeds()
     ctx = mp.get_context("fork")
     with ctx.Pool(os.cpu_count() or 1) as pool:
-        trajs = pool.map(_collect_guide if mode == "lstm" else _collect_expert, range(10))
+        guided = functools.partial(RT.collect_one, lighting=LIGHTING)
+        trajs = pool.map(guided if mode == "lstm" else _collect_expert, range(10))
     if mode == "rulelabels":
         trajs = [
             dataclasses.replace(t, arrays={**t.arrays, "e": reference_labels(t.inputs)})

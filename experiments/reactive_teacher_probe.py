@@ -56,11 +56,11 @@ def _patch() -> None:
         R._patch()
 
 
-def collect_one(arena: int):
+def collect_one(arena: int, lighting: str = "headlight"):
     _patch()
     from bioavoid.experiments import collect as C
 
-    return C.run_expert(arena, 2253, camera_rate=5.0)
+    return C.run_expert(arena, 2253, camera_rate=5.0, lighting=lighting)
 
 
 def trial(args: tuple[str, str, int]) -> tuple[str, str, float]:
