@@ -1,0 +1,299 @@
+"""Probe: nearness from the grey camera's motion parallax, into the seed's LGMD.
+
+The nearness perception (``--perception nearness``) renders depth; seed 000's
+robot had only a grey camera. A walking robot's camera translates between frames,
+so what is near moves more in the image than what is far (motion parallax): with
+the rotation removed (a gyro) and the translation known (leg odometry), the
+residual image motion gives each pixel's inverse depth. This probe builds that
+estimate from the grey frame and feeds it to the same derotated LGMD as the
+rendered nearness image (``perception.py``), so the question is whether a grey
+camera, a gyro and odometry can stand in for the depth render.
+
+Per frame (:class:`ParallaxNearness`, seed 000 eqs. (1)–(8) are untouched and
+run on its output):
+
+1. the previous grey frame is registered to the current camera orientation by
+   the rotation homography (``bioavoid.lgmd.rotation_homography``);
+2. dense Farneback flow from the current frame to the registered previous one;
+3. for the camera's translation t between the frames (camera coordinates:
+   x right, y up, looking along −z), a point at depth D moves by g/D pixels with
+   g = (−f(x·t_z + t_x), f(y·t_z + t_y)); the inverse depth is the windowed least
+   squares w = Σ f·g / (Σ g·g + λ) (9×9 window, λ = 0.2 px²·m²), with the last
+   frame's sums carried along the flow at weight 0.7 (``memory``);
+4. pixels whose w is not 1.3× above the ground plane's (the camera's height and
+   orientation are known) are floor: 0, as the rendered nearness image removes it;
+5. pixels within 20 px of what the previous frame did not see are filled in from
+   their neighbours (Telea inpainting): the flow there is meaningless;
+6. the image is 255·min(1, 0.25 m · w), the scaling of the rendered one.
+
+Rotation and translation are read exactly from the simulation (``cam_xmat``,
+``cam_xpos``), as the derotation already does; a real gyro and odometry would be
+noisier.
+
+Modes (training-family arenas only; ≈ 1 min each)::
+
+    MUJOCO_GL=egl python experiments/parallax_nearness_probe.py walk
+    MUJOCO_GL=egl python experiments/parallax_nearness_probe.py headon
+
+- ``walk``: the shipped nearness command's guide walks training arenas 0–1 for
+  300 frames each; the estimate against the rendered nearness image (pixels and
+  half-image means), and the LGMD outputs on it against those on the rendered
+  image, beside those of the derotated grey LGMD;
+- ``headon``: 12 trial starts (training arenas 0–11, trial seed 500) walked
+  straight at their targets; the centre's nearness and u_left + u_right by
+  distance to the target.
+
+The closed-loop runs use the package's commands with the ``grey-derotated``
+perception replaced by this estimate (``install()``, loaded in every worker by
+``experiments/parallax_nearness/sitecustomize.py``)::
+
+    PARALLAX_NEARNESS=1 PYTHONPATH=experiments/parallax_nearness MUJOCO_GL=egl \\
+        bioavoid train hexapod --perception grey-derotated ... (the nearness command)
+    PARALLAX_NEARNESS=1 PYTHONPATH=experiments/parallax_nearness MUJOCO_GL=egl \\
+        bioavoid run --perception grey-derotated --weights DIR/lstm_grey_derotated_seed000.npz
+
+Measured values are in ``sims/README.md`` ("Nearness from the grey camera's
+motion parallax").
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from typing import Any
+
+import cv2
+import numpy as np
+from bioavoid.lgmd import rotation_homography
+
+HEIGHT, WIDTH = 144, 176
+NEARNESS_RANGE_M = 0.25  # as HexapodArenaEnv's rendered nearness image
+
+
+class ParallaxNearness:
+    """``step(grey, rotation, position) -> nearness image`` (uint8, 144×176).
+
+    ``rotation`` is the camera's orientation (``cam_xmat``, camera → world) and
+    ``position`` its position (``cam_xpos``, m, floor at z = 0) at the frame.
+    """
+
+    def __init__(
+        self,
+        fovy_deg: float = 67.0,
+        *,
+        window: int = 9,
+        regulariser: float = 0.2,
+        memory: float = 0.7,
+        floor_ratio: float = 1.3,
+        unseen_margin: int = 41,
+    ) -> None:
+        self.fovy_deg = float(fovy_deg)
+        self.focal = (HEIGHT / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
+        u, v = np.meshgrid(np.arange(WIDTH, dtype=np.float64), np.arange(HEIGHT, dtype=np.float64))
+        self.x = (u - (WIDTH - 1) / 2.0) / self.focal
+        self.y = -(v - (HEIGHT - 1) / 2.0) / self.focal
+        self.columns, self.rows = u.astype(np.float32), v.astype(np.float32)
+        self.window, self.regulariser, self.memory = window, regulariser, memory
+        self.floor_ratio, self.unseen_margin = floor_ratio, unseen_margin
+        self.reset()
+
+    def reset(self) -> None:
+        self.previous: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.sums: tuple[np.ndarray, np.ndarray] | None = None
+
+    def step(self, grey: np.ndarray, rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
+        grey = np.asarray(grey, np.uint8)
+        rotation, position = np.asarray(rotation, float), np.asarray(position, float)
+        previous, self.previous = self.previous, (grey, rotation.copy(), position.copy())
+        if previous is None:
+            return np.zeros((HEIGHT, WIDTH), np.uint8)
+        prev_grey, prev_rotation, prev_position = previous
+        hom = rotation_homography(
+            rotation, prev_rotation, fovy_deg=self.fovy_deg, height=HEIGHT, width=WIDTH
+        )
+        # hom maps a current pixel to the previous frame's: dst(p) = src(hom·p).
+        warp = cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP
+        registered = cv2.warpPerspective(
+            prev_grey, hom, (WIDTH, HEIGHT), flags=warp, borderMode=cv2.BORDER_REPLICATE
+        )
+        back = cv2.calcOpticalFlowFarneback(grey, registered, None, 0.5, 3, 15, 3, 5, 1.2, 0)
+        flow_u, flow_v = -back[..., 0], -back[..., 1]  # previous → current, at current pixels
+        t = rotation.T @ (position - prev_position)  # the camera's move, current camera axes
+        g_u = -self.focal * (self.x * t[2] + t[0])
+        g_v = self.focal * (self.y * t[2] + t[1])
+        k = (self.window, self.window)
+        num = cv2.boxFilter(flow_u * g_u + flow_v * g_v, -1, k)
+        den = cv2.boxFilter(g_u * g_u + g_v * g_v, -1, k)
+        if self.memory > 0 and self.sums is not None:
+            # The last frame's evidence, carried along the flow to where it is now.
+            map_u, map_v = self.columns + back[..., 0], self.rows + back[..., 1]
+            for new, old in ((num, self.sums[0]), (den, self.sums[1])):
+                new += self.memory * cv2.remap(old, map_u, map_v, cv2.INTER_LINEAR)
+        self.sums = (num.astype(np.float32), den.astype(np.float32))
+        inverse_depth = np.maximum(num / (den + self.regulariser), 0.0)
+        # The ground plane's inverse depth along each ray (x, y, −1).
+        ray_z = rotation[2, 0] * self.x + rotation[2, 1] * self.y - rotation[2, 2]
+        floor = np.where(ray_z < 0, -ray_z / max(position[2], 1e-3), 0.0)
+        inverse_depth[inverse_depth <= self.floor_ratio * floor] = 0.0
+        near = np.rint(255.0 * np.minimum(1.0, NEARNESS_RANGE_M * inverse_depth)).astype(np.uint8)
+        seen = cv2.warpPerspective(
+            np.full((HEIGHT, WIDTH), 255, np.uint8), hom, (WIDTH, HEIGHT),
+            flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_CONSTANT,
+        )  # fmt: skip
+        margin = np.ones((self.unseen_margin, self.unseen_margin), np.uint8)
+        unseen = cv2.dilate((seen == 0).astype(np.uint8), margin)
+        if unseen.any():
+            near = cv2.inpaint(near, unseen, 3, cv2.INPAINT_TELEA)
+        return near
+
+
+def install() -> None:
+    """Replace the ``grey-derotated`` perception by this estimate, in this process:
+    ``info`` gains ``camera_position`` and ``BinocularEye("grey-derotated")`` feeds
+    the derotated LGMD with :class:`ParallaxNearness` of the grey frame."""
+    from bioavoid.envs import hexapod as H
+    from bioavoid.experiments import perception as P
+
+    info_of = H.HexapodArenaEnv._info
+
+    def info_with_position(self: Any, collided: bool) -> dict[str, Any]:
+        out = info_of(self, collided)
+        out["camera_position"] = self.data.cam_xpos[self._camera_id].copy()
+        return out
+
+    init, reset, step = P.BinocularEye.__init__, P.BinocularEye.reset, P.BinocularEye.step
+
+    def eye_init(self: Any, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
+        init(self, perception, fovy_deg=fovy_deg)
+        self.parallax = ParallaxNearness(fovy_deg) if perception == "grey-derotated" else None
+
+    def eye_reset(self: Any) -> None:
+        reset(self)
+        if self.parallax is not None:
+            self.parallax.reset()
+
+    def eye_step(self: Any, obs: np.ndarray, info: dict[str, Any]) -> tuple[float, float]:
+        if self.parallax is not None:
+            obs = self.parallax.step(obs, info["camera_rotation"], info["camera_position"])
+        return step(self, obs, info)
+
+    H.HexapodArenaEnv._info = info_with_position
+    P.BinocularEye.__init__ = eye_init
+    P.BinocularEye.reset = eye_reset
+    P.BinocularEye.step = eye_step
+
+
+def _record(env: Any, obs: np.ndarray, info: dict[str, Any], rec: dict[str, list]) -> None:
+    env.camera = "nearness"
+    rec["near"].append(env._observe())
+    env.camera = "grey"
+    rec["grey"].append(obs)
+    rec["rotation"].append(info["camera_rotation"])
+    rec["position"].append(env.data.cam_xpos[env._camera_id].copy())
+
+
+def _outputs(walks: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """Per frame: the estimate, and (u_left, u_right) on the rendered nearness
+    image, on the estimate and on the derotated grey frame (first 3 frames of
+    each walk dropped: the LGMDs start)."""
+    from bioavoid.experiments.perception import BinocularEye
+
+    out: dict[str, list] = {k: [] for k in ("estimate", "near", "u_true", "u_parallax", "u_grey")}
+    for w in walks:
+        parallax = ParallaxNearness()
+        eyes = [BinocularEye("nearness"), BinocularEye("nearness"), BinocularEye("grey-derotated")]
+        for i, (grey, near, rot, pos) in enumerate(
+            zip(w["grey"], w["near"], w["rotation"], w["position"], strict=True)
+        ):
+            est = parallax.step(grey, rot, pos)
+            info = {"camera_rotation": rot}
+            u = [eye.step(img, info) for eye, img in zip(eyes, (near, est, grey), strict=True)]
+            if i >= 3:
+                out["estimate"].append(est)
+                out["near"].append(near)
+                for key, val in zip(("u_true", "u_parallax", "u_grey"), u, strict=True):
+                    out[key].append(val)
+    return {k: np.asarray(v, float) for k, v in out.items()}
+
+
+def _walk() -> None:
+    from bioavoid.envs.hexapod import HexapodArenaEnv
+    from bioavoid.experiments.expert import make_teacher
+
+    walks = []
+    for arena in (0, 1):
+        env = HexapodArenaEnv(
+            family="train", arena_seed=arena, camera_rate=5.0, max_episode_steps=302, camera="grey"
+        )
+        obs, info = env.reset(seed=0)
+        guide = make_teacher("reactive", trigger=0.9, release=1.05, n_rays=79, blind_centre=False)
+        guide.reset()
+        rec: dict[str, list] = {k: [] for k in ("grey", "near", "rotation", "position")}
+        action = np.zeros(1, np.float32)
+        for _ in range(300):
+            _record(env, obs, info, rec)
+            action[0] = guide.steering(guide.step(env))
+            obs, _, _, _, info = env.step(action)
+        env.close()
+        walks.append({k: np.asarray(v) for k, v in rec.items()})
+    o = _outputs(walks)
+    est, near = o["estimate"], o["near"]
+    pixels = np.corrcoef(est.ravel(), near.ravel())[0, 1]
+    print(f"{len(est)} frames; pixel correlation estimate/rendered {pixels:.3f}")
+    half = {"left": slice(0, 97), "right": slice(79, 176)}
+    means = {s: (near[:, :, c].mean((1, 2)), est[:, :, c].mean((1, 2))) for s, c in half.items()}
+    for s, (a, b) in means.items():
+        print(f"  {s} half mean: correlation {np.corrcoef(a, b)[0, 1]:.3f}")
+    print("LGMD outputs against those on the rendered nearness image (correlation):")
+    ut = o["u_true"]
+    for key in ("u_parallax", "u_grey"):
+        u = o[key]
+        cors = [np.corrcoef(ut[:, j], u[:, j])[0, 1] for j in (0, 1)]
+        diff = np.corrcoef(ut[:, 0] - ut[:, 1], u[:, 0] - u[:, 1])[0, 1]
+        print(
+            f"  {key}: u_left {cors[0]:.3f}, u_right {cors[1]:.3f}, u_left − u_right "
+            f"{diff:.3f}; mean u {u.mean():.3f} (rendered {ut.mean():.3f})"
+        )
+
+
+def _headon() -> None:
+    from bioavoid.envs.hexapod import HexapodArenaEnv
+    from bioavoid.experiments import trials as T
+
+    walks, dist = [], []
+    for i in range(12):
+        env = HexapodArenaEnv(
+            family="train", arena_seed=i, camera_rate=5.0, max_episode_steps=200, camera="grey"
+        )
+        env.reset(seed=0)
+        st = T.trial_start(env, 500, i)
+        obs, info = env.reset(seed=0, options={"start_pose": (st.x, st.y, st.yaw)})
+        rec: dict[str, list] = {k: [] for k in ("grey", "near", "rotation", "position")}
+        for t in range(45):
+            _record(env, obs, info, rec)
+            x, y, _ = info["pose"]
+            if t >= 3:
+                dist.append(math.hypot(st.target_x - x, st.target_y - y) - st.target_radius)
+            obs, _, terminated, _, info = env.step(np.zeros(1, np.float32))
+            if info["collision"] or terminated:
+                break
+        env.close()
+        walks.append({k: np.asarray(v) for k, v in rec.items()})
+    o, d = _outputs(walks), np.asarray(dist)
+    centre = slice(60, 116)
+    print(
+        "distance to target | centre nearness: rendered, estimate | "
+        "u_left + u_right: rendered, estimate, derotated grey"
+    )
+    for lo, hi in ((1.0, math.inf), (0.6, 1.0), (0.3, 0.6), (0.0, 0.3)):
+        m = (d >= lo) & (d < hi)
+        print(
+            f"{lo:.1f}–{hi:.1f} m (n = {m.sum():3d}) | {o['near'][m][:, :, centre].mean():5.1f}, "
+            f"{o['estimate'][m][:, :, centre].mean():5.1f} | {o['u_true'][m].sum(1).mean():.3f}, "
+            f"{o['u_parallax'][m].sum(1).mean():.3f}, {o['u_grey'][m].sum(1).mean():.3f}"
+        )
+
+
+if __name__ == "__main__":
+    mode = sys.argv[1] if len(sys.argv) > 1 else "walk"
+    {"walk": _walk, "headon": _headon}[mode]()
