@@ -52,6 +52,12 @@ perception replaced by this estimate (``install()``, loaded in every worker by
     PARALLAX_NEARNESS=1 PYTHONPATH=experiments/parallax_nearness MUJOCO_GL=egl \\
         bioavoid run --perception grey-derotated --weights DIR/lstm_grey_derotated_seed000.npz
 
+The same patch, with ``NEAR_GATE=depth`` or ``NEAR_GATE=parallax`` instead
+(``NEAR_GATE_M``, 1.0 m), makes the ``grey`` perception the derotated grey LGMD
+with S' counted only where the depth render (an oracle) or this estimate says
+nearer than 1 m (:func:`install_gate`); then ``bioavoid train hexapod
+--perception grey --teacher reactive ...`` and ``bioavoid run --weights ...``.
+
 Measured values are in ``sims/README.md`` ("Nearness from the grey camera's
 motion parallax").
 """
@@ -181,6 +187,47 @@ def install() -> None:
     P.BinocularEye.__init__ = eye_init
     P.BinocularEye.reset = eye_reset
     P.BinocularEye.step = eye_step
+
+
+def install_gate(source: str, near_m: float = 1.0) -> None:
+    """Replace the ``grey`` perception, in this process, by the grey LGMD with the
+    camera's rotation removed and S' (eq. (6)) counted only on pixels judged nearer
+    than ``near_m``: by the depth render, floor left out (``source="depth"``, an
+    oracle: ``experiments/derotated_lgmd_probe.py``'s ``nearmask``), or by
+    :class:`ParallaxNearness` of the grey frames (``source="parallax"``: what a
+    grey camera, a gyro and odometry can do). The LGMD is that probe's NumPy one
+    (eqs. (1)–(8), derotated), which reads the mask per frame."""
+    if source not in ("depth", "parallax"):
+        raise ValueError(f"source: expected 'depth' or 'parallax', got {source!r}")
+    if not (math.isfinite(near_m) and near_m > 0):
+        raise ValueError(f"near_m: must be a finite number > 0, got {near_m}")
+    argv, sys.argv = sys.argv, sys.argv[:1]  # that probe reads its mode from argv
+    try:
+        import derotated_lgmd_probe as D
+    finally:
+        sys.argv = argv
+    D.NEAR_MASK_M = near_m
+    D.INPUT = "nearmask"
+    D.patch()  # env._observe records the mask and rotation; the eye gets its LGMD
+    if source == "depth":
+        return
+    gate = 255.0 * min(1.0, NEARNESS_RANGE_M / near_m)
+    plain_observe = D._observe  # the env's own grey frame
+
+    def observe_gated(self: Any) -> np.ndarray:
+        frame = plain_observe(self)
+        rotation = self.data.cam_xmat[self._camera_id].reshape(3, 3).copy()
+        position = self.data.cam_xpos[self._camera_id].copy()
+        estimate = getattr(self, "_parallax", None)
+        if estimate is None:
+            estimate = self._parallax = ParallaxNearness(self.camera_fovy_deg)
+        if estimate.previous is not None and np.linalg.norm(position - estimate.previous[2]) > 0.1:
+            estimate.reset()  # a reset or a set-back moved the robot: no parallax across it
+        D._MASK[:] = [estimate.step(frame, rotation, position) >= gate]
+        D._CAM[:] = [rotation]
+        return frame
+
+    D.H.HexapodArenaEnv._observe = observe_gated
 
 
 def _record(env: Any, obs: np.ndarray, info: dict[str, Any], rec: dict[str, list]) -> None:

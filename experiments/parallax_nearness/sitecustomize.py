@@ -1,14 +1,24 @@
 """Loaded by Python at start-up when this folder is on PYTHONPATH (every worker of
-``bioavoid run`` and ``bioavoid train hexapod`` too): with PARALLAX_NEARNESS=1 the
-``grey-derotated`` perception becomes the motion-parallax nearness estimate of
-``experiments/parallax_nearness_probe.py``. A measurement patch, not part of the
-package."""
+``bioavoid run`` and ``bioavoid train hexapod`` too). Measurement patches of
+``experiments/parallax_nearness_probe.py``, not part of the package:
+
+- ``PARALLAX_NEARNESS=1``: the ``grey-derotated`` perception becomes the
+  motion-parallax nearness estimate into the derotated LGMD (``install``);
+- ``NEAR_GATE=depth`` or ``NEAR_GATE=parallax`` (``NEAR_GATE_M``, default 1.0):
+  the ``grey`` perception becomes the derotated grey LGMD counting S' only where
+  the depth render or the parallax estimate says near (``install_gate``).
+"""
 
 import os
 import sys
 
-if os.environ.get("PARALLAX_NEARNESS") == "1":
+if os.environ.get("PARALLAX_NEARNESS") == "1" or os.environ.get("NEAR_GATE"):
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     import parallax_nearness_probe
 
-    parallax_nearness_probe.install()
+    if os.environ.get("PARALLAX_NEARNESS") == "1":
+        parallax_nearness_probe.install()
+    if os.environ.get("NEAR_GATE"):
+        parallax_nearness_probe.install_gate(
+            os.environ["NEAR_GATE"], float(os.environ.get("NEAR_GATE_M", "1.0"))
+        )
