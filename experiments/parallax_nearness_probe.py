@@ -16,15 +16,25 @@ run on its output):
    the rotation homography (``bioavoid.lgmd.rotation_homography``);
 2. dense Farneback flow from the current frame to the registered previous one;
 3. for the camera's translation t between the frames (camera coordinates:
-   x right, y up, looking along −z), a point at depth D moves by g/D pixels with
-   g = (−f(x·t_z + t_x), f(y·t_z + t_y)); the inverse depth is the windowed least
-   squares w = Σ f·g / (Σ g·g + λ) (9×9 window, λ = 0.2 px²·m²), with the last
-   frame's sums carried along the flow at weight 0.7 (``memory``);
+   x right, y up, looking along −z; focal length F pixels), a point at depth D
+   moves by g/D pixels with g = (−F(x·t_z + t_x), F(y·t_z + t_y)) (to first
+   order; D is strictly the previous frame's depth); the inverse depth is the
+   windowed least squares w = ⟨v·g⟩ / (⟨g·g⟩ + λ), v the flow and ⟨·⟩ the mean
+   over a 9×9 window (``cv2.boxFilter``), λ = 0.2 px²·m², with the last frame's
+   means added at weight 0.7 (``memory``), sampled at the flow's end point;
 4. pixels whose w is not 1.3× above the ground plane's (the camera's height and
    orientation are known) are floor: 0, as the rendered nearness image removes it;
-5. pixels within 20 px of what the previous frame did not see are filled in from
-   their neighbours (Telea inpainting): the flow there is meaningless;
-6. the image is 255·min(1, 0.25 m · w), the scaling of the rendered one.
+5. the image is 255·min(1, 0.25 m · w), the scaling of the rendered one;
+6. pixels within 20 px of what the previous frame did not see are then filled
+   in from their neighbours (Telea inpainting): the flow there is meaningless.
+
+Known flaws, left as measured (every result in ``sims/README.md`` has them):
+the carried-over means sit on the previous frame's own pixel grid, but they are
+sampled at the end point of the flow to the *registered* previous frame, so
+during turns the sample is off by the rotation (fix: map that end point through
+the rotation homography first). And ``install_gate`` restarts the estimate only
+when the camera jumps by more than 0.1 m, not on a large turn alone; no
+measured run had such a set-back.
 
 Rotation and translation are read exactly from the simulation (``cam_xmat``,
 ``cam_xpos``), as the derotation already does; a real gyro and odometry would be
@@ -45,7 +55,9 @@ Modes (training-family arenas only; ≈ 1 min each)::
 
 The closed-loop runs use the package's commands with the ``grey-derotated``
 perception replaced by this estimate (``install()``, loaded in every worker by
-``experiments/parallax_nearness/sitecustomize.py``)::
+``experiments/parallax_nearness/sitecustomize.py``; the weights file is
+``lstm_grey_derotated_seed000.npz``, and the variable has to be set for
+``bioavoid run`` too)::
 
     PARALLAX_NEARNESS=1 PYTHONPATH=experiments/parallax_nearness MUJOCO_GL=egl \\
         bioavoid train hexapod --perception grey-derotated ... (the nearness command)
@@ -53,10 +65,14 @@ perception replaced by this estimate (``install()``, loaded in every worker by
         bioavoid run --perception grey-derotated --weights DIR/lstm_grey_derotated_seed000.npz
 
 The same patch, with ``NEAR_GATE=depth`` or ``NEAR_GATE=parallax`` instead
-(``NEAR_GATE_M``, 1.0 m), makes the ``grey`` perception the derotated grey LGMD
-with S' counted only where the depth render (an oracle) or this estimate says
-nearer than 1 m (:func:`install_gate`); then ``bioavoid train hexapod
---perception grey --teacher reactive ...`` and ``bioavoid run --weights ...``.
+(``NEAR_GATE_M``, 1.0 m), makes the ``grey`` perception (only that one) the
+derotated grey LGMD with S' counted only where the depth render (an oracle) or
+this estimate says nearer than 1 m (:func:`install_gate`); then ``bioavoid
+train hexapod --perception grey --teacher reactive ...`` and ``bioavoid run
+--weights DIR/lstm_seed000.npz``, both with the variable set.
+``NEAR_GATE_AREA=S`` (with either gate) replaces S' by the constant S on the
+masked pixels, so that u carries only the mask's area: the control for what
+the grey differences inside the mask add.
 
 Measured values are in ``sims/README.md`` ("Nearness from the grey camera's
 motion parallax").
@@ -189,14 +205,15 @@ def install() -> None:
     P.BinocularEye.step = eye_step
 
 
-def install_gate(source: str, near_m: float = 1.0) -> None:
+def install_gate(source: str, near_m: float = 1.0, area_s: float | None = None) -> None:
     """Replace the ``grey`` perception, in this process, by the grey LGMD with the
     camera's rotation removed and S' (eq. (6)) counted only on pixels judged nearer
     than ``near_m``: by the depth render, floor left out (``source="depth"``, an
     oracle: ``experiments/derotated_lgmd_probe.py``'s ``nearmask``), or by
     :class:`ParallaxNearness` of the grey frames (``source="parallax"``: what a
     grey camera, a gyro and odometry can do). The LGMD is that probe's NumPy one
-    (eqs. (1)–(8), derotated), which reads the mask per frame."""
+    (eqs. (1)–(8), derotated), which reads the mask per frame. With ``area_s``,
+    S' is that constant on every masked pixel (the mask's area alone)."""
     if source not in ("depth", "parallax"):
         raise ValueError(f"source: expected 'depth' or 'parallax', got {source!r}")
     if not (math.isfinite(near_m) and near_m > 0):
@@ -209,6 +226,18 @@ def install_gate(source: str, near_m: float = 1.0) -> None:
     D.NEAR_MASK_M = near_m
     D.INPUT = "nearmask"
     D.patch()  # env._observe records the mask and rotation; the eye gets its LGMD
+    if area_s is not None:
+        if not math.isfinite(area_s):
+            raise ValueError(f"area_s: must be a finite number, got {area_s}")
+        constant = float(area_s)
+
+        def constant_halves(
+            p: np.ndarray, p_prev: np.ndarray, kernel: np.ndarray, w_i: float, t_r: float,
+            half_width: int,
+        ) -> list[np.ndarray]:  # fmt: skip
+            return [np.full((p.shape[0], half_width), constant) for _side in range(2)]
+
+        D.thresholded_halves = constant_halves
     if source == "depth":
         return
     gate = 255.0 * min(1.0, NEARNESS_RANGE_M / near_m)

@@ -6,7 +6,9 @@
   motion-parallax nearness estimate into the derotated LGMD (``install``);
 - ``NEAR_GATE=depth`` or ``NEAR_GATE=parallax`` (``NEAR_GATE_M``, default 1.0):
   the ``grey`` perception becomes the derotated grey LGMD counting S' only where
-  the depth render or the parallax estimate says near (``install_gate``).
+  the depth render or the parallax estimate says near (``install_gate``);
+  ``NEAR_GATE_AREA=S``: S' is the constant S on the masked pixels (the area
+  control).
 """
 
 import os
@@ -19,6 +21,9 @@ if os.environ.get("PARALLAX_NEARNESS") == "1" or os.environ.get("NEAR_GATE"):
     if os.environ.get("PARALLAX_NEARNESS") == "1":
         parallax_nearness_probe.install()
     if os.environ.get("NEAR_GATE"):
+        area = os.environ.get("NEAR_GATE_AREA")
         parallax_nearness_probe.install_gate(
-            os.environ["NEAR_GATE"], float(os.environ.get("NEAR_GATE_M", "1.0"))
+            os.environ["NEAR_GATE"],
+            float(os.environ.get("NEAR_GATE_M", "1.0")),
+            None if area is None else float(area),
         )
