@@ -121,7 +121,8 @@ class ParallaxNearness:
 
     def reset(self) -> None:
         self.previous: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-        self.sums: tuple[np.ndarray, np.ndarray] | None = None
+        #: The last frame's window means ⟨v·g⟩ and ⟨g·g⟩, carried into the next.
+        self.means: tuple[np.ndarray, np.ndarray] | None = None
 
     def step(self, grey: np.ndarray, rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
         grey = np.asarray(grey, np.uint8)
@@ -146,12 +147,12 @@ class ParallaxNearness:
         k = (self.window, self.window)
         num = cv2.boxFilter(flow_u * g_u + flow_v * g_v, -1, k)
         den = cv2.boxFilter(g_u * g_u + g_v * g_v, -1, k)
-        if self.memory > 0 and self.sums is not None:
+        if self.memory > 0 and self.means is not None:
             # The last frame's evidence, carried along the flow to where it is now.
             map_u, map_v = self.columns + back[..., 0], self.rows + back[..., 1]
-            for new, old in ((num, self.sums[0]), (den, self.sums[1])):
+            for new, old in ((num, self.means[0]), (den, self.means[1])):
                 new += self.memory * cv2.remap(old, map_u, map_v, cv2.INTER_LINEAR)
-        self.sums = (num.astype(np.float32), den.astype(np.float32))
+        self.means = (num.astype(np.float32), den.astype(np.float32))
         inverse_depth = np.maximum(num / (den + self.regulariser), 0.0)
         # The ground plane's inverse depth along each ray (x, y, −1).
         ray_z = rotation[2, 0] * self.x + rotation[2, 1] * self.y - rotation[2, 2]
@@ -218,11 +219,8 @@ def install_gate(source: str, near_m: float = 1.0, area_s: float | None = None) 
         raise ValueError(f"source: expected 'depth' or 'parallax', got {source!r}")
     if not (math.isfinite(near_m) and near_m > 0):
         raise ValueError(f"near_m: must be a finite number > 0, got {near_m}")
-    argv, sys.argv = sys.argv, sys.argv[:1]  # that probe reads its mode from argv
-    try:
-        import derotated_lgmd_probe as D
-    finally:
-        sys.argv = argv
+    import derotated_lgmd_probe as D  # its MODE is read from argv only under __main__
+
     D.NEAR_MASK_M = near_m
     D.INPUT = "nearmask"
     D.patch()  # env._observe records the mask and rotation; the eye gets its LGMD
@@ -260,9 +258,9 @@ def install_gate(source: str, near_m: float = 1.0, area_s: float | None = None) 
 
 
 def _record(env: Any, obs: np.ndarray, info: dict[str, Any], rec: dict[str, list]) -> None:
-    env.camera = "nearness"
-    rec["near"].append(env._observe())
-    env.camera = "grey"
+    from nearness_lgmd_probe import _nearness_observe
+
+    rec["near"].append(_nearness_observe(env))
     rec["grey"].append(obs)
     rec["rotation"].append(info["camera_rotation"])
     rec["position"].append(env.data.cam_xpos[env._camera_id].copy())
@@ -316,7 +314,10 @@ def _walk() -> None:
     est, near = o["estimate"], o["near"]
     pixels = np.corrcoef(est.ravel(), near.ravel())[0, 1]
     print(f"{len(est)} frames; pixel correlation estimate/rendered {pixels:.3f}")
-    half = {"left": slice(0, 97), "right": slice(79, 176)}
+    from bioavoid.experiments.perception import OVERLAP
+
+    half_width = round(WIDTH * (1.0 + OVERLAP) / 2.0)  # BinocularLgmd's halves
+    half = {"left": slice(0, half_width), "right": slice(WIDTH - half_width, WIDTH)}
     means = {s: (near[:, :, c].mean((1, 2)), est[:, :, c].mean((1, 2))) for s, c in half.items()}
     for s, (a, b) in means.items():
         print(f"  {s} half mean: correlation {np.corrcoef(a, b)[0, 1]:.3f}")
