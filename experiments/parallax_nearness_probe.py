@@ -90,6 +90,8 @@ from bioavoid.lgmd import rotation_homography
 
 HEIGHT, WIDTH = 144, 176
 NEARNESS_RANGE_M = 0.25  # as HexapodArenaEnv's rendered nearness image
+#: The read-outs' carry-over; ``--registered-carry`` gives the eleventh session's.
+ROTATE_CARRY = True
 
 
 class ParallaxNearness:
@@ -108,6 +110,7 @@ class ParallaxNearness:
         memory: float = 0.7,
         floor_ratio: float = 1.3,
         unseen_margin: int = 41,
+        rotate_carry: bool = True,
     ) -> None:
         self.fovy_deg = float(fovy_deg)
         self.focal = (HEIGHT / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
@@ -117,6 +120,8 @@ class ParallaxNearness:
         self.columns, self.rows = u.astype(np.float32), v.astype(np.float32)
         self.window, self.regulariser, self.memory = window, regulariser, memory
         self.floor_ratio, self.unseen_margin = floor_ratio, unseen_margin
+        #: False: the eleventh session's carry-over (sampled without the rotation).
+        self.rotate_carry = rotate_carry
         self.reset()
 
     def reset(self) -> None:
@@ -149,7 +154,16 @@ class ParallaxNearness:
         den = cv2.boxFilter(g_u * g_u + g_v * g_v, -1, k)
         if self.memory > 0 and self.means is not None:
             # The last frame's evidence, carried along the flow to where it is now.
+            # The flow ends on the *registered* previous frame; the means sit on the
+            # previous frame's own grid, so the end point goes through hom as well.
             map_u, map_v = self.columns + back[..., 0], self.rows + back[..., 1]
+            if self.rotate_carry:
+                w = hom[2, 0] * map_u + hom[2, 1] * map_v + hom[2, 2]
+                map_u, map_v = (
+                    (hom[0, 0] * map_u + hom[0, 1] * map_v + hom[0, 2]) / w,
+                    (hom[1, 0] * map_u + hom[1, 1] * map_v + hom[1, 2]) / w,
+                )
+                map_u, map_v = map_u.astype(np.float32), map_v.astype(np.float32)
             for new, old in ((num, self.means[0]), (den, self.means[1])):
                 new += self.memory * cv2.remap(old, map_u, map_v, cv2.INTER_LINEAR)
         self.means = (num.astype(np.float32), den.astype(np.float32))
@@ -170,7 +184,7 @@ class ParallaxNearness:
         return near
 
 
-def install() -> None:
+def install(rotate_carry: bool = True) -> None:
     """Replace the ``grey-derotated`` perception by this estimate, in this process:
     ``info`` gains ``camera_position`` and ``BinocularEye("grey-derotated")`` feeds
     the derotated LGMD with :class:`ParallaxNearness` of the grey frame."""
@@ -188,7 +202,11 @@ def install() -> None:
 
     def eye_init(self: Any, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
         init(self, perception, fovy_deg=fovy_deg)
-        self.parallax = ParallaxNearness(fovy_deg) if perception == "grey-derotated" else None
+        self.parallax = (
+            ParallaxNearness(fovy_deg, rotate_carry=rotate_carry)
+            if perception == "grey-derotated"
+            else None
+        )
 
     def eye_reset(self: Any) -> None:
         reset(self)
@@ -206,7 +224,9 @@ def install() -> None:
     P.BinocularEye.step = eye_step
 
 
-def install_gate(source: str, near_m: float = 1.0, area_s: float | None = None) -> None:
+def install_gate(
+    source: str, near_m: float = 1.0, area_s: float | None = None, rotate_carry: bool = True
+) -> None:
     """Replace the ``grey`` perception, in this process, by the grey LGMD with the
     camera's rotation removed and S' (eq. (6)) counted only on pixels judged nearer
     than ``near_m``: by the depth render, floor left out (``source="depth"``, an
@@ -247,7 +267,9 @@ def install_gate(source: str, near_m: float = 1.0, area_s: float | None = None) 
         position = self.data.cam_xpos[self._camera_id].copy()
         estimate = getattr(self, "_parallax", None)
         if estimate is None:
-            estimate = self._parallax = ParallaxNearness(self.camera_fovy_deg)
+            estimate = self._parallax = ParallaxNearness(
+                self.camera_fovy_deg, rotate_carry=rotate_carry
+            )
         if estimate.previous is not None and np.linalg.norm(position - estimate.previous[2]) > 0.1:
             estimate.reset()  # a reset or a set-back moved the robot: no parallax across it
         D._MASK[:] = [estimate.step(frame, rotation, position) >= gate]
@@ -274,7 +296,7 @@ def _outputs(walks: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
 
     out: dict[str, list] = {k: [] for k in ("estimate", "near", "u_true", "u_parallax", "u_grey")}
     for w in walks:
-        parallax = ParallaxNearness()
+        parallax = ParallaxNearness(rotate_carry=ROTATE_CARRY)
         eyes = [BinocularEye("nearness"), BinocularEye("nearness"), BinocularEye("grey-derotated")]
         for i, (grey, near, rot, pos) in enumerate(
             zip(w["grey"], w["near"], w["rotation"], w["position"], strict=True)
@@ -321,6 +343,15 @@ def _walk() -> None:
     means = {s: (near[:, :, c].mean((1, 2)), est[:, :, c].mean((1, 2))) for s, c in half.items()}
     for s, (a, b) in means.items():
         print(f"  {s} half mean: correlation {np.corrcoef(a, b)[0, 1]:.3f}")
+    gate = 255.0 * NEARNESS_RANGE_M / 1.0  # nearer than 1 m, as install_gate's mask
+    for s, c in half.items():
+        true_area = (near[:, :, c] >= gate).mean((1, 2))
+        est_area = (est[:, :, c] >= gate).mean((1, 2))
+        print(
+            f"  {s} half, area nearer than 1 m: correlation "
+            f"{np.corrcoef(true_area, est_area)[0, 1]:.3f}; mean {est_area.mean():.4f} "
+            f"(rendered {true_area.mean():.4f})"
+        )
     print("LGMD outputs against those on the rendered nearness image (correlation):")
     ut = o["u_true"]
     for key in ("u_parallax", "u_grey"):
@@ -373,4 +404,5 @@ def _headon() -> None:
 
 if __name__ == "__main__":
     mode = sys.argv[1] if len(sys.argv) > 1 else "walk"
+    ROTATE_CARRY = "--registered-carry" not in sys.argv
     {"walk": _walk, "headon": _headon}[mode]()

@@ -8,7 +8,9 @@
   the ``grey`` perception becomes the derotated grey LGMD counting S' only where
   the depth render or the parallax estimate says near (``install_gate``);
   ``NEAR_GATE_AREA=S``: S' is the constant S on the masked pixels (the area
-  control).
+  control);
+- ``PARALLAX_CARRY=registered``: the eleventh session's carry-over, sampled
+  without the rotation (to reproduce its numbers); default: through it.
 """
 
 import os
@@ -18,12 +20,15 @@ if os.environ.get("PARALLAX_NEARNESS") == "1" or os.environ.get("NEAR_GATE"):
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     import parallax_nearness_probe
 
+    rotate_carry = os.environ.get("PARALLAX_CARRY", "rotated") != "registered"
+
     if os.environ.get("PARALLAX_NEARNESS") == "1":
-        parallax_nearness_probe.install()
+        parallax_nearness_probe.install(rotate_carry)
     if os.environ.get("NEAR_GATE"):
         area = os.environ.get("NEAR_GATE_AREA")
         parallax_nearness_probe.install_gate(
             os.environ["NEAR_GATE"],
             float(os.environ.get("NEAR_GATE_M", "1.0")),
             None if area is None else float(area),
+            rotate_carry,
         )
