@@ -82,6 +82,7 @@ from __future__ import annotations
 
 import math
 import sys
+import zlib
 from typing import Any
 
 import cv2
@@ -111,6 +112,8 @@ class ParallaxNearness:
         floor_ratio: float = 1.3,
         unseen_margin: int = 41,
         rotate_carry: bool = True,
+        gyro_noise_deg: float = 0.0,
+        odometry_noise: float = 0.0,
     ) -> None:
         self.fovy_deg = float(fovy_deg)
         self.focal = (HEIGHT / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
@@ -122,6 +125,12 @@ class ParallaxNearness:
         self.floor_ratio, self.unseen_margin = floor_ratio, unseen_margin
         #: False: the eleventh session's carry-over (sampled without the rotation).
         self.rotate_carry = rotate_carry
+        #: Errors of a real gyro and leg odometry, per frame interval: a rotation of
+        #: N(0, gyro_noise_deg²) about each camera axis, and N(0, (odometry_noise·|t|)²)
+        #: added to each axis of the translation t. The floor plane keeps the true
+        #: gravity and height (an accelerometer and the leg geometry give those).
+        self.gyro_noise_deg, self.odometry_noise = gyro_noise_deg, odometry_noise
+        self.rng: np.random.Generator | None = None
         self.reset()
 
     def reset(self) -> None:
@@ -134,10 +143,20 @@ class ParallaxNearness:
         rotation, position = np.asarray(rotation, float), np.asarray(position, float)
         previous, self.previous = self.previous, (grey, rotation.copy(), position.copy())
         if previous is None:
+            # Seeded by where the walk starts, so a trial's noise does not depend on
+            # which worker runs it.
+            self.rng = np.random.default_rng(zlib.crc32(np.round(position, 6).tobytes()))
             return np.zeros((HEIGHT, WIDTH), np.uint8)
         prev_grey, prev_rotation, prev_position = previous
+        t = rotation.T @ (position - prev_position)  # the camera's move, current camera axes
+        sensed_rotation = rotation
+        if self.gyro_noise_deg > 0 or self.odometry_noise > 0:
+            assert self.rng is not None
+            angles = self.rng.normal(0.0, math.radians(self.gyro_noise_deg), 3)
+            sensed_rotation = rotation @ cv2.Rodrigues(angles)[0]
+            t = t + self.rng.normal(0.0, self.odometry_noise * float(np.linalg.norm(t)), 3)
         hom = rotation_homography(
-            rotation, prev_rotation, fovy_deg=self.fovy_deg, height=HEIGHT, width=WIDTH
+            sensed_rotation, prev_rotation, fovy_deg=self.fovy_deg, height=HEIGHT, width=WIDTH
         )
         # hom maps a current pixel to the previous frame's: dst(p) = src(hom·p).
         warp = cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP
@@ -146,7 +165,6 @@ class ParallaxNearness:
         )
         back = cv2.calcOpticalFlowFarneback(grey, registered, None, 0.5, 3, 15, 3, 5, 1.2, 0)
         flow_u, flow_v = -back[..., 0], -back[..., 1]  # previous → current, at current pixels
-        t = rotation.T @ (position - prev_position)  # the camera's move, current camera axes
         g_u = -self.focal * (self.x * t[2] + t[0])
         g_v = self.focal * (self.y * t[2] + t[1])
         k = (self.window, self.window)
@@ -184,7 +202,7 @@ class ParallaxNearness:
         return near
 
 
-def install(rotate_carry: bool = True) -> None:
+def install(rotate_carry: bool = True, **noise: float) -> None:
     """Replace the ``grey-derotated`` perception by this estimate, in this process:
     ``info`` gains ``camera_position`` and ``BinocularEye("grey-derotated")`` feeds
     the derotated LGMD with :class:`ParallaxNearness` of the grey frame."""
@@ -203,7 +221,7 @@ def install(rotate_carry: bool = True) -> None:
     def eye_init(self: Any, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
         init(self, perception, fovy_deg=fovy_deg)
         self.parallax = (
-            ParallaxNearness(fovy_deg, rotate_carry=rotate_carry)
+            ParallaxNearness(fovy_deg, rotate_carry=rotate_carry, **noise)
             if perception == "grey-derotated"
             else None
         )
@@ -225,7 +243,11 @@ def install(rotate_carry: bool = True) -> None:
 
 
 def install_gate(
-    source: str, near_m: float = 1.0, area_s: float | None = None, rotate_carry: bool = True
+    source: str,
+    near_m: float = 1.0,
+    area_s: float | None = None,
+    rotate_carry: bool = True,
+    **noise: float,
 ) -> None:
     """Replace the ``grey`` perception, in this process, by the grey LGMD with the
     camera's rotation removed and S' (eq. (6)) counted only on pixels judged nearer
@@ -268,7 +290,7 @@ def install_gate(
         estimate = getattr(self, "_parallax", None)
         if estimate is None:
             estimate = self._parallax = ParallaxNearness(
-                self.camera_fovy_deg, rotate_carry=rotate_carry
+                self.camera_fovy_deg, rotate_carry=rotate_carry, **noise
             )
         if estimate.previous is not None and np.linalg.norm(position - estimate.previous[2]) > 0.1:
             estimate.reset()  # a reset or a set-back moved the robot: no parallax across it
@@ -312,7 +334,8 @@ def _outputs(walks: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     return {k: np.asarray(v, float) for k, v in out.items()}
 
 
-def _walk() -> None:
+def _guide_walks() -> list[dict[str, np.ndarray]]:
+    """The shipped nearness command's guide on training arenas 0–1, 300 frames each."""
     from bioavoid.envs.hexapod import HexapodArenaEnv
     from bioavoid.experiments.expert import make_teacher
 
@@ -332,7 +355,11 @@ def _walk() -> None:
             obs, _, _, _, info = env.step(action)
         env.close()
         walks.append({k: np.asarray(v) for k, v in rec.items()})
-    o = _outputs(walks)
+    return walks
+
+
+def _walk() -> None:
+    o = _outputs(_guide_walks())
     est, near = o["estimate"], o["near"]
     pixels = np.corrcoef(est.ravel(), near.ravel())[0, 1]
     print(f"{len(est)} frames; pixel correlation estimate/rendered {pixels:.3f}")
@@ -361,6 +388,55 @@ def _walk() -> None:
         print(
             f"  {key}: u_left {cors[0]:.3f}, u_right {cors[1]:.3f}, u_left − u_right "
             f"{diff:.3f}; mean u {u.mean():.3f} (rendered {ut.mean():.3f})"
+        )
+
+
+def _noise() -> None:
+    """The 1 m mask's area per camera half against the rendered one's, with the
+    gyro's and the odometry's errors per frame interval (``ParallaxNearness``)."""
+    from bioavoid.experiments.perception import OVERLAP
+
+    walks = _guide_walks()
+    half_width = round(WIDTH * (1.0 + OVERLAP) / 2.0)
+    halves = (slice(0, half_width), slice(WIDTH - half_width, WIDTH))
+    gate = 255.0 * NEARNESS_RANGE_M / 1.0
+    true = np.concatenate(
+        [[(w["near"][3:, :, c] >= gate).mean((1, 2)) for c in halves] for w in walks], 1
+    )
+    print(
+        "gyro σ per axis per frame | odometry σ / step | area correlation left, right | "
+        "mean area left, right (rendered "
+        f"{true[0].mean():.4f}, {true[1].mean():.4f}) | correlation of left − right"
+    )
+    for gyro_deg, odometry in (
+        (0, 0),
+        (0.05, 0),
+        (0.1, 0),
+        (0.2, 0),
+        (0.5, 0),
+        (0, 0.05),
+        (0, 0.1),
+        (0, 0.2),
+        (0.1, 0.1),
+        (0.2, 0.2),
+    ):
+        areas = []
+        for w in walks:
+            est = ParallaxNearness(
+                rotate_carry=ROTATE_CARRY, gyro_noise_deg=gyro_deg, odometry_noise=odometry
+            )
+            frames = [
+                est.step(g, r, p)
+                for g, r, p in zip(w["grey"], w["rotation"], w["position"], strict=True)
+            ]
+            frames = np.asarray(frames[3:])
+            areas.append([(frames[:, :, c] >= gate).mean((1, 2)) for c in halves])
+        area = np.concatenate(areas, 1)
+        cors = [np.corrcoef(true[j], area[j])[0, 1] for j in (0, 1)]
+        diff = np.corrcoef(true[0] - true[1], area[0] - area[1])[0, 1]
+        print(
+            f"{gyro_deg:.2f}° | {odometry:.2f} | {cors[0]:.3f}, {cors[1]:.3f} | "
+            f"{area[0].mean():.4f}, {area[1].mean():.4f} | {diff:.3f}"
         )
 
 
@@ -405,4 +481,4 @@ def _headon() -> None:
 if __name__ == "__main__":
     mode = sys.argv[1] if len(sys.argv) > 1 else "walk"
     ROTATE_CARRY = "--registered-carry" not in sys.argv
-    {"walk": _walk, "headon": _headon}[mode]()
+    {"walk": _walk, "headon": _headon, "noise": _noise}[mode]()

@@ -10,7 +10,9 @@
   ``NEAR_GATE_AREA=S``: S' is the constant S on the masked pixels (the area
   control);
 - ``PARALLAX_CARRY=registered``: the eleventh session's carry-over, sampled
-  without the rotation (to reproduce its numbers); default: through it.
+  without the rotation (to reproduce its numbers); default: through it;
+- ``PARALLAX_GYRO_DEG``, ``PARALLAX_ODOMETRY``: the estimate's gyro and
+  odometry errors per frame interval (``ParallaxNearness``; default 0).
 """
 
 import os
@@ -21,9 +23,13 @@ if os.environ.get("PARALLAX_NEARNESS") == "1" or os.environ.get("NEAR_GATE"):
     import parallax_nearness_probe
 
     rotate_carry = os.environ.get("PARALLAX_CARRY", "rotated") != "registered"
+    noise = {
+        "gyro_noise_deg": float(os.environ.get("PARALLAX_GYRO_DEG", "0")),
+        "odometry_noise": float(os.environ.get("PARALLAX_ODOMETRY", "0")),
+    }
 
     if os.environ.get("PARALLAX_NEARNESS") == "1":
-        parallax_nearness_probe.install(rotate_carry)
+        parallax_nearness_probe.install(rotate_carry, **noise)
     if os.environ.get("NEAR_GATE"):
         area = os.environ.get("NEAR_GATE_AREA")
         parallax_nearness_probe.install_gate(
@@ -31,4 +37,5 @@ if os.environ.get("PARALLAX_NEARNESS") == "1" or os.environ.get("NEAR_GATE"):
             float(os.environ.get("NEAR_GATE_M", "1.0")),
             None if area is None else float(area),
             rotate_carry,
+            **noise,
         )
