@@ -28,22 +28,25 @@ run on its output):
 6. pixels within 20 px of what the previous frame did not see are then filled
    in from their neighbours (Telea inpainting): the flow there is meaningless.
 
-Known flaws, left as measured (every result in ``sims/README.md`` has them):
-the carried-over means sit on the previous frame's own pixel grid, but they are
-sampled at the end point of the flow to the *registered* previous frame, so
-during turns the sample is off by the rotation (fix: map that end point through
-the rotation homography first). And ``install_gate`` restarts the estimate only
-when the camera jumps by more than 0.1 m, not on a large turn alone; no
-measured run had such a set-back.
+The last frame's means sit on the previous frame's own pixel grid, and the flow
+ends on the *registered* previous frame, so the end point is mapped through the
+rotation homography before the means are sampled (twelfth session). The
+eleventh session's runs sampled it without that step, off by the rotation
+during turns; ``rotate_carry=False`` (``PARALLAX_CARRY=registered``,
+``--registered-carry``) reproduces them. Left alone: ``install_gate`` restarts
+the estimate only when the camera jumps by more than 0.1 m, not on a large turn
+alone; no measured run had such a set-back.
 
 Rotation and translation are read exactly from the simulation (``cam_xmat``,
-``cam_xpos``), as the derotation already does; a real gyro and odometry would be
-noisier.
+``cam_xpos``), as the derotation already does, unless ``gyro_noise_deg`` and
+``odometry_noise`` add a real gyro's and leg odometry's errors per frame
+interval (``PARALLAX_GYRO_DEG``, ``PARALLAX_ODOMETRY``).
 
 Modes (training-family arenas only; ≈ 1 min each)::
 
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py walk
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py headon
+    MUJOCO_GL=egl python experiments/parallax_nearness_probe.py noise
 
 - ``walk``: the shipped nearness command's guide walks training arenas 0–1 for
   300 frames each; the estimate against the rendered nearness image (pixels and
@@ -51,7 +54,10 @@ Modes (training-family arenas only; ≈ 1 min each)::
   image, beside those of the derotated grey LGMD;
 - ``headon``: 12 trial starts (training arenas 0–11, trial seed 500) walked
   straight at their targets; the centre's nearness and u_left + u_right by
-  distance to the target.
+  distance to the target;
+- ``noise``: the ``walk`` frames with gyro and odometry errors; per error
+  level, the area of each camera half the estimate puts within 1 m against the
+  rendered image's, and their left − right difference.
 
 The closed-loop runs use the package's commands with the ``grey-derotated``
 perception replaced by this estimate (``install()``, loaded in every worker by
