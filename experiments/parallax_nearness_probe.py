@@ -47,6 +47,7 @@ Modes (training-family arenas only; ≈ 1 min each)::
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py walk
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py headon
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py noise
+    MUJOCO_GL=egl python experiments/parallax_nearness_probe.py targets [barrier]
 
 - ``walk``: the shipped nearness command's guide walks training arenas 0–1 for
   300 frames each; the estimate against the rendered nearness image (pixels and
@@ -57,7 +58,10 @@ Modes (training-family arenas only; ≈ 1 min each)::
   distance to the target;
 - ``noise``: the ``walk`` frames with gyro and odometry errors; per error
   level, the area of each camera half the estimate puts within 1 m against the
-  rendered image's, and their left − right difference.
+  rendered image's, and their left − right difference;
+- ``targets``: 40 such head-on starts (training arenas 0–39); per target kind
+  and distance, the share of the rendered image's 1 m area the estimate also
+  marks, and both areas (``targets barrier``: 12 starts aimed at barriers).
 
 The closed-loop runs use the package's commands with the ``grey-derotated``
 perception replaced by this estimate (``install()``, loaded in every worker by
@@ -446,17 +450,35 @@ def _noise() -> None:
         )
 
 
-def _headon() -> None:
+def _headon_walks(
+    count: int, kind: str | None = None
+) -> tuple[list[dict[str, np.ndarray]], np.ndarray, list[str]]:
+    """Training arenas 0..count−1, trial seed 500's start on each (with ``kind``,
+    the first of trial indices 0–49 aimed at that kind, arenas without one
+    skipped), walked straight at its target for up to 45 frames. Per frame after
+    the first 3: the distance to the target's footprint and its kind."""
     from bioavoid.envs.hexapod import HexapodArenaEnv
     from bioavoid.experiments import trials as T
 
-    walks, dist = [], []
-    for i in range(12):
+    walks, dist, kinds = [], [], []
+    for i in range(count):
         env = HexapodArenaEnv(
             family="train", arena_seed=i, camera_rate=5.0, max_episode_steps=200, camera="grey"
         )
         env.reset(seed=0)
-        st = T.trial_start(env, 500, i)
+        starts = [T.trial_start(env, 500, i)] if kind is None else []
+        for index in range(50 if kind is not None else 0):
+            try:
+                start = T.trial_start(env, 500, index)
+            except RuntimeError:
+                break
+            if start.target_kind == kind:
+                starts.append(start)
+                break
+        if not starts:
+            env.close()
+            continue
+        st = starts[0]
         obs, info = env.reset(seed=0, options={"start_pose": (st.x, st.y, st.yaw)})
         rec: dict[str, list] = {k: [] for k in ("grey", "near", "rotation", "position")}
         for t in range(45):
@@ -464,12 +486,18 @@ def _headon() -> None:
             x, y, _ = info["pose"]
             if t >= 3:
                 dist.append(math.hypot(st.target_x - x, st.target_y - y) - st.target_radius)
+                kinds.append(st.target_kind)
             obs, _, terminated, _, info = env.step(np.zeros(1, np.float32))
             if info["collision"] or terminated:
                 break
         env.close()
         walks.append({k: np.asarray(v) for k, v in rec.items()})
-    o, d = _outputs(walks), np.asarray(dist)
+    return walks, np.asarray(dist), kinds
+
+
+def _headon() -> None:
+    walks, d, _ = _headon_walks(12)
+    o = _outputs(walks)
     centre = slice(60, 116)
     print(
         "distance to target | centre nearness: rendered, estimate | "
@@ -484,7 +512,34 @@ def _headon() -> None:
         )
 
 
+def _targets() -> None:
+    """Per target kind, walked head-on: how much of what the rendered image puts
+    within 1 m the estimate also puts there (recall), and the two areas. With a
+    kind as the next argument, 12 arenas' starts aimed at that kind only."""
+    kind = sys.argv[2] if len(sys.argv) > 2 and not sys.argv[2].startswith("-") else None
+    walks, d, kinds = _headon_walks(40) if kind is None else _headon_walks(12, kind)
+    o = _outputs(walks)
+    gate = 255.0 * NEARNESS_RANGE_M / 1.0
+    true_near, est_near = o["near"] >= gate, o["estimate"] >= gate
+    frame_kind = np.asarray(kinds)
+    print(
+        "target kind, distance to it | frames | recall of the rendered 1 m area | "
+        "area within 1 m: rendered, estimate"
+    )
+    for k in sorted(set(kinds)):
+        for lo, hi in ((0.6, 1.0), (0.3, 0.6)):
+            m = (frame_kind == k) & (d >= lo) & (d < hi)
+            if not m.any():
+                continue
+            t, e = true_near[m], est_near[m]
+            recall = (t & e).sum() / max(t.sum(), 1)
+            print(
+                f"{k} {lo:.1f}–{hi:.1f} m | {m.sum():3d} | {recall:.3f} | "
+                f"{t.mean():.4f}, {e.mean():.4f}"
+            )
+
+
 if __name__ == "__main__":
     mode = sys.argv[1] if len(sys.argv) > 1 else "walk"
     ROTATE_CARRY = "--registered-carry" not in sys.argv
-    {"walk": _walk, "headon": _headon, "noise": _noise}[mode]()
+    {"walk": _walk, "headon": _headon, "noise": _noise, "targets": _targets}[mode]()
