@@ -47,7 +47,9 @@ Modes (training-family arenas only; ≈ 1 min each)::
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py walk
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py headon
     MUJOCO_GL=egl python experiments/parallax_nearness_probe.py noise
-    MUJOCO_GL=egl python experiments/parallax_nearness_probe.py targets [barrier]
+    MUJOCO_GL=egl python experiments/parallax_nearness_probe.py targets [KIND]
+
+(``--registered-carry`` after any mode: the eleventh session's carry-over.)
 
 - ``walk``: the shipped nearness command's guide walks training arenas 0–1 for
   300 frames each; the estimate against the rendered nearness image (pixels and
@@ -61,7 +63,8 @@ Modes (training-family arenas only; ≈ 1 min each)::
   rendered image's, and their left − right difference;
 - ``targets``: 40 such head-on starts (training arenas 0–39); per target kind
   and distance, the share of the rendered image's 1 m area the estimate also
-  marks, and both areas (``targets barrier``: 12 starts aimed at barriers).
+  marks, and both areas (``targets KIND``, e.g. ``barrier``: up to 12 starts,
+  arenas 0–11, aimed at that kind; arenas without one are skipped).
 
 The closed-loop runs use the package's commands with the ``grey-derotated``
 perception replaced by this estimate (``install()``, loaded in every worker by
@@ -515,8 +518,9 @@ def _headon() -> None:
 def _targets() -> None:
     """Per target kind, walked head-on: how much of what the rendered image puts
     within 1 m the estimate also puts there (recall), and the two areas. With a
-    kind as the next argument, 12 arenas' starts aimed at that kind only."""
-    kind = sys.argv[2] if len(sys.argv) > 2 and not sys.argv[2].startswith("-") else None
+    kind as an argument, the starts aimed at that kind on arenas 0–11 (see _headon_walks)."""
+    words = [a for a in sys.argv[2:] if not a.startswith("-")]
+    kind = words[0] if words else None
     walks, d, kinds = _headon_walks(40) if kind is None else _headon_walks(12, kind)
     o = _outputs(walks)
     gate = 255.0 * NEARNESS_RANGE_M / 1.0
