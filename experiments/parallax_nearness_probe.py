@@ -453,6 +453,23 @@ def _noise() -> None:
         )
 
 
+def _aimed_start(env: Any, index: int, kind: str | None) -> Any:
+    """Trial seed 500's start ``index`` on the env's arena; with ``kind``, the
+    first of starts 0–49 aimed at that kind (None if there is none)."""
+    from bioavoid.experiments import trials as T
+
+    if kind is None:
+        return T.trial_start(env, 500, index)
+    for candidate in range(50):
+        try:
+            start = T.trial_start(env, 500, candidate)
+        except RuntimeError:
+            return None
+        if start.target_kind == kind:
+            return start
+    return None
+
+
 def _headon_walks(
     count: int, kind: str | None = None
 ) -> tuple[list[dict[str, np.ndarray]], np.ndarray, list[str]]:
@@ -461,7 +478,6 @@ def _headon_walks(
     skipped), walked straight at its target for up to 45 frames. Per frame after
     the first 3: the distance to the target's footprint and its kind."""
     from bioavoid.envs.hexapod import HexapodArenaEnv
-    from bioavoid.experiments import trials as T
 
     walks, dist, kinds = [], [], []
     for i in range(count):
@@ -469,19 +485,10 @@ def _headon_walks(
             family="train", arena_seed=i, camera_rate=5.0, max_episode_steps=200, camera="grey"
         )
         env.reset(seed=0)
-        starts = [T.trial_start(env, 500, i)] if kind is None else []
-        for index in range(50 if kind is not None else 0):
-            try:
-                start = T.trial_start(env, 500, index)
-            except RuntimeError:
-                break
-            if start.target_kind == kind:
-                starts.append(start)
-                break
-        if not starts:
+        st = _aimed_start(env, i, kind)
+        if st is None:
             env.close()
             continue
-        st = starts[0]
         obs, info = env.reset(seed=0, options={"start_pose": (st.x, st.y, st.yaw)})
         rec: dict[str, list] = {k: [] for k in ("grey", "near", "rotation", "position")}
         for t in range(45):
