@@ -104,6 +104,8 @@ from bioavoid.lgmd import rotation_homography
 
 HEIGHT, WIDTH = 144, 176
 NEARNESS_RANGE_M = 0.25  # as HexapodArenaEnv's rendered nearness image
+#: A nearness value at or above this is nearer than 1 m (install_gate's default mask).
+NEAR_1M = 255.0 * NEARNESS_RANGE_M / 1.0
 #: The read-outs' carry-over; ``--registered-carry`` gives the eleventh session's.
 ROTATE_CARRY = True
 
@@ -371,22 +373,26 @@ def _guide_walks() -> list[dict[str, np.ndarray]]:
     return walks
 
 
+def _camera_halves() -> tuple[slice, slice]:
+    """BinocularLgmd's left and right halves of the frame (they overlap)."""
+    from bioavoid.experiments.perception import OVERLAP
+
+    half_width = round(WIDTH * (1.0 + OVERLAP) / 2.0)
+    return slice(0, half_width), slice(WIDTH - half_width, WIDTH)
+
+
 def _walk() -> None:
     o = _outputs(_guide_walks())
     est, near = o["estimate"], o["near"]
     pixels = np.corrcoef(est.ravel(), near.ravel())[0, 1]
     print(f"{len(est)} frames; pixel correlation estimate/rendered {pixels:.3f}")
-    from bioavoid.experiments.perception import OVERLAP
-
-    half_width = round(WIDTH * (1.0 + OVERLAP) / 2.0)  # BinocularLgmd's halves
-    half = {"left": slice(0, half_width), "right": slice(WIDTH - half_width, WIDTH)}
+    half = dict(zip(("left", "right"), _camera_halves(), strict=True))
     means = {s: (near[:, :, c].mean((1, 2)), est[:, :, c].mean((1, 2))) for s, c in half.items()}
     for s, (a, b) in means.items():
         print(f"  {s} half mean: correlation {np.corrcoef(a, b)[0, 1]:.3f}")
-    gate = 255.0 * NEARNESS_RANGE_M / 1.0  # nearer than 1 m, as install_gate's mask
     for s, c in half.items():
-        true_area = (near[:, :, c] >= gate).mean((1, 2))
-        est_area = (est[:, :, c] >= gate).mean((1, 2))
+        true_area = (near[:, :, c] >= NEAR_1M).mean((1, 2))
+        est_area = (est[:, :, c] >= NEAR_1M).mean((1, 2))
         print(
             f"  {s} half, area nearer than 1 m: correlation "
             f"{np.corrcoef(true_area, est_area)[0, 1]:.3f}; mean {est_area.mean():.4f} "
@@ -407,14 +413,10 @@ def _walk() -> None:
 def _noise() -> None:
     """The 1 m mask's area per camera half against the rendered one's, with the
     gyro's and the odometry's errors per frame interval (``ParallaxNearness``)."""
-    from bioavoid.experiments.perception import OVERLAP
-
     walks = _guide_walks()
-    half_width = round(WIDTH * (1.0 + OVERLAP) / 2.0)
-    halves = (slice(0, half_width), slice(WIDTH - half_width, WIDTH))
-    gate = 255.0 * NEARNESS_RANGE_M / 1.0
+    halves = _camera_halves()
     true = np.concatenate(
-        [[(w["near"][3:, :, c] >= gate).mean((1, 2)) for c in halves] for w in walks], 1
+        [[(w["near"][3:, :, c] >= NEAR_1M).mean((1, 2)) for c in halves] for w in walks], 1
     )
     print(
         "gyro σ per axis per frame | odometry σ / step | area correlation left, right | "
@@ -443,7 +445,7 @@ def _noise() -> None:
                 for g, r, p in zip(w["grey"], w["rotation"], w["position"], strict=True)
             ]
             frames = np.asarray(frames[3:])
-            areas.append([(frames[:, :, c] >= gate).mean((1, 2)) for c in halves])
+            areas.append([(frames[:, :, c] >= NEAR_1M).mean((1, 2)) for c in halves])
         area = np.concatenate(areas, 1)
         cors = [np.corrcoef(true[j], area[j])[0, 1] for j in (0, 1)]
         diff = np.corrcoef(true[0] - true[1], area[0] - area[1])[0, 1]
@@ -530,8 +532,7 @@ def _targets() -> None:
     kind = words[0] if words else None
     walks, d, kinds = _headon_walks(40) if kind is None else _headon_walks(12, kind)
     o = _outputs(walks)
-    gate = 255.0 * NEARNESS_RANGE_M / 1.0
-    true_near, est_near = o["near"] >= gate, o["estimate"] >= gate
+    true_near, est_near = o["near"] >= NEAR_1M, o["estimate"] >= NEAR_1M
     frame_kind = np.asarray(kinds)
     print(
         "target kind, distance to it | frames | recall of the rendered 1 m area | "
