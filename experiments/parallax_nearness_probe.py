@@ -9,8 +9,9 @@ estimate from the grey frame and feeds it to the same derotated LGMD as the
 rendered nearness image (``perception.py``), so the question is whether a grey
 camera, a gyro and odometry can stand in for the depth render.
 
-Per frame (:class:`ParallaxNearness`, seed 000 eqs. (1)–(8) are untouched and
-run on its output):
+Per frame (:class:`ParallaxNearness`, since the fourteenth session the
+package's :class:`bioavoid.parallax.ParallaxNearness` with the same arithmetic;
+seed 000 eqs. (1)–(8) are untouched and run on its output):
 
 1. the previous grey frame is registered to the current camera orientation by
    the rotation homography (``bioavoid.lgmd.rotation_homography``);
@@ -95,12 +96,10 @@ from __future__ import annotations
 
 import math
 import sys
-import zlib
 from typing import Any
 
-import cv2
 import numpy as np
-from bioavoid.lgmd import rotation_homography
+from bioavoid.parallax import ParallaxNearness as _PackageParallaxNearness
 
 HEIGHT, WIDTH = 144, 176
 NEARNESS_RANGE_M = 0.25  # as HexapodArenaEnv's rendered nearness image
@@ -110,132 +109,37 @@ NEAR_1M = 255.0 * NEARNESS_RANGE_M / 1.0
 ROTATE_CARRY = True
 
 
-class ParallaxNearness:
-    """``step(grey, rotation, position) -> nearness image`` (uint8, 144×176).
+class ParallaxNearness(_PackageParallaxNearness):
+    """The package's estimate (:class:`bioavoid.parallax.ParallaxNearness`, moved
+    there from this probe in the fourteenth session, the same arithmetic), with the
+    eleventh session's carry-over as an option: ``rotate_carry=False`` samples the
+    last frame's sums at the flow's end point on the registered frame, without the
+    rotation homography."""
 
-    ``rotation`` is the camera's orientation (``cam_xmat``, camera → world) and
-    ``position`` its position (``cam_xpos``, m, floor at z = 0) at the frame.
-    """
-
-    def __init__(
-        self,
-        fovy_deg: float = 67.0,
-        *,
-        window: int = 9,
-        regulariser: float = 0.2,
-        memory: float = 0.7,
-        floor_ratio: float = 1.3,
-        unseen_margin: int = 41,
-        rotate_carry: bool = True,
-        gyro_noise_deg: float = 0.0,
-        odometry_noise: float = 0.0,
-    ) -> None:
-        self.fovy_deg = float(fovy_deg)
-        self.focal = (HEIGHT / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
-        u, v = np.meshgrid(np.arange(WIDTH, dtype=np.float64), np.arange(HEIGHT, dtype=np.float64))
-        self.x = (u - (WIDTH - 1) / 2.0) / self.focal
-        self.y = -(v - (HEIGHT - 1) / 2.0) / self.focal
-        self.columns, self.rows = u.astype(np.float32), v.astype(np.float32)
-        self.window, self.regulariser, self.memory = window, regulariser, memory
-        self.floor_ratio, self.unseen_margin = floor_ratio, unseen_margin
+    def __init__(self, fovy_deg: float = 67.0, *, rotate_carry: bool = True, **kwargs: Any):
         #: False: the eleventh session's carry-over (sampled without the rotation).
         self.rotate_carry = rotate_carry
-        #: Errors of a real gyro and leg odometry, per frame interval: a rotation of
-        #: N(0, gyro_noise_deg²) about each camera axis, and N(0, (odometry_noise·|t|)²)
-        #: added to each axis of the translation t. The floor plane keeps the true
-        #: gravity and height (an accelerometer and the leg geometry give those).
-        self.gyro_noise_deg, self.odometry_noise = gyro_noise_deg, odometry_noise
-        self.rng: np.random.Generator | None = None
-        self.reset()
+        super().__init__(fovy_deg, **kwargs)
 
-    def reset(self) -> None:
-        self.previous: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
-        #: The last frame's window means ⟨v·g⟩ and ⟨g·g⟩, carried into the next.
-        self.means: tuple[np.ndarray, np.ndarray] | None = None
-
-    def step(self, grey: np.ndarray, rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
-        grey = np.asarray(grey, np.uint8)
-        rotation, position = np.asarray(rotation, float), np.asarray(position, float)
-        previous, self.previous = self.previous, (grey, rotation.copy(), position.copy())
-        if previous is None:
-            # Seeded by where the walk starts, so a trial's noise does not depend on
-            # which worker runs it.
-            self.rng = np.random.default_rng(zlib.crc32(np.round(position, 6).tobytes()))
-            return np.zeros((HEIGHT, WIDTH), np.uint8)
-        prev_grey, prev_rotation, prev_position = previous
-        t = rotation.T @ (position - prev_position)  # the camera's move, current camera axes
-        sensed_rotation = rotation
-        if self.gyro_noise_deg > 0 or self.odometry_noise > 0:
-            assert self.rng is not None
-            angles = self.rng.normal(0.0, math.radians(self.gyro_noise_deg), 3)
-            sensed_rotation = rotation @ cv2.Rodrigues(angles)[0]
-            t = t + self.rng.normal(0.0, self.odometry_noise * float(np.linalg.norm(t)), 3)
-        hom = rotation_homography(
-            sensed_rotation, prev_rotation, fovy_deg=self.fovy_deg, height=HEIGHT, width=WIDTH
-        )
-        # hom maps a current pixel to the previous frame's: dst(p) = src(hom·p).
-        warp = cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP
-        registered = cv2.warpPerspective(
-            prev_grey, hom, (WIDTH, HEIGHT), flags=warp, borderMode=cv2.BORDER_REPLICATE
-        )
-        back = cv2.calcOpticalFlowFarneback(grey, registered, None, 0.5, 3, 15, 3, 5, 1.2, 0)
-        flow_u, flow_v = -back[..., 0], -back[..., 1]  # previous → current, at current pixels
-        g_u = -self.focal * (self.x * t[2] + t[0])
-        g_v = self.focal * (self.y * t[2] + t[1])
-        k = (self.window, self.window)
-        num = cv2.boxFilter(flow_u * g_u + flow_v * g_v, -1, k)
-        den = cv2.boxFilter(g_u * g_u + g_v * g_v, -1, k)
-        if self.memory > 0 and self.means is not None:
-            # The last frame's evidence, carried along the flow to where it is now.
-            # The flow ends on the *registered* previous frame; the means sit on the
-            # previous frame's own grid, so the end point goes through hom as well.
-            map_u, map_v = self.columns + back[..., 0], self.rows + back[..., 1]
-            if self.rotate_carry:
-                w = hom[2, 0] * map_u + hom[2, 1] * map_v + hom[2, 2]
-                map_u, map_v = (
-                    (hom[0, 0] * map_u + hom[0, 1] * map_v + hom[0, 2]) / w,
-                    (hom[1, 0] * map_u + hom[1, 1] * map_v + hom[1, 2]) / w,
-                )
-                map_u, map_v = map_u.astype(np.float32), map_v.astype(np.float32)
-            for new, old in ((num, self.means[0]), (den, self.means[1])):
-                new += self.memory * cv2.remap(old, map_u, map_v, cv2.INTER_LINEAR)
-        self.means = (num.astype(np.float32), den.astype(np.float32))
-        inverse_depth = np.maximum(num / (den + self.regulariser), 0.0)
-        # The ground plane's inverse depth along each ray (x, y, −1).
-        ray_z = rotation[2, 0] * self.x + rotation[2, 1] * self.y - rotation[2, 2]
-        floor = np.where(ray_z < 0, -ray_z / max(position[2], 1e-3), 0.0)
-        inverse_depth[inverse_depth <= self.floor_ratio * floor] = 0.0
-        near = np.rint(255.0 * np.minimum(1.0, NEARNESS_RANGE_M * inverse_depth)).astype(np.uint8)
-        seen = cv2.warpPerspective(
-            np.full((HEIGHT, WIDTH), 255, np.uint8), hom, (WIDTH, HEIGHT),
-            flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_CONSTANT,
-        )  # fmt: skip
-        margin = np.ones((self.unseen_margin, self.unseen_margin), np.uint8)
-        unseen = cv2.dilate((seen == 0).astype(np.uint8), margin)
-        if unseen.any():
-            near = cv2.inpaint(near, unseen, 3, cv2.INPAINT_TELEA)
-        return near
+    def _carry_map(self, back: np.ndarray, hom: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        if self.rotate_carry:
+            return super()._carry_map(back, hom)
+        return self._columns + back[..., 0], self._rows + back[..., 1]
 
 
 def install(rotate_carry: bool = True, **noise: float) -> None:
     """Replace the ``grey-derotated`` perception by this estimate, in this process:
-    ``info`` gains ``camera_position`` and ``BinocularEye("grey-derotated")`` feeds
-    the derotated LGMD with :class:`ParallaxNearness` of the grey frame."""
-    from bioavoid.envs import hexapod as H
+    ``BinocularEye("grey-derotated")`` feeds the derotated LGMD with
+    :class:`ParallaxNearness` of the grey frame (``info["camera_position"]``, in
+    the env's info since the fourteenth session, was patched in before)."""
     from bioavoid.experiments import perception as P
-
-    info_of = H.HexapodArenaEnv._info
-
-    def info_with_position(self: Any, collided: bool) -> dict[str, Any]:
-        out = info_of(self, collided)
-        out["camera_position"] = self.data.cam_xpos[self._camera_id].copy()
-        return out
 
     init, reset, step = P.BinocularEye.__init__, P.BinocularEye.reset, P.BinocularEye.step
 
     def eye_init(self: Any, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
         init(self, perception, fovy_deg=fovy_deg)
-        self.parallax = (
+        # Not ``self.parallax``: that is the package's own parallax perception.
+        self.probe_parallax = (
             ParallaxNearness(fovy_deg, rotate_carry=rotate_carry, **noise)
             if perception == "grey-derotated"
             else None
@@ -243,15 +147,14 @@ def install(rotate_carry: bool = True, **noise: float) -> None:
 
     def eye_reset(self: Any) -> None:
         reset(self)
-        if self.parallax is not None:
-            self.parallax.reset()
+        if self.probe_parallax is not None:
+            self.probe_parallax.reset()
 
     def eye_step(self: Any, obs: np.ndarray, info: dict[str, Any]) -> tuple[float, float]:
-        if self.parallax is not None:
-            obs = self.parallax.step(obs, info["camera_rotation"], info["camera_position"])
+        if self.probe_parallax is not None:
+            obs = self.probe_parallax.step(obs, info["camera_rotation"], info["camera_position"])
         return step(self, obs, info)
 
-    H.HexapodArenaEnv._info = info_with_position
     P.BinocularEye.__init__ = eye_init
     P.BinocularEye.reset = eye_reset
     P.BinocularEye.step = eye_step
@@ -307,7 +210,8 @@ def install_gate(
             estimate = self._parallax = ParallaxNearness(
                 self.camera_fovy_deg, rotate_carry=rotate_carry, **noise
             )
-        if estimate.previous is not None and np.linalg.norm(position - estimate.previous[2]) > 0.1:
+        last = estimate.previous_position
+        if last is not None and np.linalg.norm(position - last) > 0.1:
             estimate.reset()  # a reset or a set-back moved the robot: no parallax across it
         D._MASK[:] = [estimate.step(frame, rotation, position) >= gate]
         D._CAM[:] = [rotation]

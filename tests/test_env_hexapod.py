@@ -69,7 +69,8 @@ def test_reset_is_deterministic_and_options_work() -> None:
         env.step(np.array([0.3], np.float32))
     b, info_b = env.reset(seed=5)
     np.testing.assert_array_equal(a, b)
-    np.testing.assert_array_equal(info_a.pop("camera_rotation"), info_b.pop("camera_rotation"))
+    for key in ("camera_rotation", "camera_position"):
+        np.testing.assert_array_equal(info_a.pop(key), info_b.pop(key))
     assert info_a == info_b
     c, info_c = env.reset(options={"arena_seed": 3, "gait_period": 6})
     assert info_c["arena_seed"] == 3 and info_c["gait_period"] == 6
@@ -125,7 +126,8 @@ def test_start_pose_option_places_the_standing_robot() -> None:
     assert np.all(env.data.qvel == 0.0)
     b, info_b = env.reset(seed=0, options={"start_pose": np.array(pose)})
     np.testing.assert_array_equal(a, b)
-    np.testing.assert_array_equal(info_b.pop("camera_rotation"), info.pop("camera_rotation"))
+    for key in ("camera_rotation", "camera_position"):
+        np.testing.assert_array_equal(info_b.pop(key), info.pop(key))
     assert info_b == info
     # Without the option the robot is back at the arena's start.
     _, info_c = env.reset(seed=0)
@@ -232,6 +234,24 @@ def test_camera_rotation_in_info_is_the_forward_cameras_orientation() -> None:
     _, _, _, _, info = env.step(np.array([1.0], np.float32))
     cam = env.model.camera("forward").id
     np.testing.assert_array_equal(info["camera_rotation"], env.data.cam_xmat[cam].reshape(3, 3))
+    env.close()
+
+
+def test_camera_position_in_info_is_the_forward_cameras_position() -> None:
+    env = HexapodArenaEnv(arena_seed=1)
+    _, info = env.reset(seed=0, options={"start_pose": (0.3, -0.2, 0.7)})
+    pos = info["camera_position"]
+    assert pos.shape == (3,)
+    # On the trunk, ahead of its centre along the heading, above the floor.
+    ahead = pos[:2] - np.array([0.3, -0.2])
+    assert 0.0 < np.linalg.norm(ahead) < 0.2
+    assert math.atan2(ahead[1], ahead[0]) == pytest.approx(0.7, abs=0.1)
+    assert 0.05 < pos[2] < 0.3
+    _, _, _, _, info = env.step(np.array([0.0], np.float32))
+    cam = env.model.camera("forward").id
+    np.testing.assert_array_equal(info["camera_position"], env.data.cam_xpos[cam])
+    info["camera_position"][0] += 1.0  # a copy: the caller cannot move the camera
+    assert env.data.cam_xpos[cam][0] != info["camera_position"][0]
     env.close()
 
 

@@ -307,6 +307,37 @@ def test_nearness_perception_reaches_env_brain_and_results(tmp_path, weights):
         T.make_env(perception="colour")
 
 
+def test_parallax_perception_reaches_env_brain_and_results(tmp_path, weights):
+    """--perception parallax: grey frames, no LGMD; u per half is the range cue of
+    the brain's parallax estimate, recomputed here from the same frames and poses;
+    results.json and the table name it."""
+    from bioavoid.parallax import ParallaxNearness, near_share, range_cue
+
+    env = T.make_env(perception="parallax")
+    assert env.camera == "grey"
+    brain = T._Brain("direct", bioavoid.Lstm(2, 16, 1), env, "parallax")
+    assert brain.lgmd.lgmd is None and isinstance(brain.lgmd.parallax, ParallaxNearness)
+    obs, info = env.reset(seed=0, options={"arena_seed": 3})
+    brain.reset()
+    estimate = ParallaxNearness(env.camera_fovy_deg)
+    seen = []
+    for k in range(12):
+        out = brain.step(obs, info)
+        share = near_share(estimate.step(obs, info["camera_rotation"], info["camera_position"]))
+        assert (out["u_left"], out["u_right"]) == (range_cue(share[0]), range_cue(share[1]))
+        seen.append(share)
+        obs, _, _, _, info = env.step(np.array([0.6 if k > 5 else 0.0], np.float32))
+    assert seen[0] == (0.0, 0.0) and max(max(s) for s in seen) > 0.0
+    with pytest.raises(ValueError, match="camera_position"):
+        brain.lgmd.step(obs, {"camera_rotation": info["camera_rotation"]})
+    res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
+                                crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
+                                timeout_s=5.0, workers=1, progress=False, plots=False,
+                                perception="parallax")  # fmt: skip
+    assert res["config"]["perception"] == "parallax"
+    assert "parallax range cue" in runner.format_table(res)
+
+
 def test_run_rejects_an_unknown_perception(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["run", "--perception", "colour"])

@@ -13,6 +13,10 @@
   without the rotation (to reproduce its numbers); default: through it;
 - ``PARALLAX_GYRO_DEG``, ``PARALLAX_ODOMETRY``: the estimate's gyro and
   odometry errors per frame interval (``ParallaxNearness``; default 0).
+
+The area control is in the package since the fourteenth session, without a
+patch: ``--perception parallax`` (``bioavoid.parallax``), whose estimate
+restarts with the perception rather than on a jump of the camera.
 """
 
 import os

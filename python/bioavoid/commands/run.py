@@ -10,7 +10,9 @@ to operate" in clutter) and writes the report folder (see
 ``--perception nearness`` runs the same experiment on the depth-aware LGMD
 (:mod:`bioavoid.experiments.perception`; not seed 000's perception) with its own
 shipped weights; ``--perception grey-derotated`` on the grey frames with the
-camera's rotation removed (no shipped weights: pass ``--weights``).
+camera's rotation removed (no shipped weights: pass ``--weights``);
+``--perception parallax`` on a range cue from the grey camera's motion parallax
+(:mod:`bioavoid.parallax`; no LGMD), with its own shipped weights.
 ``--lighting room`` lights the rooms by their lamps instead of mostly by a lamp
 on the camera (:func:`bioavoid.envs.arena.build_arena`).
 """
@@ -71,17 +73,19 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         default=None,
         metavar="PATH",
         help="LSTM weights .npz (default: the shipped weights of --perception: "
-        "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness; none is "
-        "shipped for grey-derotated)",
+        "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness, "
+        "lstm_parallax_seed000.npz for parallax; none is shipped for grey-derotated)",
     )
     p.add_argument(
         "--perception",
-        choices=("grey", "grey-derotated", "nearness"),
+        choices=("grey", "grey-derotated", "nearness", "parallax"),
         default="grey",
         help="what the LGMD sees: grey = seed 000's camera frames (default); "
         "grey-derotated = the same frames with the camera's rotation removed; nearness = "
-        "a depth-derived nearness image with the camera's rotation removed (both "
-        "extensions, not the seed's perception; see bioavoid.experiments.perception)",
+        "a depth-derived nearness image with the camera's rotation removed; parallax = "
+        "no LGMD, the share of each camera half that motion parallax (grey frames, "
+        "gyro, odometry) puts within 1 m (all three extensions, not the seed's "
+        "perception; see bioavoid.experiments.perception)",
     )
     add_lighting_option(p)
     p.add_argument("--path-m", type=float, default=4.0, help="trial path length in m (4)")

@@ -72,7 +72,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
             "head) on e + 0.5, and write the weights, a loss-curve PNG, the data and "
             "train_report.json. --perception nearness trains the depth-aware LGMD's "
             "weights instead, --perception grey-derotated the grey LGMD's with the "
-            "camera's rotation removed (neither is seed 000's perception; see "
+            "camera's rotation removed, --perception parallax the motion-parallax range "
+            "cue's (none is seed 000's perception; see "
             "bioavoid.experiments.perception); --lighting room lights the rooms by their "
             "lamps instead of mostly by a lamp on the camera."
         ),
@@ -105,15 +106,18 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="PATH",
         help="weights file to write (default DIR/lstm_seed000.npz, or "
         "DIR/lstm_nearness_seed000.npz with --perception nearness, "
-        "DIR/lstm_grey_derotated_seed000.npz with grey-derotated)",
+        "DIR/lstm_grey_derotated_seed000.npz with grey-derotated, "
+        "DIR/lstm_parallax_seed000.npz with parallax)",
     )
     h.add_argument(
         "--perception",
-        choices=("grey", "grey-derotated", "nearness"),
+        choices=("grey", "grey-derotated", "nearness", "parallax"),
         default="grey",
         help="what the LGMD sees: grey = seed 000's camera frames (default); "
         "grey-derotated = the same frames with the camera's rotation removed; nearness = "
-        "a depth-derived nearness image with the camera's rotation removed",
+        "a depth-derived nearness image with the camera's rotation removed; parallax = "
+        "no LGMD, the share of each camera half that motion parallax (grey frames, "
+        "gyro, odometry) puts within 1 m",
     )
     add_lighting_option(h)
     h.add_argument(
@@ -384,7 +388,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         camera_hz = camera_rate_or_default(args.camera_hz)
     except ValueError:
         raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}") from None
-    from bioavoid.experiments.perception import DEFAULT_TEACHER, WEIGHTS
+    from bioavoid.experiments.perception import DEFAULT_TEACHER, WEIGHTS, perception_label
 
     teacher = args.teacher or DEFAULT_TEACHER[args.perception]
     side_bias = args.expert_side_bias
@@ -582,7 +586,8 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         print(f"per fit (init seed: best validation loss) {listed}; kept fit {chosen}")
     print(
         f"collected {n} samples on {len(trajs)} training arenas ({distance:.1f} m, "
-        f"{collisions} {teacher} collisions; {args.perception} LGMD, {args.lighting} "
+        f"{collisions} {teacher} collisions; {perception_label(args.perception)}, "
+        f"{args.lighting} "
         f"lighting) in {t_collect:.0f} s; "
         f"trained 2-{args.hidden}-1 in {report['seconds']['train']:.0f} s: loss "
         f"{history.loss[0]:.4g} -> {history.loss[-1]:.4g} (mean-target baseline "

@@ -25,7 +25,9 @@ Reward (the seed defines none; this is for RL users): metres walked this step
 minus 1 per new collision. ``info`` has the trunk pose (x, y, yaw), the forward
 camera's orientation at the frame (``camera_rotation``, 3×3 camera → world,
 MuJoCo's ``cam_xmat``: what a gyro gives a real robot, for
-:class:`~bioavoid.DerotatedBinocularLgmd`), the path
+:class:`~bioavoid.DerotatedBinocularLgmd`), its position (``camera_position``,
+m, world frame, MuJoCo's ``cam_xpos``: what leg odometry and the leg geometry
+give, for :class:`bioavoid.parallax.ParallaxNearness`), the path
 length walked, the collision flag of this step, the collision count (new
 contacts between robot and obstacle or wall geoms, a new one only after
 ``COLLISION_GAP`` = 1 s without contact) and ``nearest_obstacle``.
@@ -416,6 +418,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         return {
             "pose": (float(q[0]), float(q[1]), yaw),
             "camera_rotation": self.data.cam_xmat[self._camera_id].reshape(3, 3).copy(),
+            "camera_position": self.data.cam_xpos[self._camera_id].copy(),
             "distance_walked": self._distance,
             "collision": collided,
             "collisions": self._collisions,

@@ -1,4 +1,5 @@
-"""What the seed 000 controllers see: the binocular LGMD on one of three perceptions.
+"""What the seed 000 controllers see: the binocular LGMD on one of three perceptions,
+or a range cue from the grey camera's motion parallax.
 
 - ``grey`` (the default, seed 000 §3.2, §4): the forward camera's grey frame into
   ``BinocularLgmd(144, 176, LgmdParams.cizek2017(), overlap=0.10)``, eqs. (1)–(8)
@@ -24,9 +25,23 @@
   with earlier guides fits gave 8–16/20; the seed's controllers give 0–5/20 on
   every grey variant measured).
 
-All give (u_left, u_right) in the same range, so the direct mapping (eq. (9)),
-the 2-16-1 LSTM and the trial runner are the same for all; each perception has
-its own weights file (:data:`WEIGHTS`), shipped for ``grey`` and ``nearness``.
+- ``parallax`` (an extension, not an LGMD): the grey frame, the camera's rotation
+  and position (``info["camera_rotation"]``, ``info["camera_position"]``: what a
+  gyro and leg odometry give, read exactly from the simulation) into
+  :class:`bioavoid.parallax.ParallaxNearness`, an estimate of the nearness image
+  from motion parallax; u per half is σ(10 · the share of the half it puts
+  nearer than 1 m) (:func:`bioavoid.parallax.range_cue`). Seed 000 eqs. (1)–(8)
+  play no part. It is the probe's "area control" (``sims/README.md``, "The grey
+  LGMD counting only what is near" and after): the grey LGMD counting only what
+  the estimate put within 1 m passed no more trials with its grey differences
+  than without them. The shipped weights pass 8/20 and 13/20 trials at seeds 0
+  and 1 and crawl with 10.0 and 18.6 collisions per 100 m ("The parallax range
+  cue in the package").
+
+All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
+direct mapping (eq. (9)), the 2-16-1 LSTM and the trial runner are the same for
+all; each perception has its own weights file (:data:`WEIGHTS`), shipped for
+``grey``, ``nearness`` and ``parallax``.
 """
 
 from __future__ import annotations
@@ -37,6 +52,7 @@ import numpy as np
 
 from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
 from bioavoid.lgmd import rotation_homography
+from bioavoid.parallax import NEAR_M, ParallaxNearness, near_share, range_cue
 
 __all__ = [
     "CAMERA_MODE",
@@ -46,25 +62,42 @@ __all__ = [
     "WEIGHTS",
     "BinocularEye",
     "check_perception",
+    "perception_label",
 ]
 
-PERCEPTIONS = ("grey", "grey-derotated", "nearness")
+PERCEPTIONS = ("grey", "grey-derotated", "nearness", "parallax")
 #: The env's camera mode (``HexapodArenaEnv(camera=...)``) per perception.
-CAMERA_MODE = {"grey": "grey", "grey-derotated": "grey", "nearness": "nearness"}
+CAMERA_MODE = {
+    "grey": "grey",
+    "grey-derotated": "grey",
+    "nearness": "nearness",
+    "parallax": "grey",
+}
 #: LSTM weights per perception (``bioavoid/sims/hexapod/weights/``; the
 #: ``grey-derotated`` file is not shipped, ``bioavoid train hexapod`` writes it).
 WEIGHTS = {
     "grey": "lstm_seed000.npz",
     "grey-derotated": "lstm_grey_derotated_seed000.npz",
     "nearness": "lstm_nearness_seed000.npz",
+    "parallax": "lstm_parallax_seed000.npz",
 }
 #: The perceptions whose weights the package ships.
-SHIPPED_PERCEPTIONS = ("grey", "nearness")
+SHIPPED_PERCEPTIONS = ("grey", "nearness", "parallax")
 #: The teacher ``bioavoid train hexapod`` uses by default per perception: the
 #: privileged planner for seed 000's default; for the extensions the reactive
 #: guide they were measured with (``sims/README.md``).
-DEFAULT_TEACHER = {"grey": "expert", "grey-derotated": "reactive", "nearness": "reactive"}
+DEFAULT_TEACHER = {
+    "grey": "expert",
+    "grey-derotated": "reactive",
+    "nearness": "reactive",
+    "parallax": "reactive",
+}
 HEIGHT, WIDTH, OVERLAP = 144, 176, 0.10
+
+
+def perception_label(perception: str) -> str:
+    """How reports name a perception's inputs: "grey LGMD", ..., "parallax range cue"."""
+    return f"{perception} range cue" if perception == "parallax" else f"{perception} LGMD"
 
 
 def check_perception(perception: str) -> str:
@@ -75,7 +108,8 @@ def check_perception(perception: str) -> str:
 
 
 class BinocularEye:
-    """The binocular LGMD of a perception: ``step(obs, info) -> (u_left, u_right)``.
+    """The binocular LGMD of a perception: ``step(obs, info) -> (u_left, u_right)``
+    (for ``parallax``, the range cue of the parallax estimate instead).
 
     ``fovy_deg`` is the forward camera's vertical field (``env.camera_fovy_deg``),
     used by ``nearness`` to build the rotation homography
@@ -91,17 +125,32 @@ class BinocularEye:
         # with the same step(frame) here (experiments/range_input_probe.py does).
         self.derotate = perception in ("grey-derotated", "nearness")
         self.lgmd: Any
-        if self.derotate:
+        #: The parallax perception's nearness estimate (None for the LGMD ones).
+        self.parallax: ParallaxNearness | None = None
+        if perception == "parallax":
+            self.parallax = ParallaxNearness(self.fovy_deg, height=HEIGHT, width=WIDTH)
+            self.lgmd = None
+        elif self.derotate:
             self.lgmd = DerotatedBinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
         else:
             self.lgmd = BinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
         self._previous_rotation: np.ndarray | None = None
 
     def reset(self) -> None:
-        self.lgmd.reset()
+        if self.parallax is not None:
+            self.parallax.reset()
+        else:
+            self.lgmd.reset()
         self._previous_rotation = None
 
     def step(self, obs: np.ndarray, info: dict[str, Any]) -> tuple[float, float]:
+        if self.parallax is not None:
+            for key in ("camera_rotation", "camera_position"):
+                if key not in info:
+                    raise ValueError(f"info: the parallax perception needs info[{key!r}]")
+            nearness = self.parallax.step(obs, info["camera_rotation"], info["camera_position"])
+            left, right = near_share(nearness, near_m=NEAR_M, overlap=OVERLAP)
+            return range_cue(left), range_cue(right)
         if not self.derotate:
             return self.lgmd.step(obs)
         if "camera_rotation" not in info:

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
-from bioavoid.experiments.perception import check_perception
+from bioavoid.experiments.perception import check_perception, perception_label
 
 __all__ = [
     "PAPER",
@@ -607,7 +607,8 @@ def format_table(results: dict[str, Any]) -> str:
         f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "
         f"{cfg['start_distance_m'][0]:g}-{cfg['start_distance_m'][1]:g} m from an obstacle; "
         f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz, "
-        f"{cfg.get('perception', 'grey')} LGMD, {cfg.get('lighting', 'headlight')} lighting; "
+        f"{perception_label(cfg.get('perception', 'grey'))}, "
+        f"{cfg.get('lighting', 'headlight')} lighting; "
         f"{tm['wall_s']:.0f} s wall on "
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
     )
