@@ -136,8 +136,10 @@ def install(rotate_carry: bool = True, **noise: float) -> None:
 
     init, reset, step = P.BinocularEye.__init__, P.BinocularEye.reset, P.BinocularEye.step
 
-    def eye_init(self: Any, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
-        init(self, perception, fovy_deg=fovy_deg)
+    def eye_init(
+        self: Any, perception: str = "grey", *, fovy_deg: float = 67.0, **kwargs: Any
+    ) -> None:
+        init(self, perception, fovy_deg=fovy_deg, **kwargs)
         # Not ``self.parallax``: that is the package's own parallax perception.
         self.probe_parallax = (
             ParallaxNearness(fovy_deg, rotate_carry=rotate_carry, **noise)

@@ -333,9 +333,43 @@ def test_parallax_perception_reaches_env_brain_and_results(tmp_path, weights):
     res = runner.run_experiment(tmp_path, weights=weights, controllers=("direct",),
                                 crawl_controllers=(), trials=1, crawl_m=0.0, path_m=0.2,
                                 timeout_s=5.0, workers=1, progress=False, plots=False,
-                                perception="parallax")  # fmt: skip
+                                perception="parallax", sensor_errors=(0.1, 0.1))  # fmt: skip
     assert res["config"]["perception"] == "parallax"
-    assert "parallax range cue" in runner.format_table(res)
+    assert res["config"]["sensor_errors"] == {"gyro_deg": 0.1, "odometry": 0.1}
+    table = runner.format_table(res)
+    assert "parallax range cue (gyro error 0.1 deg, odometry error 10 % per frame)" in table
+
+
+def test_parallax_sensor_errors_are_seeded_and_only_for_parallax(capsys):
+    """A trial with the gyro and odometry errors repeats with the same seed and
+    differs from the exact sensors' (same start); other perceptions refuse them."""
+    from bioavoid.experiments.perception import BinocularEye, check_sensor_errors
+
+    lstm = bioavoid.Lstm(2, 16, 1)
+    env = T.make_env(perception="parallax")
+    cols = [T.FRAME_KEYS.index("u_left"), T.FRAME_KEYS.index("u_right")]
+
+    def trial(errors):
+        rec = T.run_trial(env, "direct", lstm, seed=0, index=1, path_m=0.3,
+                          perception="parallax", sensor_errors=errors)  # fmt: skip
+        return rec["frames"][:, cols]
+
+    noisy = trial((0.5, 0.2))
+    np.testing.assert_array_equal(noisy, trial((0.5, 0.2)))
+    exact = trial((0.0, 0.0))
+    n = min(len(noisy), len(exact))
+    assert not np.array_equal(noisy[:n], exact[:n])
+    with pytest.raises(ValueError, match="sensor_errors"):
+        BinocularEye("grey", sensor_errors=(0.1, 0.0))
+    for bad in ((-0.1, 0.0), (0.0, float("nan")), (91.0, 0.0), (0.1,), "ab"):
+        with pytest.raises(ValueError, match="sensor_errors"):
+            check_sensor_errors(bad)
+    with pytest.raises(ValueError, match="sensor_errors"):
+        runner.run_experiment("unused", weights="unused.npz", sensor_errors=(0.1, 0.0))
+    assert main(["run", "--gyro-error-deg", "0.1"]) == 2
+    assert "--perception parallax" in capsys.readouterr().err
+    assert main(["run", "--perception", "parallax", "--odometry-error", "-1"]) == 2
+    assert "--odometry-error" in capsys.readouterr().err
 
 
 def test_run_rejects_an_unknown_perception(capsys):

@@ -144,6 +144,7 @@ def test_near_share_and_range_cue_match_numpy() -> None:
         ({"gyro_noise_deg": float("inf")}, "gyro_noise_deg"),
         ({"odometry_noise": -0.1}, "odometry_noise"),
         ({"seed": -1}, "seed"),
+        ({"seed": 2**32}, "seed"),
         ({"height": 1.5}, "height"),
     ],
 )

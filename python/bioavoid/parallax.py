@@ -136,8 +136,12 @@ class ParallaxNearness:
         self.floor_ratio = _finite("floor_ratio", floor_ratio, low=0.0)
         self.gyro_noise_deg = _finite("gyro_noise_deg", gyro_noise_deg, low=0.0, high=90.0)
         self.odometry_noise = _finite("odometry_noise", odometry_noise, low=0.0)
-        if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-            raise ValueError(f"seed: expected an integer ≥ 0, got {seed!r}")
+        if (
+            isinstance(seed, bool)
+            or not isinstance(seed, int | np.integer)
+            or not 0 <= seed < 2**32
+        ):
+            raise ValueError(f"seed: expected an integer in [0, 2**32), got {seed!r}")
         self.seed = int(seed)
         self.focal = (self.height / 2.0) / math.tan(math.radians(self.fovy_deg) / 2.0)
         cols, rows = np.meshgrid(

@@ -12,7 +12,9 @@ to operate" in clutter) and writes the report folder (see
 shipped weights; ``--perception grey-derotated`` on the grey frames with the
 camera's rotation removed (no shipped weights: pass ``--weights``);
 ``--perception parallax`` on a range cue from the grey camera's motion parallax
-(:mod:`bioavoid.parallax`; no LGMD), with its own shipped weights.
+(:mod:`bioavoid.parallax`; no LGMD), with its own shipped weights;
+``--gyro-error-deg`` and ``--odometry-error`` give its gyro and odometry the
+errors of real sensors (default: exact).
 ``--lighting room`` lights the rooms by their lamps instead of mostly by a lamp
 on the camera (:func:`bioavoid.envs.arena.build_arena`).
 """
@@ -99,6 +101,22 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="camera / LGMD / controller rate in Hz (default: the rate the shipped weights "
         "were trained at, bioavoid.experiments.CAMERA_HZ = 5)",
     )
+    p.add_argument(
+        "--gyro-error-deg",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="with --perception parallax: the gyro's error per frame interval, σ in "
+        "degrees about each camera axis (default 0: exact)",
+    )
+    p.add_argument(
+        "--odometry-error",
+        type=float,
+        default=0.0,
+        metavar="SHARE",
+        help="with --perception parallax: the leg odometry's error per frame interval, "
+        "σ per axis as a share of the step (e.g. 0.1; default 0: exact)",
+    )
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.set_defaults(func=_run)
@@ -156,6 +174,13 @@ def _run(args: argparse.Namespace) -> int:
         raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
     if not 0 <= args.seed < 1000:
         raise CliError(f"--seed: expected 0 ≤ seed < 1000, got {args.seed}")
+    sensor_errors = (args.gyro_error_deg, args.odometry_error)
+    if sensor_errors != (0.0, 0.0) and args.perception != "parallax":
+        raise CliError("--gyro-error-deg, --odometry-error: only with --perception parallax")
+    if not (math.isfinite(args.gyro_error_deg) and 0 <= args.gyro_error_deg <= 90):
+        raise CliError(f"--gyro-error-deg: expected 0-90 degrees, got {args.gyro_error_deg}")
+    if not (math.isfinite(args.odometry_error) and args.odometry_error >= 0):
+        raise CliError(f"--odometry-error: must be ≥ 0, got {args.odometry_error}")
     weights = _resolve_weights(args.weights, args.perception)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]
@@ -199,6 +224,7 @@ def _run(args: argparse.Namespace) -> int:
             camera_rate=args.camera_hz,
             perception=args.perception,
             lighting=args.lighting,
+            sensor_errors=sensor_errors,
         )
     except OSError as exc:
         raise CliError(f"--out: {args.out}: {exc.strerror or exc}") from None

@@ -46,6 +46,7 @@ all; each perception has its own weights file (:data:`WEIGHTS`), shipped for
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -62,6 +63,7 @@ __all__ = [
     "WEIGHTS",
     "BinocularEye",
     "check_perception",
+    "check_sensor_errors",
     "perception_label",
 ]
 
@@ -100,6 +102,22 @@ def perception_label(perception: str) -> str:
     return f"{perception} range cue" if perception == "parallax" else f"{perception} LGMD"
 
 
+def check_sensor_errors(sensor_errors: object) -> tuple[float, float]:
+    """(gyro σ in degrees, odometry σ as a share of the step) if both are finite
+    and ≥ 0 (the gyro's at most 90°), else ValueError naming ``sensor_errors``."""
+    try:
+        gyro_deg, odometry = (float(v) for v in sensor_errors)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"sensor_errors: expected (gyro_deg, odometry_share), got {sensor_errors!r}"
+        ) from None
+    if not (math.isfinite(gyro_deg) and 0.0 <= gyro_deg <= 90.0):
+        raise ValueError(f"sensor_errors: gyro σ must be in [0, 90] degrees, got {gyro_deg}")
+    if not (math.isfinite(odometry) and odometry >= 0.0):
+        raise ValueError(f"sensor_errors: odometry σ must be finite and ≥ 0, got {odometry}")
+    return gyro_deg, odometry
+
+
 def check_perception(perception: str) -> str:
     """``perception`` if it is one of :data:`PERCEPTIONS`, else ValueError naming it."""
     if perception not in PERCEPTIONS:
@@ -111,15 +129,33 @@ class BinocularEye:
     """The binocular LGMD of a perception: ``step(obs, info) -> (u_left, u_right)``
     (for ``parallax``, the range cue of the parallax estimate instead).
 
+    ``sensor_errors`` = (gyro σ in degrees per camera axis, odometry σ as a share
+    of the step), per frame interval, are the parallax estimate's
+    (:class:`bioavoid.parallax.ParallaxNearness`'s ``gyro_noise_deg`` and
+    ``odometry_noise``, drawn from ``seed`` and each restart's position); the
+    other perceptions take none.
+
     ``fovy_deg`` is the forward camera's vertical field (``env.camera_fovy_deg``),
     used by ``nearness`` to build the rotation homography
     (:func:`bioavoid.lgmd.rotation_homography`). ``reset()`` forgets the previous
     frame and rotation (after a reset or a set-back of the robot).
     """
 
-    def __init__(self, perception: str = "grey", *, fovy_deg: float = 67.0) -> None:
+    def __init__(
+        self,
+        perception: str = "grey",
+        *,
+        fovy_deg: float = 67.0,
+        sensor_errors: tuple[float, float] = (0.0, 0.0),
+        seed: int = 0,
+    ) -> None:
         self.perception = check_perception(perception)
         self.fovy_deg = float(fovy_deg)
+        gyro_deg, odometry = check_sensor_errors(sensor_errors)
+        if (gyro_deg, odometry) != (0.0, 0.0) and perception != "parallax":
+            raise ValueError(
+                f"sensor_errors: only the parallax perception models them, not {perception!r}"
+            )
         params = LgmdParams.cizek2017()
         # Looked up at call time from this module, so a probe can put a drop-in
         # with the same step(frame) here (experiments/range_input_probe.py does).
@@ -128,7 +164,10 @@ class BinocularEye:
         #: The parallax perception's nearness estimate (None for the LGMD ones).
         self.parallax: ParallaxNearness | None = None
         if perception == "parallax":
-            self.parallax = ParallaxNearness(self.fovy_deg, height=HEIGHT, width=WIDTH)
+            self.parallax = ParallaxNearness(
+                self.fovy_deg, height=HEIGHT, width=WIDTH, gyro_noise_deg=gyro_deg,
+                odometry_noise=odometry, seed=seed,
+            )  # fmt: skip
             self.lgmd = None
         elif self.derotate:
             self.lgmd = DerotatedBinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)

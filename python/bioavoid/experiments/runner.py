@@ -36,7 +36,11 @@ from typing import Any
 import numpy as np
 
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
-from bioavoid.experiments.perception import check_perception, perception_label
+from bioavoid.experiments.perception import (
+    check_perception,
+    check_sensor_errors,
+    perception_label,
+)
 
 __all__ = [
     "PAPER",
@@ -80,6 +84,8 @@ class Job:
     camera_rate: float = CAMERA_HZ
     perception: str = "grey"
     lighting: str = "headlight"
+    #: The parallax perception's (gyro σ deg, odometry σ share) per frame interval.
+    sensor_errors: tuple[float, float] = (0.0, 0.0)
 
 
 def crawl_segments(crawl_m: float) -> int:
@@ -102,6 +108,7 @@ def plan_jobs(
     camera_rate: float = CAMERA_HZ,
     perception: str = "grey",
     lighting: str = "headlight",
+    sensor_errors: tuple[float, float] = (0.0, 0.0),
 ) -> list[Job]:
     """All jobs, longest first (crawl segments, then trials), for load balance."""
     if trials < 0:
@@ -117,7 +124,7 @@ def plan_jobs(
                 jobs.append(
                     Job(
                         "crawl", c, k, seed, weights, distance_m=dist, camera_rate=camera_rate,
-                        perception=perception, lighting=lighting,
+                        perception=perception, lighting=lighting, sensor_errors=sensor_errors,
                     )
                 )  # fmt: skip
     for i in range(trials):
@@ -136,6 +143,7 @@ def plan_jobs(
                     camera_rate=camera_rate,
                     perception=perception,
                     lighting=lighting,
+                    sensor_errors=sensor_errors,
                 )
             )
     return jobs
@@ -152,6 +160,7 @@ def crawl_topup(
     camera_rate: float = CAMERA_HZ,
     perception: str = "grey",
     lighting: str = "headlight",
+    sensor_errors: tuple[float, float] = (0.0, 0.0),
 ) -> list[Job]:
     """One extra crawl segment per controller whose crawl has walked less than
     ``crawl_m`` (``walked_m``), while its ``budget`` of extra segments lasts and the
@@ -167,12 +176,20 @@ def crawl_topup(
         jobs.append(
             Job(
                 "crawl", c, index, seed, weights, distance_m=dist, camera_rate=camera_rate,
-                perception=perception, lighting=lighting,
+                perception=perception, lighting=lighting, sensor_errors=sensor_errors,
             )
         )  # fmt: skip
         next_segment[c] += 1
         budget[c] -= 1
     return jobs
+
+
+def _errors_label(cfg: dict[str, Any]) -> str:
+    errors = cfg.get("sensor_errors") or {}
+    gyro, odometry = errors.get("gyro_deg", 0.0), errors.get("odometry", 0.0)
+    if not gyro and not odometry:
+        return ""
+    return f" (gyro error {gyro:g} deg, odometry error {100 * odometry:g} % per frame)"
 
 
 # -- worker side -----------------------------------------------------------------
@@ -209,6 +226,7 @@ def run_job(job: Job) -> dict[str, Any]:
                 path_m=job.path_m,
                 timeout_s=job.timeout_s,
                 perception=job.perception,
+                sensor_errors=job.sensor_errors,
             )
     elif job.kind == "crawl":
         rec = T.run_crawl_segment(
@@ -219,6 +237,7 @@ def run_job(job: Job) -> dict[str, Any]:
             segment=job.index,
             distance_m=job.distance_m,
             perception=job.perception,
+            sensor_errors=job.sensor_errors,
         )
     else:
         raise ValueError(f"job.kind: expected 'trial' or 'crawl', got {job.kind!r}")
@@ -268,6 +287,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
             path_m=job.path_m,
             timeout_s=job.timeout_s,
             perception=job.perception,
+            sensor_errors=job.sensor_errors,
         )
     finally:
         if writer:
@@ -389,6 +409,7 @@ def run_experiment(
     camera_rate: float | None = None,
     perception: str = "grey",
     lighting: str = "headlight",
+    sensor_errors: tuple[float, float] = (0.0, 0.0),
 ) -> dict[str, Any]:
     """Run the seed 000 §4.2 experiment and write the report folder ``out``
     (module docstring). Returns the results dictionary written to results.json."""
@@ -404,6 +425,11 @@ def run_experiment(
     T._check_seed(seed)
     rate = camera_rate_or_default(camera_rate)
     check_perception(perception)
+    sensor_errors = check_sensor_errors(sensor_errors)
+    if sensor_errors != (0.0, 0.0) and perception != "parallax":
+        raise ValueError(
+            f"sensor_errors: only the parallax perception models them, not {perception!r}"
+        )
     from bioavoid.envs.arena import check_lighting
 
     check_lighting(lighting)
@@ -423,6 +449,7 @@ def run_experiment(
         camera_rate=rate,
         perception=perception,
         lighting=lighting,
+        sensor_errors=sensor_errors,
     )
     recs, wall = _execute(jobs, workers, progress)
     planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
@@ -446,6 +473,7 @@ def run_experiment(
             camera_rate=rate,
             perception=perception,
             lighting=lighting,
+            sensor_errors=sensor_errors,
         )
         if not extra:
             break
@@ -481,6 +509,7 @@ def run_experiment(
             "arena_family": "eval",
             "camera_hz": rate,
             "perception": perception,
+            "sensor_errors": {"gyro_deg": sensor_errors[0], "odometry": sensor_errors[1]},
             "lighting": lighting,
             "frame_dt_s": _frame_dt(recs),
             "workers": workers,
@@ -607,7 +636,7 @@ def format_table(results: dict[str, Any]) -> str:
         f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "
         f"{cfg['start_distance_m'][0]:g}-{cfg['start_distance_m'][1]:g} m from an obstacle; "
         f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz, "
-        f"{perception_label(cfg.get('perception', 'grey'))}, "
+        f"{perception_label(cfg.get('perception', 'grey'))}{_errors_label(cfg)}, "
         f"{cfg.get('lighting', 'headlight')} lighting; "
         f"{tm['wall_s']:.0f} s wall on "
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
