@@ -13,8 +13,8 @@ shipped weights; ``--perception grey-derotated`` on the grey frames with the
 camera's rotation removed (no shipped weights: pass ``--weights``);
 ``--perception parallax`` on a range cue from the grey camera's motion parallax
 (:mod:`bioavoid.parallax`; no LGMD), with its own shipped weights;
-``--gyro-error-deg`` and ``--odometry-error`` give its gyro and odometry the
-errors of real sensors (default: exact).
+``--gyro-error-deg`` and ``--odometry-error`` give its gyro and odometry
+Gaussian errors per frame interval, a model of real sensors' (default: exact).
 ``--lighting room`` lights the rooms by their lamps instead of mostly by a lamp
 on the camera (:func:`bioavoid.envs.arena.build_arena`).
 """

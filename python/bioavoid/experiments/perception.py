@@ -34,9 +34,9 @@ or a range cue from the grey camera's motion parallax.
   play no part. It is the probe's "area control" (``sims/README.md``, "The grey
   LGMD counting only what is near" and after): the grey LGMD counting only what
   the estimate put within 1 m passed no more trials with its grey differences
-  than without them. The shipped weights pass 8/20 and 13/20 trials at seeds 0
-  and 1 and crawl with 10.0 and 18.6 collisions per 100 m ("The parallax range
-  cue in the package").
+  than without them. The shipped weights pass 8/20, 13/20 and 14/20 trials at
+  seeds 0, 1 and 2 and crawl with 10.0, 18.6 and 12.8 collisions per 100 m
+  ("The parallax range cue in the package").
 
 All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
 direct mapping (eq. (9)), the 2-16-1 LSTM and the trial runner are the same for
@@ -102,9 +102,11 @@ def perception_label(perception: str) -> str:
     return f"{perception} range cue" if perception == "parallax" else f"{perception} LGMD"
 
 
-def check_sensor_errors(sensor_errors: object) -> tuple[float, float]:
+def check_sensor_errors(sensor_errors: object, perception: str = "parallax") -> tuple[float, float]:
     """(gyro σ in degrees, odometry σ as a share of the step) if both are finite
-    and ≥ 0 (the gyro's at most 90°), else ValueError naming ``sensor_errors``."""
+    and ≥ 0 (the gyro's at most 90°) and, unless both are 0, ``perception`` is
+    ``parallax`` (the only one that models them); else ValueError naming
+    ``sensor_errors``."""
     try:
         gyro_deg, odometry = (float(v) for v in sensor_errors)  # type: ignore[attr-defined]
     except (TypeError, ValueError):
@@ -115,6 +117,10 @@ def check_sensor_errors(sensor_errors: object) -> tuple[float, float]:
         raise ValueError(f"sensor_errors: gyro σ must be in [0, 90] degrees, got {gyro_deg}")
     if not (math.isfinite(odometry) and odometry >= 0.0):
         raise ValueError(f"sensor_errors: odometry σ must be finite and ≥ 0, got {odometry}")
+    if (gyro_deg, odometry) != (0.0, 0.0) and perception != "parallax":
+        raise ValueError(
+            f"sensor_errors: only the parallax perception models them, not {perception!r}"
+        )
     return gyro_deg, odometry
 
 
@@ -151,11 +157,7 @@ class BinocularEye:
     ) -> None:
         self.perception = check_perception(perception)
         self.fovy_deg = float(fovy_deg)
-        gyro_deg, odometry = check_sensor_errors(sensor_errors)
-        if (gyro_deg, odometry) != (0.0, 0.0) and perception != "parallax":
-            raise ValueError(
-                f"sensor_errors: only the parallax perception models them, not {perception!r}"
-            )
+        gyro_deg, odometry = check_sensor_errors(sensor_errors, perception)
         params = LgmdParams.cizek2017()
         # Looked up at call time from this module, so a probe can put a drop-in
         # with the same step(frame) here (experiments/range_input_probe.py does).

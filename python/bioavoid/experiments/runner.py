@@ -425,11 +425,7 @@ def run_experiment(
     T._check_seed(seed)
     rate = camera_rate_or_default(camera_rate)
     check_perception(perception)
-    sensor_errors = check_sensor_errors(sensor_errors)
-    if sensor_errors != (0.0, 0.0) and perception != "parallax":
-        raise ValueError(
-            f"sensor_errors: only the parallax perception models them, not {perception!r}"
-        )
+    sensor_errors = check_sensor_errors(sensor_errors, perception)
     from bioavoid.envs.arena import check_lighting
 
     check_lighting(lighting)
