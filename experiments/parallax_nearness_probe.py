@@ -99,10 +99,10 @@ import sys
 from typing import Any
 
 import numpy as np
+from bioavoid.parallax import NEARNESS_RANGE_M
 from bioavoid.parallax import ParallaxNearness as _PackageParallaxNearness
 
-HEIGHT, WIDTH = 144, 176
-NEARNESS_RANGE_M = 0.25  # as HexapodArenaEnv's rendered nearness image
+WIDTH = 176
 #: A nearness value at or above this is nearer than 1 m (install_gate's default mask).
 NEAR_1M = 255.0 * NEARNESS_RANGE_M / 1.0
 #: The read-outs' carry-over; ``--registered-carry`` gives the eleventh session's.

@@ -41,7 +41,9 @@ __all__ = [
     "range_cue",
 ]
 
-#: As the env's rendered nearness image: 255 at 0.25 m and nearer, 255·0.25/d beyond.
+#: Depth (m) at and below which a nearness image saturates at 255 (255·0.25/d
+#: beyond): the env's rendered one (``HexapodArenaEnv``, which imports it) and this
+#: estimate.
 NEARNESS_RANGE_M = 0.25
 #: The range cue counts what is nearer than this (the probe's 1 m mask).
 NEAR_M = 1.0

@@ -174,13 +174,16 @@ def _run(args: argparse.Namespace) -> int:
         raise CliError(f"--camera-hz: must be > 0, got {args.camera_hz}")
     if not 0 <= args.seed < 1000:
         raise CliError(f"--seed: expected 0 ≤ seed < 1000, got {args.seed}")
-    sensor_errors = (args.gyro_error_deg, args.odometry_error)
-    if sensor_errors != (0.0, 0.0) and args.perception != "parallax":
-        raise CliError("--gyro-error-deg, --odometry-error: only with --perception parallax")
-    if not (math.isfinite(args.gyro_error_deg) and 0 <= args.gyro_error_deg <= 90):
-        raise CliError(f"--gyro-error-deg: expected 0-90 degrees, got {args.gyro_error_deg}")
-    if not (math.isfinite(args.odometry_error) and args.odometry_error >= 0):
-        raise CliError(f"--odometry-error: must be ≥ 0, got {args.odometry_error}")
+    from bioavoid.experiments.perception import check_sensor_errors
+
+    try:
+        sensor_errors = check_sensor_errors(
+            (args.gyro_error_deg, args.odometry_error), args.perception
+        )
+    except ValueError as exc:
+        raise CliError(
+            f"--gyro-error-deg, --odometry-error (only with --perception parallax): {exc}"
+        ) from None
     weights = _resolve_weights(args.weights, args.perception)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]

@@ -78,6 +78,10 @@ from bioavoid._core import HexapodGait
 from bioavoid.control import STRAIGHT_MM
 from bioavoid.envs.arena import OVERVIEW_HIDDEN_GROUP, Arena, build_arena, check_lighting
 
+# Depth (m) at and below which the nearness image saturates at 255; defined with
+# the parallax estimate, which makes its images in the same units.
+from bioavoid.parallax import NEARNESS_RANGE_M
+
 __all__ = [
     "CAMERAS",
     "MIN_TURN_MM",
@@ -95,8 +99,6 @@ STRAIGHT_TURN_MM = STRAIGHT_MM
 HEIGHT, WIDTH = 144, 176
 #: Camera modes: seed 000's grey frame, or nearness from depth (module docstring).
 CAMERAS = ("grey", "nearness")
-#: Depth (m) at and below which the nearness image saturates at 255.
-NEARNESS_RANGE_M = 0.25
 #: Seconds without robot–obstacle contact before a new contact counts as a new collision.
 COLLISION_GAP = 1.0
 #: Height (m) of the robot's top (camera mount ≈ 0.17 m standing, plus gait bob):
