@@ -20,6 +20,7 @@ from bioavoid.parallax import (
     NEARNESS_RANGE_M,
     ParallaxNearness,
     near_share,
+    near_weight,
     range_cue,
 )
 
@@ -132,6 +133,30 @@ def test_near_share_and_range_cue_match_numpy() -> None:
     assert range_cue(0.0) == 0.5
 
 
+def test_near_weight_matches_numpy() -> None:
+    rng = np.random.default_rng(6)
+    for _ in range(20):
+        width = int(rng.integers(10, 200))
+        image = rng.integers(0, 256, (int(rng.integers(5, 50)), width), dtype=np.uint8)
+        near_m = float(rng.uniform(0.3, 3.0))
+        half = round(width * 1.1 / 2)
+        n1 = 255.0 * 0.25 / near_m
+        weight = np.clip((image.astype(float) - n1) / (255.0 - n1), 0.0, 1.0)
+        left, right = near_weight(image, near_m=near_m)
+        assert left == pytest.approx(weight[:, :half].mean(), abs=1e-12)
+        assert right == pytest.approx(weight[:, -half:].mean(), abs=1e-12)
+    # Structured: 1 m weighs nothing, 0.25 m (255) all, 0.5 m (127.5) a third.
+    image = np.zeros((10, 100), np.uint8)
+    image[:, :25] = 64
+    assert near_weight(image)[0] == pytest.approx((64 - 63.75) / 191.25 * 25 / 55, abs=1e-12)
+    image[:, :25] = 63
+    assert near_weight(image) == (0.0, 0.0)
+    image[:, -55:] = 255  # the right half; 10 of its columns are in the left one too
+    assert near_weight(image) == (pytest.approx(10 / 55, abs=1e-12), 1.0)
+    image = np.full((10, 100), 255 * 0.25 / 0.5, np.uint8)  # 127: just beyond 0.5 m
+    assert near_weight(image)[0] == pytest.approx((127 - 63.75) / 191.25, abs=1e-12)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "name"),
     [
@@ -173,6 +198,12 @@ def test_bad_frames_and_poses_name_the_argument() -> None:
         near_share(np.zeros((4, 4), np.float32))
     with pytest.raises(ValueError, match="near_m"):
         near_share(np.zeros((4, 4), np.uint8), near_m=0.0)
+    with pytest.raises(ValueError, match="nearness"):
+        near_weight(np.zeros((4,), np.uint8))
+    with pytest.raises(ValueError, match="near_m"):
+        near_weight(np.zeros((4, 4), np.uint8), near_m=0.25)  # n₁ = 255: nothing to grade
+    with pytest.raises(ValueError, match="overlap"):
+        near_weight(np.zeros((4, 4), np.uint8), overlap=1.5)
     with pytest.raises(ValueError, match="share"):
         range_cue(1.5)
     with pytest.raises(ValueError, match="share"):

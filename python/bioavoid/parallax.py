@@ -34,10 +34,12 @@ from bioavoid.lgmd import _rotation, rotation_homography
 
 __all__ = [
     "AREA_GAIN",
+    "GRADED_GAIN",
     "NEAR_M",
     "NEARNESS_RANGE_M",
     "ParallaxNearness",
     "near_share",
+    "near_weight",
     "range_cue",
 ]
 
@@ -50,6 +52,9 @@ NEAR_M = 1.0
 #: u = σ(AREA_GAIN · share): the probe's area control, S' = 10 on every near pixel
 #: of a half through eq. (8)'s σ(ΣS'/size).
 AREA_GAIN = 10.0
+#: u = σ(GRADED_GAIN · weight) for :func:`near_weight`: 3 × AREA_GAIN, so that a
+#: surface at 0.5 m (weight 1/3 per pixel) gives the share cue's u.
+GRADED_GAIN = 30.0
 
 
 def _finite(name: str, value: object, *, low: float, high: float = math.inf) -> float:
@@ -260,6 +265,16 @@ class ParallaxNearness:
         return near
 
 
+def _halves(nearness: npt.ArrayLike, overlap: float) -> tuple[np.ndarray, int]:
+    image = np.asarray(nearness)
+    if image.dtype != np.uint8 or image.ndim != 2 or min(image.shape) < 1:
+        raise ValueError(
+            f"nearness: expected a 2-D uint8 image, got dtype {image.dtype}, shape {image.shape}"
+        )
+    overlap = _finite("overlap", overlap, low=0.0, high=1.0)
+    return image, round(image.shape[1] * (1.0 + overlap) / 2.0)
+
+
 def near_share(
     nearness: npt.ArrayLike, *, near_m: float = NEAR_M, overlap: float = 0.10
 ) -> tuple[float, float]:
@@ -270,19 +285,28 @@ def near_share(
     binocular LGMD splits the frame (seed 000 §3.2: halves overlapping in 10 %).
     A pixel counts when its value is at least 255·min(1, 0.25 m / near_m).
     """
-    image = np.asarray(nearness)
-    if image.dtype != np.uint8 or image.ndim != 2 or min(image.shape) < 1:
-        raise ValueError(
-            f"nearness: expected a 2-D uint8 image, got dtype {image.dtype}, shape {image.shape}"
-        )
+    image, half = _halves(nearness, overlap)
     near_m = _finite("near_m", near_m, low=1e-9)
-    overlap = _finite("overlap", overlap, low=0.0, high=1.0)
-    width = image.shape[1]
-    half = round(width * (1.0 + overlap) / 2.0)
     near = image >= 255.0 * min(1.0, NEARNESS_RANGE_M / near_m)
-    left = float(near[:, :half].mean())
-    right = float(near[:, width - half :].mean())
-    return left, right
+    return float(near[:, :half].mean()), float(near[:, image.shape[1] - half :].mean())
+
+
+def near_weight(
+    nearness: npt.ArrayLike, *, near_m: float = NEAR_M, overlap: float = 0.10
+) -> tuple[float, float]:
+    """The graded form of :func:`near_share`: per camera half, the mean over its
+    pixels of clip((n − n₁)/(255 − n₁), 0, 1), n the nearness (255·min(1, 0.25 m /
+    depth)) and n₁ = 255·0.25 m / ``near_m`` its value at ``near_m``. A pixel
+    weighs 0 at and beyond ``near_m`` and rises linearly in 1/depth to 1 at 0.25 m
+    (:data:`NEARNESS_RANGE_M`), so a near surface counts by its area *and* its
+    nearness; at 0.5 m (with ``near_m`` = 1 m) a pixel weighs 1/3. ``near_m``
+    must exceed 0.25 m. Halves as in :func:`near_share`.
+    """
+    image, half = _halves(nearness, overlap)
+    near_m = _finite("near_m", near_m, low=NEARNESS_RANGE_M * (1.0 + 1e-9))
+    n1 = 255.0 * NEARNESS_RANGE_M / near_m
+    weight = np.clip((image.astype(np.float64) - n1) / (255.0 - n1), 0.0, 1.0)
+    return float(weight[:, :half].mean()), float(weight[:, image.shape[1] - half :].mean())
 
 
 def range_cue(share: float, *, gain: float = AREA_GAIN) -> float:
