@@ -1,7 +1,7 @@
 """Time one frame (176×144, one thread) of the ``parallax`` perception against the
 perceptions it stands beside:
 
-* ``ParallaxNearness.step`` + ``near_share`` + ``range_cue`` (``bioavoid.parallax``:
+* ``ParallaxNearness.step`` + ``near_weight`` + ``range_cue`` (``bioavoid.parallax``:
   registration, Farneback flow, the windowed fit, floor removal, inpainting);
 * OpenCV's Farneback flow alone, with the same settings: the floor of any
   dense-flow estimate a user would write;
@@ -30,7 +30,7 @@ import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 from bioavoid import DerotatedBinocularLgmd  # noqa: E402
 from bioavoid.lgmd import rotation_homography  # noqa: E402
-from bioavoid.parallax import ParallaxNearness, near_share, range_cue  # noqa: E402
+from bioavoid.parallax import GRADED_GAIN, ParallaxNearness, near_weight, range_cue  # noqa: E402
 
 cv2.setNumThreads(1)
 H, W, FOVY = 144, 176, 67.0
@@ -67,8 +67,8 @@ def main() -> None:
     estimate = ParallaxNearness(FOVY)
     t0 = time.perf_counter()
     for g, r, p in zip(greys, rotations, positions, strict=True):
-        left, right = near_share(estimate.step(g, r, p))
-        range_cue(left), range_cue(right)
+        left, right = near_weight(estimate.step(g, r, p))
+        range_cue(left, gain=GRADED_GAIN), range_cue(right, gain=GRADED_GAIN)
     timings["parallax perception"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

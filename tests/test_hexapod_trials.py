@@ -311,7 +311,7 @@ def test_parallax_perception_reaches_env_brain_and_results(tmp_path, weights):
     """--perception parallax: grey frames, no LGMD; u per half is the range cue of
     the brain's parallax estimate, recomputed here from the same frames and poses;
     results.json and the table name it."""
-    from bioavoid.parallax import ParallaxNearness, near_share, range_cue
+    from bioavoid.parallax import GRADED_GAIN, ParallaxNearness, near_weight, range_cue
 
     env = T.make_env(perception="parallax")
     assert env.camera == "grey"
@@ -323,8 +323,11 @@ def test_parallax_perception_reaches_env_brain_and_results(tmp_path, weights):
     seen = []
     for k in range(12):
         out = brain.step(obs, info)
-        share = near_share(estimate.step(obs, info["camera_rotation"], info["camera_position"]))
-        assert (out["u_left"], out["u_right"]) == (range_cue(share[0]), range_cue(share[1]))
+        share = near_weight(estimate.step(obs, info["camera_rotation"], info["camera_position"]))
+        assert (out["u_left"], out["u_right"]) == (
+            range_cue(share[0], gain=GRADED_GAIN),
+            range_cue(share[1], gain=GRADED_GAIN),
+        )
         seen.append(share)
         obs, _, _, _, info = env.step(np.array([0.6 if k > 5 else 0.0], np.float32))
     assert seen[0] == (0.0, 0.0) and max(max(s) for s in seen) > 0.0

@@ -9,10 +9,12 @@ image motion that is left gives each pixel's inverse depth.
 :class:`ParallaxNearness` makes that estimate per frame, in the units of the
 env's rendered nearness image (``HexapodArenaEnv(camera="nearness")``:
 255·min(1, 0.25 m / depth), floor removed), so the two can be compared pixel for
-pixel. :func:`near_share` and :func:`range_cue` turn it into the two inputs the
+pixel. :func:`near_weight` and :func:`range_cue` turn it into the two inputs the
 ``parallax`` perception gives seed 000's LSTM
 (:mod:`bioavoid.experiments.perception`): how much of each camera half the
-estimate puts nearer than 1 m. The LGMD equations (seed 000 eqs. (1)–(8)) play no
+estimate puts nearer than 1 m, each pixel weighted by how near
+(:func:`near_share`, the share alone, was the cue until the fifteenth session).
+The LGMD equations (seed 000 eqs. (1)–(8)) play no
 part in it. How the estimate and the cue were chosen, and what they measure, is in
 ``sims/README.md`` ("Nearness from the grey camera's motion parallax" and the
 sections after it; the probe is ``experiments/parallax_nearness_probe.py``).

@@ -116,8 +116,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="what the LGMD sees: grey = seed 000's camera frames (default); "
         "grey-derotated = the same frames with the camera's rotation removed; nearness = "
         "a depth-derived nearness image with the camera's rotation removed; parallax = "
-        "no LGMD, the share of each camera half that motion parallax (grey frames, "
-        "gyro, odometry) puts within 1 m",
+        "no LGMD, how much and how near motion parallax (grey frames, gyro, odometry) "
+        "puts things within 1 m in each camera half",
     )
     add_lighting_option(h)
     h.add_argument(

@@ -29,14 +29,18 @@ or a range cue from the grey camera's motion parallax.
   and position (``info["camera_rotation"]``, ``info["camera_position"]``: what a
   gyro and leg odometry give, read exactly from the simulation) into
   :class:`bioavoid.parallax.ParallaxNearness`, an estimate of the nearness image
-  from motion parallax; u per half is σ(10 · the share of the half it puts
-  nearer than 1 m) (:func:`bioavoid.parallax.range_cue`). Seed 000 eqs. (1)–(8)
-  play no part. It is the probe's "area control" (``sims/README.md``, "The grey
-  LGMD counting only what is near" and after): the grey LGMD counting only what
-  the estimate put within 1 m passed no more trials with its grey differences
-  than without them. The shipped weights pass 8/20, 13/20 and 14/20 trials at
-  seeds 0, 1 and 2 and crawl with 10.0, 18.6 and 12.8 collisions per 100 m
-  ("The parallax range cue in the package").
+  from motion parallax; u per half is σ(30 · the half's mean weight), a pixel
+  weighing 0 beyond 1 m and rising linearly in 1/depth to 1 at 0.25 m
+  (:func:`bioavoid.parallax.near_weight`, :func:`bioavoid.parallax.range_cue`).
+  Seed 000 eqs. (1)–(8) play no part. It grew out of the probe's "area control"
+  (``sims/README.md``, "The grey LGMD counting only what is near" and after): the
+  grey LGMD counting only what the estimate put within 1 m passed no more trials
+  with its grey differences than without them. Until the fifteenth session the
+  cue was σ(10 · the share within 1 m) (:func:`bioavoid.parallax.near_share`);
+  on the depth render the graded form passes more. The shipped weights pass
+  15/20, 14/20 and 17/20 trials at seeds 0, 1 and 2 and crawl with 5.7, 2.9
+  and 2.1 collisions per 100 m (``sims/README.md``, "The range cue on the depth
+  render, and a graded cue").
 
 All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
 direct mapping (eq. (9)), the 2-16-1 LSTM and the trial runner are the same for
@@ -53,7 +57,7 @@ import numpy as np
 
 from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
 from bioavoid.lgmd import rotation_homography
-from bioavoid.parallax import NEAR_M, ParallaxNearness, near_share, range_cue
+from bioavoid.parallax import GRADED_GAIN, NEAR_M, ParallaxNearness, near_weight, range_cue
 
 __all__ = [
     "CAMERA_MODE",
@@ -190,8 +194,8 @@ class BinocularEye:
                 if key not in info:
                     raise ValueError(f"info: the parallax perception needs info[{key!r}]")
             nearness = self.parallax.step(obs, info["camera_rotation"], info["camera_position"])
-            left, right = near_share(nearness, near_m=NEAR_M, overlap=OVERLAP)
-            return range_cue(left), range_cue(right)
+            left, right = near_weight(nearness, near_m=NEAR_M, overlap=OVERLAP)
+            return range_cue(left, gain=GRADED_GAIN), range_cue(right, gain=GRADED_GAIN)
         if not self.derotate:
             return self.lgmd.step(obs)
         if "camera_rotation" not in info:
