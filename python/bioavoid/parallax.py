@@ -313,7 +313,9 @@ def near_weight(
 
 def range_cue(share: float, *, gain: float = AREA_GAIN) -> float:
     """u = σ(gain · share), the value the ``parallax`` perception gives the LSTM for
-    one half: 0.5 when nothing is near, rising to σ(gain) when all of it is."""
+    one half: 0.5 when nothing is near, rising to σ(gain) when all of it is.
+    ``share`` is :func:`near_share`'s or :func:`near_weight`'s (the perception's,
+    with ``gain`` = :data:`GRADED_GAIN`), in [0, 1]."""
     share = _finite("share", share, low=0.0, high=1.0)
     gain = _finite("gain", gain, low=0.0)
     return 1.0 / (1.0 + math.exp(-gain * share))
