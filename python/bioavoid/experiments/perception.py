@@ -38,8 +38,8 @@ or a range cue from the grey camera's motion parallax.
   with its grey differences than without them. Until the fifteenth session the
   cue was σ(10 · the share within 1 m) (:func:`bioavoid.parallax.near_share`);
   on the depth render the graded form passes more. The shipped weights pass
-  15/20, 14/20 and 17/20 trials at seeds 0, 1 and 2 and crawl with 5.7, 2.9
-  and 2.1 collisions per 100 m (``sims/README.md``, "The range cue on the depth
+  15/20, 14/20, 17/20 and 16/20 trials at seeds 0–3 and crawl with 5.7, 2.9,
+  2.1 and 5.0 collisions per 100 m (``sims/README.md``, "The range cue on the depth
   render, and a graded cue").
 
 All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
