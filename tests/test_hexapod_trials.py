@@ -152,13 +152,21 @@ def test_results_schema_and_determinism(tmp_path, weights):
         assert len(t["per_trial"]) == 2
         assert sum(v["n"] for v in t["by_target"].values()) == 2
         assert sum(v["successes"] for v in t["by_target"].values()) == t["successes"]
+        lo, hi = t["success_rate_ci95"]
+        assert lo <= t["successes"] / 2 <= hi
     cr = data["crawl"]["lstm"]
     assert cr["distance_m"] >= 0.6
     assert isinstance(cr["collisions"], int)
     assert "collisions_per_100m" in cr
-    assert data["paper"]["trials"]["lstm"] == {"n": 20, "successes": 17}
+    lo, hi = cr["collisions_per_100m_ci95"]
+    assert lo <= cr["collisions_per_100m"] <= hi and hi > 0
+    paper = data["paper"]["trials"]["lstm"]
+    assert (paper["n"], paper["successes"]) == (20, 17)
+    assert paper["success_rate_ci95"] == [0.64, 0.948]
+    assert data["paper"]["crawl"]["lstm"]["collisions_per_100m_ci95"] == [2.47, 11.26]
+    assert set(data["config"]["versions"]) == {"bioavoid", "mujoco", "numpy", "opencv", "python"}
     table = runner.format_table(data)
-    assert "17/20" in table and "5.7" in table
+    assert "17/20 [64-95 %]" in table and "5.7 [2.5-11.3]" in table
 
 
 def test_run_help(capsys):

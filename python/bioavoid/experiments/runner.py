@@ -41,6 +41,7 @@ from bioavoid.experiments.perception import (
     check_sensor_errors,
     perception_label,
 )
+from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
 
 __all__ = [
     "PAPER",
@@ -52,10 +53,27 @@ __all__ = [
     "run_job",
 ]
 
-#: Seed 000 §4.2 figures for the real robot.
+
+def _rounded(interval: tuple[float, float], digits: int = 3) -> list[float]:
+    return [round(interval[0], digits), round(interval[1], digits)]
+
+
+#: Seed 000 §4.2's figures for the real robot, with 95 % intervals computed as for this run's
+#: (Wilson for the trials, exact Poisson for the crawl; :mod:`bioavoid.experiments.stats`).
 PAPER = {
-    "trials": {"lstm": {"n": 20, "successes": 17}, "direct": "unable to operate (no count)"},
-    "crawl": {"lstm": {"distance_m": 140.0, "collisions": 8, "collisions_per_100m": 5.7}},
+    "trials": {
+        "lstm": {"n": 20, "successes": 17, "success_rate_ci95": _rounded(wilson_interval(17, 20))},
+        "direct": "unable to operate (no count)",
+    },
+    "crawl": {
+        "lstm": {
+            "distance_m": 140.0,
+            "collisions": 8,
+            "collisions_per_100m": 5.7,
+            # "≈ 140 m" in the paper; the interval takes it as 140 m.
+            "collisions_per_100m_ci95": _rounded(poisson_rate_interval(8, 140.0), 2),
+        }
+    },
 }
 #: Frames per second of ``--video`` (rendered between camera frames).
 VIDEO_FPS = 20.0
@@ -337,9 +355,11 @@ def _summarise_trials(recs: list[dict[str, Any]]) -> dict[str, Any]:
         kind = by_target.setdefault(r["start"]["target_kind"], {"n": 0, "successes": 0})
         kind["n"] += 1
         kind["successes"] += int(r["success"])
+    successes = int(sum(r["success"] for r in recs))
     return {
         "n": len(recs),
-        "successes": sum(r["success"] for r in recs),
+        "successes": successes,
+        "success_rate_ci95": _rounded(wilson_interval(successes, len(recs))) if recs else None,
         "outcomes": outcomes,
         "by_target": dict(sorted(by_target.items())),
         "mean_path_m": float(np.mean([r["path_m"] for r in recs])) if recs else 0.0,
@@ -366,6 +386,9 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
         "distance_m": round(dist, 2),
         "collisions": coll,
         "collisions_per_100m": round(100.0 * coll / dist, 2) if dist > 0 else None,
+        "collisions_per_100m_ci95": _rounded(poisson_rate_interval(coll, dist), 2)
+        if dist > 0
+        else None,
         "stuck_recoveries": int(sum(r["stuck"] for r in recs)),
         "fallen": int(sum(r["fallen"] for r in recs)),
         "sim_time_s": round(float(sum(r["sim_time_s"] for r in recs)), 1),
@@ -509,6 +532,7 @@ def run_experiment(
             "lighting": lighting,
             "frame_dt_s": _frame_dt(recs),
             "workers": workers,
+            "versions": _versions(),
         },
         "timing": {
             "wall_s": round(wall, 1),
@@ -524,6 +548,24 @@ def run_experiment(
     with open(outdir / "results.json", "w") as f:
         json.dump(results, f, indent=2)
     return results
+
+
+def _versions() -> dict[str, str]:
+    """The software the numbers depend on (the render, hence the LGMD, on MuJoCo's)."""
+    import platform
+
+    import cv2
+    import mujoco
+
+    import bioavoid
+
+    return {
+        "bioavoid": bioavoid.__version__,
+        "mujoco": mujoco.__version__,
+        "numpy": np.__version__,
+        "opencv": cv2.__version__,
+        "python": platform.python_version(),
+    }
 
 
 def _write_outputs(
@@ -601,17 +643,33 @@ def format_table(results: dict[str, Any]) -> str:
     """This run's numbers beside seed 000 §4.2's."""
     rows = [("", "this run (simulation)", "seed 000 (real robot)")]
     cfg = results["config"]
+    paper_trials = PAPER["trials"]["lstm"]
+    paper_crawl = PAPER["crawl"]["lstm"]
     for c, t in results["trials"].items():
-        paper = {"lstm": "17/20", "direct": "unable to cope in clutter"}.get(c, "—")
+        paper = {
+            "lstm": f"17/20 {_rate_ci(paper_trials['success_rate_ci95'])}",
+            "direct": "unable to cope in clutter",
+        }.get(c, "—")
         fails = ", ".join(f"{k} {v}" for k, v in sorted(t["outcomes"].items()) if k != "success")
+        ci = t.get("success_rate_ci95")
         rows.append(
-            (f"trials {c}", f"{t['successes']}/{t['n']} succeed" + (f" ({fails})" if fails else ""),
+            (f"trials {c}",
+             f"{t['successes']}/{t['n']} succeed" + (f" {_rate_ci(ci)}" if ci else "")
+             + (f" ({fails})" if fails else ""),
              paper)
         )  # fmt: skip
     for c, cr in results["crawl"].items():
         per = cr["collisions_per_100m"]
+        ci = cr.get("collisions_per_100m_ci95")
         per_s = "n/a" if per is None else f"{per:.1f}"
-        paper = "≈140 m, 8 collisions (5.7 / 100 m)" if c == "lstm" else "—"
+        if per is not None and ci:
+            per_s += f" [{ci[0]:.1f}-{ci[1]:.1f}]"
+        paper = (
+            f"≈140 m, 8 collisions (5.7 [{paper_crawl['collisions_per_100m_ci95'][0]:.1f}-"
+            f"{paper_crawl['collisions_per_100m_ci95'][1]:.1f}] / 100 m)"
+            if c == "lstm"
+            else "—"
+        )
         extra = f", {cr['stuck_recoveries']} stuck" if cr["stuck_recoveries"] else ""
         rows.append(
             (f"crawl {c}",
@@ -635,6 +693,11 @@ def format_table(results: dict[str, Any]) -> str:
         f"{perception_label(cfg.get('perception', 'grey'))}{_errors_label(cfg)}, "
         f"{cfg.get('lighting', 'headlight')} lighting; "
         f"{tm['wall_s']:.0f} s wall on "
-        f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core)"
+        f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core; "
+        "[ ]: 95 % intervals, Wilson for trials, exact Poisson for collisions)"
     )
     return "\n".join(lines)
+
+
+def _rate_ci(interval: Sequence[float]) -> str:
+    return f"[{100 * interval[0]:.0f}-{100 * interval[1]:.0f} %]"

@@ -1,0 +1,117 @@
+"""Confidence intervals for the experiment's counts, so a report says how far a
+20-trial or 140 m result can be trusted.
+
+Two counts come out of seed 000 §4.2's experiment: successes in n trials (a
+binomial proportion) and collisions in a walked distance (a Poisson rate). Both
+are small: 17 of 20 and 8 collisions in ≈ 140 m for the paper, so the
+uncertainty is as large as many of the differences one wants to read into them.
+
+- :func:`wilson_interval`: the Wilson score interval for a proportion (Wilson
+  1927). Unlike the normal approximation p ± z·sqrt(p(1−p)/n) it stays inside
+  [0, 1] and does not collapse to a point at 0/n or n/n.
+- :func:`poisson_rate_interval`: the exact (Garwood 1936) interval for a Poisson
+  count, scaled to a rate per unit of exposure (collisions per 100 m). It is
+  found from the Poisson tail sums by bisection, which is exact to the stated
+  tolerance and needs no SciPy at run time.
+
+Both use only the standard library, so ``bioavoid run`` gains no dependency.
+"""
+
+from __future__ import annotations
+
+import math
+from statistics import NormalDist
+
+__all__ = ["poisson_rate_interval", "wilson_interval"]
+
+
+def _check_confidence(confidence: float) -> float:
+    if not isinstance(confidence, (int, float)) or not math.isfinite(confidence):
+        raise ValueError(f"confidence: must be a finite number in (0, 1), got {confidence!r}")
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f"confidence: must be in (0, 1), got {confidence}")
+    return float(confidence)
+
+
+def _check_count(name: str, value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise TypeError(f"{name}: must be an int, got {type(value).__name__}")
+    if value < 0:
+        raise ValueError(f"{name}: must be >= 0, got {value}")
+    return value
+
+
+def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
+    """Wilson score interval for a success proportion ``successes / n``.
+
+    Returns ``(low, high)`` within [0, 1]. For 17 of 20 at 95 % it is
+    (0.640, 0.948); for 0 of 20, (0.0, 0.161).
+    """
+    successes = _check_count("successes", successes)
+    n = _check_count("n", n)
+    if n == 0:
+        raise ValueError("n: must be >= 1")
+    if successes > n:
+        raise ValueError(f"successes: must be <= n ({n}), got {successes}")
+    conf = _check_confidence(confidence)
+    z = NormalDist().inv_cdf(0.5 + conf / 2.0)
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2.0 * n)) / denom
+    half = z * math.sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / denom
+    # At 0/n and n/n the closed form gives the bound up to rounding; pin it.
+    low = 0.0 if successes == 0 else max(0.0, centre - half)
+    high = 1.0 if successes == n else min(1.0, centre + half)
+    return low, high
+
+
+def _poisson_cdf(k: int, mean: float) -> float:
+    """P(X <= k) for X ~ Poisson(mean), summed in log space against overflow."""
+    if mean == 0.0:
+        return 1.0
+    log_terms = [i * math.log(mean) - mean - math.lgamma(i + 1) for i in range(k + 1)]
+    top = max(log_terms)
+    return min(1.0, math.exp(top) * math.fsum(math.exp(t - top) for t in log_terms))
+
+
+def _bisect_mean(target: float, k: int, *, upper: bool) -> float:
+    """The Poisson mean at which the tail probability equals ``target``.
+
+    ``upper``: P(X <= k) = target (decreasing in the mean);
+    lower: P(X >= k) = 1 - P(X <= k - 1) = target (increasing in the mean).
+    """
+    lo, hi = 0.0, float(k) + 10.0 * math.sqrt(k + 1.0) + 10.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        tail = _poisson_cdf(k, mid) if upper else 1.0 - _poisson_cdf(k - 1, mid)
+        # Upper: the CDF falls as the mean grows; lower: the survival rises.
+        if (tail > target) == upper:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-12 * max(1.0, hi):
+            break
+    return 0.5 * (lo + hi)
+
+
+def poisson_rate_interval(
+    count: int, exposure: float, per: float = 100.0, confidence: float = 0.95
+) -> tuple[float, float]:
+    """Exact (Garwood) interval for a Poisson rate: ``count`` events in ``exposure``.
+
+    Returns ``(low, high)`` per ``per`` units of exposure, e.g. collisions per
+    100 m for ``count`` collisions in ``exposure`` metres. The count's bounds are
+    the means at which P(X >= count) and P(X <= count) equal (1 − confidence)/2;
+    the low bound is 0 for a count of 0. For 8 in 140 m at 95 % it is
+    (2.47, 11.26) per 100 m.
+    """
+    count = _check_count("count", count)
+    if not isinstance(exposure, (int, float)) or not math.isfinite(exposure) or exposure <= 0:
+        raise ValueError(f"exposure: must be a finite number > 0, got {exposure!r}")
+    if not isinstance(per, (int, float)) or not math.isfinite(per) or per <= 0:
+        raise ValueError(f"per: must be a finite number > 0, got {per!r}")
+    alpha = 1.0 - _check_confidence(confidence)
+    low_count = 0.0 if count == 0 else _bisect_mean(alpha / 2.0, count, upper=False)
+    high_count = _bisect_mean(alpha / 2.0, count, upper=True)
+    scale = per / float(exposure)
+    return low_count * scale, high_count * scale

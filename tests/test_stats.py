@@ -1,0 +1,109 @@
+"""The report's 95 % intervals (bioavoid.experiments.stats) against SciPy's.
+
+Reference: scipy.stats.binomtest(...).proportion_ci(method="wilson") for the
+Wilson interval, and the chi-square form of the exact Poisson interval
+(Garwood 1936: chi2.ppf(a/2, 2k)/2, chi2.ppf(1-a/2, 2k+2)/2). Tolerance 1e-9
+relative: the bisection stops at 1e-12.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
+
+st = pytest.importorskip("scipy.stats")
+
+
+def _wilson_ref(k, n, conf):
+    ci = st.binomtest(k, n).proportion_ci(confidence_level=conf, method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def _garwood_ref(k, conf):
+    a = 1.0 - conf
+    low = 0.0 if k == 0 else st.chi2.ppf(a / 2, 2 * k) / 2
+    return float(low), float(st.chi2.ppf(1 - a / 2, 2 * k + 2) / 2)
+
+
+@pytest.mark.parametrize(("k", "n"), [(0, 20), (1, 20), (17, 20), (20, 20), (0, 1), (1, 1),
+                                      (62, 80), (500, 1000)])  # fmt: skip
+def test_wilson_matches_scipy_structured(k, n):
+    assert wilson_interval(k, n) == pytest.approx(_wilson_ref(k, n, 0.95), rel=1e-9, abs=1e-12)
+
+
+def test_wilson_matches_scipy_random():
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        n = int(rng.integers(1, 500))
+        k = int(rng.integers(0, n + 1))
+        conf = float(rng.uniform(0.5, 0.999))
+        got = wilson_interval(k, n, conf)
+        assert got == pytest.approx(_wilson_ref(k, n, conf), rel=1e-9, abs=1e-12)
+        assert 0.0 <= got[0] <= k / n <= got[1] <= 1.0
+
+
+@pytest.mark.parametrize("k", [0, 1, 2, 8, 87, 500])
+def test_poisson_matches_garwood_structured(k):
+    low, high = poisson_rate_interval(k, 100.0)  # per 100 of 100: the count's interval
+    assert (low, high) == pytest.approx(_garwood_ref(k, 0.95), rel=1e-9, abs=1e-12)
+
+
+def test_poisson_matches_garwood_random():
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        k = int(rng.integers(0, 300))
+        exposure = float(rng.uniform(1.0, 500.0))
+        conf = float(rng.uniform(0.5, 0.999))
+        ref = _garwood_ref(k, conf)
+        got = poisson_rate_interval(k, exposure, per=100.0, confidence=conf)
+        scale = 100.0 / exposure
+        assert got == pytest.approx((ref[0] * scale, ref[1] * scale), rel=1e-9, abs=1e-12)
+        assert got[0] <= 100.0 * k / exposure <= got[1]
+
+
+def test_paper_figures():
+    # Seed 000 §4.2: 17 of 20 trials, 8 collisions in about 140 m.
+    low, high = wilson_interval(17, 20)
+    assert (round(low, 3), round(high, 3)) == (0.640, 0.948)
+    low, high = poisson_rate_interval(8, 140.0)
+    assert (round(low, 2), round(high, 2)) == (2.47, 11.26)
+
+
+def test_wider_at_higher_confidence():
+    a = wilson_interval(5, 20, 0.9)
+    b = wilson_interval(5, 20, 0.99)
+    assert b[0] < a[0] and b[1] > a[1]
+    c = poisson_rate_interval(5, 140.0, confidence=0.9)
+    d = poisson_rate_interval(5, 140.0, confidence=0.99)
+    assert d[0] < c[0] and d[1] > c[1]
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: wilson_interval(3, 0), "n"),
+        (lambda: wilson_interval(-1, 5), "successes"),
+        (lambda: wilson_interval(6, 5), "successes"),
+        (lambda: wilson_interval(1, 5, 1.0), "confidence"),
+        (lambda: wilson_interval(1, 5, math.nan), "confidence"),
+        (lambda: poisson_rate_interval(-2, 10.0), "count"),
+        (lambda: poisson_rate_interval(2, 0.0), "exposure"),
+        (lambda: poisson_rate_interval(2, math.inf), "exposure"),
+        (lambda: poisson_rate_interval(2, 10.0, per=-1.0), "per"),
+        (lambda: poisson_rate_interval(2, 10.0, confidence=0.0), "confidence"),
+    ],
+)
+def test_bad_input_names_the_argument(call, name):
+    with pytest.raises(ValueError, match=rf"^{name}:"):
+        call()
+
+
+@pytest.mark.parametrize("bad", [2.0, True, "3"])
+def test_counts_must_be_ints(bad):
+    with pytest.raises(TypeError, match="^successes:"):
+        wilson_interval(bad, 5)
+    with pytest.raises(TypeError, match="^count:"):
+        poisson_rate_interval(bad, 10.0)
