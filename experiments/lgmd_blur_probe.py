@@ -124,7 +124,8 @@ if __name__ == "__main__":
     with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
         runs = pool.map(walk, info.ARENAS)
         print(
-            f"{'derotated' if DEROTATE else 'plain'} LGMD, {info.RATE:g} Hz, training arenas {list(info.ARENAS)}, "
+            f"{'derotated' if DEROTATE else 'plain'} LGMD, {info.RATE:g} Hz, "
+            f"training arenas {list(info.ARENAS)}, "
             f"{sum(len(r[1]) for r in runs)} frames; held-out ridge R^2 (mean over arenas)"
         )
         print("sigma  front20 front39   side turning      e  side_sign  sat_turning sat_straight")
