@@ -104,6 +104,42 @@ def test_plan_splits_the_crawl_into_segments():
     assert sum(j.kind == "trial" for j in jobs) == 6
 
 
+def test_sensing_is_checked_normalised_and_carried_to_every_job():
+    from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing
+
+    assert DEFAULT_SENSING == Sensing("grey", 5, "headlight", [0, 0])
+    sensing = Sensing("parallax", 10, "room", [0.1, 0.2])
+    assert (sensing.camera_rate, sensing.sensor_errors) == (10.0, (0.1, 0.2))
+    for bad, name in [
+        (dict(perception="sonar"), "perception"),
+        (dict(camera_rate=0.0), "camera_rate"),
+        (dict(camera_rate=float("nan")), "camera_rate"),
+        (dict(lighting="candles"), "lighting"),
+        (dict(sensor_errors=(0.1, 0.0)), "sensor_errors"),  # grey models no sensor errors
+        (dict(perception="parallax", sensor_errors=(-1.0, 0.0)), "sensor_errors"),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            Sensing(**bad)
+    jobs = runner.plan_jobs(["lstm"], ["lstm"], trials=2, crawl_m=15.0, seed=0, weights="w.npz",
+                            path_m=4.0, timeout_s=75.0, sensing=sensing)  # fmt: skip
+    assert len(jobs) == 4 and all(j.sensing is sensing for j in jobs)
+    trials = [j for j in runner.plan_jobs(["lstm", "direct"], [], trials=2, crawl_m=0.0, seed=0,
+                                          weights="w.npz", path_m=3.0, timeout_s=60.0,
+                                          video="v.mp4")]  # fmt: skip
+    assert [(j.controller, j.index, j.video) for j in trials] == [
+        ("lstm", 0, "v.mp4"),
+        ("direct", 0, None),
+        ("lstm", 1, None),
+        ("direct", 1, None),
+    ]
+    assert {(j.path_m, j.timeout_s, j.distance_m) for j in trials} == {(3.0, 60.0, 0.0)}
+    extra = runner.crawl_topup({"lstm": 10.0}, {"lstm": 2}, {"lstm": 1}, crawl_m=15.0, seed=0,
+                               weights="w.npz", sensing=sensing)  # fmt: skip
+    assert [j.sensing for j in extra] == [sensing]
+    assert runner.plan_jobs(["lstm"], [], trials=1, crawl_m=0.0, seed=0, weights="w.npz",
+                            path_m=4.0, timeout_s=75.0)[0].sensing == DEFAULT_SENSING  # fmt: skip
+
+
 def test_crawl_topup_makes_up_a_capped_segment_within_its_budget():
     nxt, budget = {"lstm": 14, "direct": 14}, {"lstm": 1, "direct": 1}
     walked = {"lstm": 138.66, "direct": 140.11}  # lstm: one segment stopped at 8.5 m

@@ -51,11 +51,13 @@ all; each perception has its own weights file (:data:`WEIGHTS`), shipped for
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
+from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
 from bioavoid.lgmd import rotation_homography
 from bioavoid.parallax import GRADED_GAIN, NEAR_M, ParallaxNearness, near_weight, range_cue
 
@@ -65,7 +67,9 @@ __all__ = [
     "PERCEPTIONS",
     "SHIPPED_PERCEPTIONS",
     "WEIGHTS",
+    "DEFAULT_SENSING",
     "BinocularEye",
+    "Sensing",
     "check_perception",
     "check_sensor_errors",
     "perception_label",
@@ -133,6 +137,49 @@ def check_perception(perception: str) -> str:
     if perception not in PERCEPTIONS:
         raise ValueError(f"perception: expected one of {PERCEPTIONS}, got {perception!r}")
     return perception
+
+
+@dataclass(frozen=True)
+class Sensing:
+    """What the robot senses in an experiment, and under which light: one value
+    carried from the command line to every trial and crawl segment.
+
+    - ``perception``: one of :data:`PERCEPTIONS` (the camera mode and the LGMD or
+      range cue the controllers read);
+    - ``camera_rate``: camera (= LGMD and controller) frames per second, default
+      :data:`bioavoid.experiments.CAMERA_HZ`;
+    - ``lighting``: how the rooms are lit (:data:`bioavoid.envs.arena.LIGHTINGS`);
+    - ``sensor_errors``: (gyro σ in degrees, odometry σ as a share of the step)
+      per frame interval, modelled by the ``parallax`` perception only.
+
+    Built checked: a bad field raises ValueError naming it (``camera_rate``,
+    ``perception``, ``lighting`` or ``sensor_errors``), and the fields are
+    normalised (floats, a tuple), so two equal settings compare equal.
+    """
+
+    perception: str = "grey"
+    camera_rate: float = CAMERA_HZ
+    lighting: str = "headlight"
+    sensor_errors: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        from bioavoid.envs.arena import check_lighting
+
+        check_perception(self.perception)
+        object.__setattr__(self, "camera_rate", camera_rate_or_default(self.camera_rate))
+        check_lighting(self.lighting)
+        object.__setattr__(
+            self, "sensor_errors", check_sensor_errors(self.sensor_errors, self.perception)
+        )
+
+    @property
+    def env_key(self) -> tuple[float, str, str]:
+        """What an env is built from (the sensor errors are the perception's)."""
+        return (self.camera_rate, self.perception, self.lighting)
+
+
+#: seed 000's experiment: the grey LGMD at CAMERA_HZ under the headlight, exact sensors.
+DEFAULT_SENSING = Sensing()
 
 
 class BinocularEye:

@@ -35,12 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
-from bioavoid.experiments.perception import (
-    check_perception,
-    check_sensor_errors,
-    perception_label,
-)
+from bioavoid.experiments import camera_rate_or_default
+from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception_label
 from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
 
 __all__ = [
@@ -99,11 +95,7 @@ class Job:
     timeout_s: float = 75.0
     distance_m: float = 0.0
     video: str | None = None
-    camera_rate: float = CAMERA_HZ
-    perception: str = "grey"
-    lighting: str = "headlight"
-    #: The parallax perception's (gyro σ deg, odometry σ share) per frame interval.
-    sensor_errors: tuple[float, float] = (0.0, 0.0)
+    sensing: Sensing = DEFAULT_SENSING
 
 
 def crawl_segments(crawl_m: float) -> int:
@@ -123,10 +115,7 @@ def plan_jobs(
     path_m: float,
     timeout_s: float,
     video: str | None = None,
-    camera_rate: float = CAMERA_HZ,
-    perception: str = "grey",
-    lighting: str = "headlight",
-    sensor_errors: tuple[float, float] = (0.0, 0.0),
+    sensing: Sensing = DEFAULT_SENSING,
 ) -> list[Job]:
     """All jobs, longest first (crawl segments, then trials), for load balance."""
     if trials < 0:
@@ -139,31 +128,14 @@ def plan_jobs(
         for c in crawl_controllers:
             for k in range(n):
                 dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
-                jobs.append(
-                    Job(
-                        "crawl", c, k, seed, weights, distance_m=dist, camera_rate=camera_rate,
-                        perception=perception, lighting=lighting, sensor_errors=sensor_errors,
-                    )
-                )  # fmt: skip
+                jobs.append(Job("crawl", c, k, seed, weights, distance_m=dist, sensing=sensing))
     for i in range(trials):
         for c in controllers:
             v = video if (video and i == 0 and c == controllers[0]) else None
             jobs.append(
-                Job(
-                    "trial",
-                    c,
-                    i,
-                    seed,
-                    weights,
-                    path_m,
-                    timeout_s,
-                    video=v,
-                    camera_rate=camera_rate,
-                    perception=perception,
-                    lighting=lighting,
-                    sensor_errors=sensor_errors,
-                )
-            )
+                Job("trial", c, i, seed, weights, path_m=path_m, timeout_s=timeout_s, video=v,
+                    sensing=sensing)
+            )  # fmt: skip
     return jobs
 
 
@@ -175,10 +147,7 @@ def crawl_topup(
     crawl_m: float,
     seed: int,
     weights: str,
-    camera_rate: float = CAMERA_HZ,
-    perception: str = "grey",
-    lighting: str = "headlight",
-    sensor_errors: tuple[float, float] = (0.0, 0.0),
+    sensing: Sensing = DEFAULT_SENSING,
 ) -> list[Job]:
     """One extra crawl segment per controller whose crawl has walked less than
     ``crawl_m`` (``walked_m``), while its ``budget`` of extra segments lasts and the
@@ -191,12 +160,7 @@ def crawl_topup(
             continue
         dist = min(CRAWL_SEGMENT_M, short)
         index = next_segment[c]
-        jobs.append(
-            Job(
-                "crawl", c, index, seed, weights, distance_m=dist, camera_rate=camera_rate,
-                perception=perception, lighting=lighting, sensor_errors=sensor_errors,
-            )
-        )  # fmt: skip
+        jobs.append(Job("crawl", c, index, seed, weights, distance_m=dist, sensing=sensing))
         next_segment[c] += 1
         budget[c] -= 1
     return jobs
@@ -224,12 +188,14 @@ def run_job(job: Job) -> dict[str, Any]:
     from bioavoid.experiments.weights import load_lstm_cached
 
     t0 = time.perf_counter()
-    env_key = (job.camera_rate, job.perception, job.lighting)
-    if _WORKER.get("env_key") != env_key:
+    sensing = job.sensing
+    if _WORKER.get("env_key") != sensing.env_key:
         _WORKER["env"] = T.make_env(
-            camera_rate=job.camera_rate, perception=job.perception, lighting=job.lighting
+            camera_rate=sensing.camera_rate,
+            perception=sensing.perception,
+            lighting=sensing.lighting,
         )
-        _WORKER["env_key"] = env_key
+        _WORKER["env_key"] = sensing.env_key
     lstm = load_lstm_cached(job.weights, _WORKER)
     if job.kind == "trial":
         if job.video:
@@ -243,8 +209,8 @@ def run_job(job: Job) -> dict[str, Any]:
                 index=job.index,
                 path_m=job.path_m,
                 timeout_s=job.timeout_s,
-                perception=job.perception,
-                sensor_errors=job.sensor_errors,
+                perception=sensing.perception,
+                sensor_errors=sensing.sensor_errors,
             )
     elif job.kind == "crawl":
         rec = T.run_crawl_segment(
@@ -254,8 +220,8 @@ def run_job(job: Job) -> dict[str, Any]:
             seed=job.seed,
             segment=job.index,
             distance_m=job.distance_m,
-            perception=job.perception,
-            sensor_errors=job.sensor_errors,
+            perception=sensing.perception,
+            sensor_errors=sensing.sensor_errors,
         )
     else:
         raise ValueError(f"job.kind: expected 'trial' or 'crawl', got {job.kind!r}")
@@ -269,8 +235,12 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
 
     from bioavoid.experiments import trials as T
 
+    sensing = job.sensing
     env = T.make_env(
-        render=True, camera_rate=job.camera_rate, perception=job.perception, lighting=job.lighting
+        render=True,
+        camera_rate=sensing.camera_rate,
+        perception=sensing.perception,
+        lighting=sensing.lighting,
     )
     writer: list[Any] = []
     # Render between camera frames (every `every` gait ticks) so the video runs at
@@ -304,8 +274,8 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
             index=job.index,
             path_m=job.path_m,
             timeout_s=job.timeout_s,
-            perception=job.perception,
-            sensor_errors=job.sensor_errors,
+            perception=sensing.perception,
+            sensor_errors=sensing.sensor_errors,
         )
     finally:
         if writer:
@@ -446,12 +416,12 @@ def run_experiment(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     T._check_seed(seed)
-    rate = camera_rate_or_default(camera_rate)
-    check_perception(perception)
-    sensor_errors = check_sensor_errors(sensor_errors, perception)
-    from bioavoid.envs.arena import check_lighting
-
-    check_lighting(lighting)
+    sensing = Sensing(
+        perception=perception,
+        camera_rate=camera_rate_or_default(camera_rate),
+        lighting=lighting,
+        sensor_errors=sensor_errors,
+    )
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     video_path = str(outdir / "trial_video.mp4") if video else None
@@ -465,10 +435,7 @@ def run_experiment(
         path_m=path_m,
         timeout_s=timeout_s,
         video=video_path,
-        camera_rate=rate,
-        perception=perception,
-        lighting=lighting,
-        sensor_errors=sensor_errors,
+        sensing=sensing,
     )
     recs, wall = _execute(jobs, workers, progress)
     planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
@@ -489,10 +456,7 @@ def run_experiment(
             crawl_m=crawl_m,
             seed=seed,
             weights=str(weights),
-            camera_rate=rate,
-            perception=perception,
-            lighting=lighting,
-            sensor_errors=sensor_errors,
+            sensing=sensing,
         )
         if not extra:
             break
@@ -526,10 +490,13 @@ def run_experiment(
             "controllers": list(controllers),
             "crawl_controllers": list(crawl_controllers),
             "arena_family": "eval",
-            "camera_hz": rate,
-            "perception": perception,
-            "sensor_errors": {"gyro_deg": sensor_errors[0], "odometry": sensor_errors[1]},
-            "lighting": lighting,
+            "camera_hz": sensing.camera_rate,
+            "perception": sensing.perception,
+            "sensor_errors": {
+                "gyro_deg": sensing.sensor_errors[0],
+                "odometry": sensing.sensor_errors[1],
+            },
+            "lighting": sensing.lighting,
             "frame_dt_s": _frame_dt(recs),
             "workers": workers,
             "versions": _versions(),

@@ -17,6 +17,8 @@ import os
 from collections.abc import Sequence
 from typing import Any
 
+from bioavoid.experiments.perception import Sensing
+
 __all__ = ["closed_loop_successes", "selection_seed"]
 
 _WORKER: dict[str, Any] = {}
@@ -31,19 +33,24 @@ def selection_seed(train_seed: int) -> int:
     return (train_seed + 500) % 1000
 
 
-def _trial(job: tuple[str, str, str, float, int, int]) -> tuple[str, int, bool]:
+def _trial(job: tuple[str, Sensing, int, int]) -> tuple[str, int, bool]:
     from bioavoid.experiments import trials as T
     from bioavoid.experiments.weights import load_lstm_cached
 
-    weights, perception, lighting, rate, seed, index = job
+    weights, sensing, seed, index = job
     os.environ.setdefault("MUJOCO_GL", "egl")
-    if _WORKER.get("env_key") != (perception, lighting, rate):
+    if _WORKER.get("env_key") != sensing.env_key:
         _WORKER["env"] = T.make_env(
-            camera_rate=rate, perception=perception, family="train", lighting=lighting
+            camera_rate=sensing.camera_rate,
+            perception=sensing.perception,
+            family="train",
+            lighting=sensing.lighting,
         )
-        _WORKER["env_key"] = (perception, lighting, rate)
+        _WORKER["env_key"] = sensing.env_key
     lstm = load_lstm_cached(weights, _WORKER)
-    rec = T.run_trial(_WORKER["env"], "lstm", lstm, seed=seed, index=index, perception=perception)
+    rec = T.run_trial(
+        _WORKER["env"], "lstm", lstm, seed=seed, index=index, perception=sensing.perception
+    )
     return weights, index, bool(rec["success"])
 
 
@@ -64,17 +71,14 @@ def closed_loop_successes(
     (:func:`bioavoid.envs.arena.build_arena`). Deterministic for a seed."""
     from tqdm.auto import tqdm
 
-    from bioavoid.envs.arena import check_lighting
     from bioavoid.experiments import camera_rate_or_default
-    from bioavoid.experiments.perception import check_perception
 
-    check_perception(perception)
-    check_lighting(lighting)
+    # Checks perception, lighting and the rate (ValueError naming the argument).
+    sensing = Sensing(perception, camera_rate_or_default(camera_rate), lighting)
     if not 1 <= trials <= 100:  # trial indices 0 … 99 (trials.trial_arena_seed)
         raise ValueError(f"trials: expected 1 … 100, got {trials}")
-    rate = camera_rate_or_default(camera_rate)
     paths = [str(w) for w in weights]
-    jobs = [(w, perception, lighting, rate, seed, i) for w in paths for i in range(trials)]
+    jobs = [(w, sensing, seed, i) for w in paths for i in range(trials)]
     workers = workers or os.cpu_count() or 1
     wins = dict.fromkeys(paths, 0)
     bar = tqdm(total=len(jobs), unit="trial", desc="select", disable=not progress)
