@@ -364,7 +364,7 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
 
 
 def test_closed_loop_select_keeps_the_most_successes_ties_to_lower_loss(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     """--select closed-loop: the fit with the most selection successes is kept; of
     two tied fits the one with the lower validation loss; trials on seed 500.
@@ -389,12 +389,15 @@ def test_closed_loop_select_keeps_the_most_successes_ties_to_lower_loss(
         return wins[: len(paths)]
 
     monkeypatch.setattr(selection, "closed_loop_successes", fake)
+    capsys.readouterr()  # forget the first run's output
     out = tmp_path / "sel"
     assert main([*argv, "--out", str(out), "--select", "closed-loop"]) == 0
     report = json.loads((out / "train_report.json").read_text())["lstm"]
     assert [f["best_validation_loss"] for f in report["fits"]] == losses
     assert report["chosen_fit"] == order[1]
     assert [f["closed_loop_successes"] for f in report["fits"]] == wins
+    # The printed line names the kept fit by its init seed (seed 0 + index), as it lists them.
+    assert f"kept init seed {report['fits'][order[1]]['init_seed']}" in capsys.readouterr().out
     assert calls[0]["seed"] == 500 and calls[0]["perception"] == "grey"
     kept = Lstm.load(out / "lstm_seed000.npz")
     chosen = Lstm.load(out / "fits" / f"fit{report['chosen_fit']}.npz")

@@ -583,7 +583,12 @@ def _train_hexapod(args: argparse.Namespace) -> int:
                                            f"{args.select_trials} trials")
             for k, v in enumerate(scores)
         )  # fmt: skip
-        print(f"per fit (init seed: best validation loss) {listed}; kept fit {chosen}")
+        # Name the kept fit by its init seed, as listed (``chosen_fit`` in the report
+        # is its 0-based index).
+        print(
+            f"per fit (init seed: best validation loss) {listed}; kept init seed "
+            f"{args.seed + chosen}"
+        )
     print(
         f"collected {n} samples on {len(trajs)} training arenas ({distance:.1f} m, "
         f"{collisions} {teacher} collisions; {perception_label(args.perception)}, "
