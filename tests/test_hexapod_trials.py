@@ -1,9 +1,11 @@
 """Seed 000 §4.2 experiment: trial starts, records, the runner and `bioavoid run`."""
 
+import hashlib
 import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import bioavoid
 import numpy as np
@@ -201,6 +203,7 @@ def test_results_schema_and_determinism(tmp_path, weights):
     assert paper["success_rate_ci95"] == [0.64, 0.948]
     assert data["paper"]["crawl"]["lstm"]["collisions_per_100m_ci95"] == [2.47, 11.26]
     assert set(data["config"]["versions"]) == {"bioavoid", "mujoco", "numpy", "opencv", "python"}
+    assert data["config"]["weights_sha1"] == hashlib.sha1(Path(weights).read_bytes()).hexdigest()
     table = runner.format_table(data)
     assert "17/20 [64-95 %]" in table and "5.7 [2.5-11.3]" in table
 

@@ -14,7 +14,7 @@ from bioavoid.commands import CliError
 __all__ = ["CliError", "build_parser", "main"]
 
 #: Modules under bioavoid.commands that add subcommands (one per command group).
-COMMAND_MODULES = ["lgmd", "train", "gait", "run"]
+COMMAND_MODULES = ["lgmd", "train", "gait", "run", "pool"]
 
 
 def build_parser() -> argparse.ArgumentParser:

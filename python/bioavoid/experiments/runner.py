@@ -482,6 +482,7 @@ def run_experiment(
         "config": {
             "seed": seed,
             "weights": str(weights),
+            "weights_sha1": _sha1(weights),
             "trials_per_controller": trials,
             "trial_path_m": path_m,
             "trial_timeout_s": timeout_s,
@@ -515,6 +516,17 @@ def run_experiment(
     with open(outdir / "results.json", "w") as f:
         json.dump(results, f, indent=2)
     return results
+
+
+def _sha1(path: str | os.PathLike[str]) -> str | None:
+    """The weights file's SHA-1 (which network ran, wherever the file was), or None
+    for a controller set that reads no weights file that exists."""
+    import hashlib
+
+    try:
+        return hashlib.sha1(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return None
 
 
 def _versions() -> dict[str, str]:

@@ -1,0 +1,164 @@
+"""Pool several ``bioavoid run`` reports (other ``--seed``s: other trial starts
+and crawl arenas) into one count per controller, with 95 % intervals.
+
+Twenty trials cannot tell 16/20 from 17/20 (Wilson 58–92 % against 64–95 %);
+runs at several seeds can narrow that. Only reports made under the same settings
+are pooled: the same weights (by SHA-1 where the reports record it), perception,
+camera rate, lighting, sensor errors, trial path, timeout and start distances,
+each seed once (every job is deterministic
+in its seed, so a repeated seed would count the same trials twice). A report's
+seeds are its ``config.seed``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
+
+__all__ = ["SAME_SETTINGS", "format_pooled", "load_report", "pool_reports"]
+
+#: ``config`` keys that must agree between pooled reports.
+SAME_SETTINGS = (
+    "perception",
+    "camera_hz",
+    "lighting",
+    "sensor_errors",
+    "trial_path_m",
+    "trial_timeout_s",
+    "start_distance_m",
+    "arena_family",
+)
+
+
+def load_report(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """``results.json`` of a report folder (or the file itself); ValueError naming
+    ``path`` if it is missing, not JSON, or not a ``bioavoid run`` report."""
+    p = Path(path)
+    if p.is_dir():
+        p = p / "results.json"
+    try:
+        data = json.loads(p.read_text())
+    except FileNotFoundError:
+        raise ValueError(f"path: {p}: no such file (a report folder of bioavoid run?)") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise ValueError(f"path: {p}: not a readable results.json ({exc})") from None
+    if not isinstance(data, dict) or not {"trials", "crawl", "config"} <= data.keys():
+        raise ValueError(f"path: {p}: not a bioavoid run results.json (no trials/crawl/config)")
+    return data
+
+
+def _count(where: str, value: object) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ValueError(f"reports: {where} must be a count ≥ 0, got {value!r}")
+    return value
+
+
+def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) -> dict[str, Any]:
+    """Pooled trials and crawl per controller, with the per-report rows.
+
+    ``reports``: results dictionaries of ``bioavoid run`` (:func:`load_report`);
+    ``names``: how to call them in errors and rows (default ``seed N``). Raises
+    ValueError naming ``reports`` if there are none, if a setting of
+    :data:`SAME_SETTINGS` or the weights differ, if a seed repeats, or if a
+    report lacks a controller another has.
+    """
+    if not reports:
+        raise ValueError("reports: need at least one report")
+    names = names or [f"seed {r['config'].get('seed')}" for r in reports]
+    first = reports[0]["config"]
+    for name, r in zip(names[1:], reports[1:], strict=True):
+        for key in SAME_SETTINGS:
+            if r["config"].get(key) != first.get(key):
+                raise ValueError(
+                    f"reports: {name} has {key}={r['config'].get(key)!r}, {names[0]} has "
+                    f"{first.get(key)!r}; only runs under the same settings are pooled"
+                )
+    # The same network: by its SHA-1 where both reports have one, else by its path.
+    key = "weights_sha1" if all(r["config"].get("weights_sha1") for r in reports) else "weights"
+    for name, r in zip(names[1:], reports[1:], strict=True):
+        if r["config"].get(key) != first.get(key):
+            raise ValueError(
+                f"reports: {name} ran other weights ({key} {r['config'].get(key)!r}, {names[0]} "
+                f"{first.get(key)!r}); only runs of the same network are pooled"
+            )
+    seeds = [r["config"].get("seed") for r in reports]
+    repeated = sorted({s for s in seeds if seeds.count(s) > 1}, key=str)
+    if repeated:
+        raise ValueError(f"reports: seed {repeated[0]} appears more than once (same trials)")
+    weights = sorted({str(r["config"].get("weights")) for r in reports})
+    out: dict[str, Any] = {"seeds": seeds, "settings": {k: first.get(k) for k in SAME_SETTINGS},
+                           "weights": weights, "trials": {}, "crawl": {}}  # fmt: skip
+    for kind in ("trials", "crawl"):
+        # In the order the reports list them (lstm, then direct, as bioavoid run does).
+        controllers = list(dict.fromkeys(c for r in reports for c in r[kind]))
+        for c in controllers:
+            rows = []
+            for name, r in zip(names, reports, strict=True):
+                if c not in r[kind]:
+                    raise ValueError(f"reports: {name} has no {kind} for {c!r}")
+                v = r[kind][c]
+                if kind == "trials":
+                    rows.append({"report": name, "n": _count(f"{name} {c} n", v.get("n")),
+                                 "successes": _count(f"{name} {c} successes",
+                                                     v.get("successes"))})  # fmt: skip
+                else:
+                    dist = v.get("distance_m")
+                    if not isinstance(dist, (int, float)) or not math.isfinite(dist) or dist < 0:
+                        raise ValueError(
+                            f"reports: {name} {c} distance_m must be ≥ 0, got {dist!r}"
+                        )
+                    rows.append({"report": name, "distance_m": float(dist),
+                                 "collisions": _count(f"{name} {c} collisions",
+                                                      v.get("collisions"))})  # fmt: skip
+            if kind == "trials":
+                n = sum(row["n"] for row in rows)
+                k = sum(row["successes"] for row in rows)
+                if k > n:
+                    raise ValueError(f"reports: {c} has more successes ({k}) than trials ({n})")
+                ci = [round(x, 3) for x in wilson_interval(k, n)] if n else None
+                out["trials"][c] = {"n": n, "successes": k, "success_rate_ci95": ci,
+                                    "per_report": rows}  # fmt: skip
+            else:
+                dist = math.fsum(row["distance_m"] for row in rows)
+                coll = sum(row["collisions"] for row in rows)
+                rate = round(100.0 * coll / dist, 2) if dist > 0 else None
+                ci = [round(x, 2) for x in poisson_rate_interval(coll, dist)] if dist > 0 else None
+                out["crawl"][c] = {"distance_m": round(dist, 2), "collisions": coll,
+                                   "collisions_per_100m": rate, "collisions_per_100m_ci95": ci,
+                                   "per_report": rows}  # fmt: skip
+    return out
+
+
+def format_pooled(pooled: dict[str, Any]) -> str:
+    """The pooled counts, one line per controller, beside seed 000 §4.2's."""
+    from bioavoid.experiments.runner import PAPER
+
+    seeds = ", ".join(str(s) for s in pooled["seeds"])
+    lines = [f"pooled over {len(pooled['seeds'])} reports (seeds {seeds}); 95 % intervals"]
+    paper_t = PAPER["trials"]["lstm"]
+    paper_c = PAPER["crawl"]["lstm"]
+    for c, t in pooled["trials"].items():
+        per = ", ".join(f"{row['successes']}/{row['n']}" for row in t["per_report"])
+        ci = t["success_rate_ci95"]
+        ci_s = f" [{100 * ci[0]:.0f}-{100 * ci[1]:.0f} %]" if ci else ""
+        lines.append(f"trials {c}: {t['successes']}/{t['n']}{ci_s} ({per})")
+    for c, cr in pooled["crawl"].items():
+        per = ", ".join(f"{row['collisions']} in {row['distance_m']:.1f} m"
+                        for row in cr["per_report"])  # fmt: skip
+        ci = cr["collisions_per_100m_ci95"]
+        rate = "n/a" if cr["collisions_per_100m"] is None else f"{cr['collisions_per_100m']:.1f}"
+        ci_s = f" [{ci[0]:.1f}-{ci[1]:.1f}]" if ci else ""
+        lines.append(f"crawl {c}: {cr['collisions']} collisions in {cr['distance_m']:.1f} m = "
+                     f"{rate}{ci_s} per 100 m ({per})")  # fmt: skip
+    pc = paper_c["collisions_per_100m_ci95"]
+    pt = paper_t["success_rate_ci95"]
+    lines.append(
+        f"seed 000 (real robot): trials lstm 17/20 [{100 * pt[0]:.0f}-{100 * pt[1]:.0f} %]; "
+        f"crawl lstm 8 in ≈140 m = 5.7 [{pc[0]:.1f}-{pc[1]:.1f}] per 100 m"
+    )
+    return "\n".join(lines)

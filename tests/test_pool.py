@@ -1,0 +1,137 @@
+"""bioavoid pool: reports of several seeds pooled, with intervals; mixing refused."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import pytest
+from bioavoid.cli import main
+from bioavoid.experiments.pooling import format_pooled, load_report, pool_reports
+from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
+
+
+def _report(seed, lstm, direct, crawl, *, perception="parallax", sha1="ab12"):
+    """A results.json as bioavoid run writes it, reduced to what pooling reads."""
+    return {
+        "trials": {"lstm": {"n": lstm[1], "successes": lstm[0]},
+                   "direct": {"n": direct[1], "successes": direct[0]}},
+        "crawl": {"lstm": {"distance_m": crawl[1], "collisions": crawl[0]}},
+        "config": {"seed": seed, "weights": f"/x/w{seed}.npz", "weights_sha1": sha1,
+                   "perception": perception, "camera_hz": 5.0, "lighting": "headlight",
+                   "sensor_errors": {"gyro_deg": 0.0, "odometry": 0.0}, "trial_path_m": 4.0,
+                   "trial_timeout_s": 75.0, "start_distance_m": [1.0, 1.5],
+                   "arena_family": "eval"},
+    }  # fmt: skip
+
+
+SEEDS = [
+    _report(0, (15, 20), (0, 20), (8, 140.2)),
+    _report(1, (14, 20), (0, 20), (4, 140.2)),
+    _report(2, (17, 20), (1, 20), (3, 140.1)),
+    _report(3, (16, 20), (0, 20), (7, 140.2)),
+]
+
+
+def test_pooled_counts_and_intervals():
+    pooled = pool_reports(copy.deepcopy(SEEDS))
+    t = pooled["trials"]["lstm"]
+    assert (t["successes"], t["n"]) == (62, 80)
+    assert t["success_rate_ci95"] == pytest.approx(wilson_interval(62, 80), abs=5e-4)
+    assert pooled["trials"]["direct"]["successes"] == 1
+    cr = pooled["crawl"]["lstm"]
+    assert (cr["collisions"], cr["distance_m"]) == (22, pytest.approx(560.7))
+    assert cr["collisions_per_100m"] == pytest.approx(100 * 22 / 560.7, abs=5e-3)
+    assert cr["collisions_per_100m_ci95"] == pytest.approx(poisson_rate_interval(22, 560.7),
+                                                           abs=5e-3)  # fmt: skip
+    assert [row["successes"] for row in t["per_report"]] == [15, 14, 17, 16]
+    assert pooled["seeds"] == [0, 1, 2, 3]
+    text = format_pooled(pooled)
+    assert "trials lstm: 62/80 [67-85 %] (15/20, 14/20, 17/20, 16/20)" in text
+    assert "22 collisions in 560.7 m = 3.9 [2.5-5.9] per 100 m" in text
+    assert "17/20 [64-95 %]" in text
+
+
+def test_one_report_pools_to_itself():
+    pooled = pool_reports([copy.deepcopy(SEEDS[0])])
+    assert (pooled["trials"]["lstm"]["successes"], pooled["trials"]["lstm"]["n"]) == (15, 20)
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (lambda r: r["config"].update(perception="grey"), "perception"),
+        (lambda r: r["config"].update(camera_hz=20.0), "camera_hz"),
+        (
+            lambda r: r["config"].update(sensor_errors={"gyro_deg": 0.1, "odometry": 0.0}),
+            "sensor_errors",
+        ),
+        (lambda r: r["config"].update(trial_path_m=2.0), "trial_path_m"),
+        (lambda r: r["config"].update(weights_sha1="ffff"), "other weights"),
+        (lambda r: r["config"].update(seed=0), "seed 0 appears more than once"),
+        (lambda r: r["crawl"].clear(), "no crawl for 'lstm'"),
+        (lambda r: r["trials"]["lstm"].update(successes=-1), "count"),
+        (lambda r: r["trials"]["lstm"].update(successes=30), "more successes"),
+        (lambda r: r["crawl"]["lstm"].update(distance_m=float("nan")), "distance_m"),
+    ],
+)
+def test_mixing_is_refused(change, match):
+    reports = copy.deepcopy(SEEDS[:2])
+    change(reports[1])
+    with pytest.raises(ValueError, match=match) as exc:
+        pool_reports(reports)
+    assert str(exc.value).startswith("reports:")
+
+
+def test_weights_compared_by_path_without_sha1():
+    reports = copy.deepcopy(SEEDS[:2])
+    for r in reports:
+        del r["config"]["weights_sha1"]
+    with pytest.raises(ValueError, match="other weights"):
+        pool_reports(reports)  # /x/w0.npz against /x/w1.npz
+    reports[1]["config"]["weights"] = reports[0]["config"]["weights"]
+    assert pool_reports(reports)["trials"]["lstm"]["n"] == 40
+
+
+def test_no_reports():
+    with pytest.raises(ValueError, match="^reports:"):
+        pool_reports([])
+
+
+def test_load_report_errors(tmp_path):
+    with pytest.raises(ValueError, match="^path: .*no such file"):
+        load_report(tmp_path / "missing")
+    (tmp_path / "bad").mkdir()
+    (tmp_path / "bad" / "results.json").write_text("{not json")
+    with pytest.raises(ValueError, match="^path: .*not a readable"):
+        load_report(tmp_path / "bad")
+    (tmp_path / "other.json").write_text(json.dumps({"trials": {}}))
+    with pytest.raises(ValueError, match="^path: .*not a bioavoid run"):
+        load_report(tmp_path / "other.json")
+
+
+def test_cli_pools_report_folders(tmp_path, capsys):
+    dirs = []
+    for r in SEEDS:
+        d = tmp_path / f"s{r['config']['seed']}"
+        d.mkdir()
+        (d / "results.json").write_text(json.dumps(r))
+        dirs.append(str(d))
+    out = tmp_path / "pooled.json"
+    assert main(["pool", *dirs, "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "62/80" in printed and "pooled over 4 reports" in printed
+    assert json.loads(out.read_text())["trials"]["lstm"]["successes"] == 62
+    # A seed given twice is one line on stderr naming REPORT, exit 2.
+    assert main(["pool", dirs[0], dirs[0]]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("bioavoid: error: REPORT:") and "more than once" in err
+    assert main(["pool", str(tmp_path / "nowhere")]) == 2
+    assert "REPORT:" in capsys.readouterr().err
+
+
+def test_pool_help(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["pool", "--help"])
+    assert exc.value.code == 0
+    assert "REPORT" in capsys.readouterr().out
