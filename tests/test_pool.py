@@ -83,14 +83,20 @@ def test_mixing_is_refused(change, match):
     assert str(exc.value).startswith("reports:")
 
 
-def test_weights_compared_by_path_without_sha1():
+def test_weights_without_sha1_are_hashed_from_their_files(tmp_path):
     reports = copy.deepcopy(SEEDS[:2])
     for r in reports:
         del r["config"]["weights_sha1"]
     with pytest.raises(ValueError, match="other weights"):
-        pool_reports(reports)  # /x/w0.npz against /x/w1.npz
-    reports[1]["config"]["weights"] = reports[0]["config"]["weights"]
+        pool_reports(reports)  # /x/w0.npz against /x/w1.npz: unreadable, so by path
+    # The same bytes under two paths are the same network; other bytes are not.
+    for k, r in enumerate(reports):
+        r["config"]["weights"] = str(tmp_path / f"copy{k}.npz")
+        (tmp_path / f"copy{k}.npz").write_bytes(b"same weights")
     assert pool_reports(reports)["trials"]["lstm"]["n"] == 40
+    (tmp_path / "copy1.npz").write_bytes(b"other weights")
+    with pytest.raises(ValueError, match="other weights"):
+        pool_reports(reports)
 
 
 def test_no_reports():

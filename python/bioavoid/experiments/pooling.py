@@ -3,7 +3,7 @@ and crawl arenas) into one count per controller, with 95 % intervals.
 
 Twenty trials cannot tell 16/20 from 17/20 (Wilson 58–92 % against 64–95 %);
 runs at several seeds can narrow that. Only reports made under the same settings
-are pooled: the same weights (by SHA-1 where the reports record it), perception,
+are pooled: the same weights (by SHA-1; see :func:`_weights_id`), perception,
 camera rate, lighting, sensor errors, trial path, timeout and start distances,
 each seed once (every job is deterministic
 in its seed, so a repeated seed would count the same trials twice). A report's
@@ -52,6 +52,21 @@ def load_report(path: str | os.PathLike[str]) -> dict[str, Any]:
     return data
 
 
+def _weights_id(config: dict[str, Any]) -> str:
+    """Which network a report ran: the SHA-1 it records; for reports from before
+    ``weights_sha1``, the SHA-1 of the file at its path if that is still readable,
+    else the path itself (the same file under two paths then counts as two)."""
+    import hashlib
+
+    if config.get("weights_sha1"):
+        return f"sha1:{config['weights_sha1']}"
+    path = str(config.get("weights"))
+    try:
+        return f"sha1:{hashlib.sha1(Path(path).read_bytes()).hexdigest()}"
+    except OSError:
+        return f"path:{path}"
+
+
 def _count(where: str, value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 0:
         raise ValueError(f"reports: {where} must be a count ≥ 0, got {value!r}")
@@ -78,13 +93,12 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
                     f"reports: {name} has {key}={r['config'].get(key)!r}, {names[0]} has "
                     f"{first.get(key)!r}; only runs under the same settings are pooled"
                 )
-    # The same network: by its SHA-1 where both reports have one, else by its path.
-    key = "weights_sha1" if all(r["config"].get("weights_sha1") for r in reports) else "weights"
-    for name, r in zip(names[1:], reports[1:], strict=True):
-        if r["config"].get(key) != first.get(key):
+    ids = [_weights_id(r["config"]) for r in reports]
+    for name, r, wid in zip(names[1:], reports[1:], ids[1:], strict=True):
+        if wid != ids[0]:
             raise ValueError(
-                f"reports: {name} ran other weights ({key} {r['config'].get(key)!r}, {names[0]} "
-                f"{first.get(key)!r}); only runs of the same network are pooled"
+                f"reports: {name} ran other weights ({r['config'].get('weights')!r}, {names[0]} "
+                f"{first.get('weights')!r}); only runs of the same network are pooled"
             )
     seeds = [r["config"].get("seed") for r in reports]
     repeated = sorted({s for s in seeds if seeds.count(s) > 1}, key=str)
