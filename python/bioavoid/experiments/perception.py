@@ -38,9 +38,10 @@ or a range cue from the grey camera's motion parallax.
   with its grey differences than without them. Until the fifteenth session the
   cue was σ(10 · the share within 1 m) (:func:`bioavoid.parallax.near_share`);
   on the depth render the graded form passes more. The shipped weights pass
-  15/20, 14/20, 17/20 and 16/20 trials at seeds 0–3 and crawl with 5.7, 2.9,
-  2.1 and 5.0 collisions per 100 m (``sims/README.md``, "The range cue on the depth
-  render, and a graded cue").
+  15/20, 14/20, 17/20, 16/20, 15/20 and 17/20 trials at seeds 0–5 (94/120) and
+  crawl with 5.7, 2.9, 2.1, 5.0, 5.0 and 7.8 collisions per 100 m
+  (``sims/README.md``, "The range cue on the depth render, and a graded cue", and
+  ``docs/experiments.md``, sixteenth session).
 
 All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
 direct mapping (eq. (9)), the 2-16-1 LSTM and the trial runner are the same for
