@@ -71,8 +71,12 @@ def test_one_report_pools_to_itself():
         (lambda r: r["config"].update(seed=0), "seed 0 appears more than once"),
         (lambda r: r["crawl"].clear(), "no crawl for 'lstm'"),
         (lambda r: r["trials"]["lstm"].update(successes=-1), "count"),
-        (lambda r: r["trials"]["lstm"].update(successes=30), "more successes"),
+        (lambda r: r["trials"]["lstm"].update(successes=21), "21 successes in 20 trials"),
         (lambda r: r["crawl"]["lstm"].update(distance_m=float("nan")), "distance_m"),
+        (lambda r: r["crawl"]["lstm"].update(distance_m=True), "distance_m"),
+        (lambda r: r["config"].update(seed="1"), "config.seed must be an int"),
+        (lambda r: r.update(config=[]), "no config dictionary"),
+        (lambda r: r["trials"].update(lstm=17), "is not a dictionary"),
     ],
 )
 def test_mixing_is_refused(change, match):
@@ -99,9 +103,25 @@ def test_weights_without_sha1_are_hashed_from_their_files(tmp_path):
         pool_reports(reports)
 
 
-def test_no_reports():
+def test_no_reports_or_wrong_names():
     with pytest.raises(ValueError, match="^reports:"):
         pool_reports([])
+    with pytest.raises(ValueError, match="^names:"):
+        pool_reports(copy.deepcopy(SEEDS[:2]), names=["only one"])
+
+
+def test_default_names_are_seeds():
+    reports = copy.deepcopy(SEEDS[:2])
+    reports[1]["config"]["perception"] = "grey"
+    with pytest.raises(ValueError, match="^reports: seed 1 has perception='grey', seed 0 has"):
+        pool_reports(reports)
+
+
+def test_rate_shown_from_the_counts():
+    # 11 in 140.1 m is 7.852 per 100 m: stored as 7.85, it must still print 7.9.
+    pooled = pool_reports([_report(5, (17, 20), (0, 20), (11, 140.1))])
+    assert pooled["crawl"]["lstm"]["collisions_per_100m"] == 7.85
+    assert "= 7.9 [" in format_pooled(pooled)
 
 
 def test_load_report_errors(tmp_path):
@@ -141,3 +161,17 @@ def test_pool_help(capsys):
         main(["pool", "--help"])
     assert exc.value.code == 0
     assert "REPORT" in capsys.readouterr().out
+
+
+def test_run_table_rate_shown_from_the_counts():
+    from bioavoid.experiments.runner import format_table
+
+    results = {
+        "trials": {},
+        "crawl": {"lstm": {"distance_m": 140.1, "collisions": 11, "collisions_per_100m": 7.85,
+                           "collisions_per_100m_ci95": [3.92, 14.05], "stuck_recoveries": 0}},
+        "config": {"trial_path_m": 4.0, "trial_timeout_s": 75.0, "start_distance_m": [1.0, 1.5],
+                   "seed": 5, "camera_hz": 5.0, "perception": "parallax", "workers": 2},
+        "timing": {"wall_s": 489.0, "real_time_factor_per_core": 4.01},
+    }  # fmt: skip
+    assert "11 collisions (7.9 [3.9-14.1] / 100 m)" in format_table(results)

@@ -39,7 +39,7 @@ or a range cue from the grey camera's motion parallax.
   cue was σ(10 · the share within 1 m) (:func:`bioavoid.parallax.near_share`);
   on the depth render the graded form passes more. The shipped weights pass
   15/20, 14/20, 17/20, 16/20, 15/20 and 17/20 trials at seeds 0–5 (94/120) and
-  crawl with 5.7, 2.9, 2.1, 5.0, 5.0 and 7.8 collisions per 100 m
+  crawl with 5.7, 2.9, 2.1, 5.0, 5.0 and 7.9 collisions per 100 m
   (``sims/README.md``, "The range cue on the depth render, and a graded cue", and
   ``docs/experiments.md``, sixteenth session).
 

@@ -67,6 +67,24 @@ def _weights_id(config: dict[str, Any]) -> str:
         return f"path:{path}"
 
 
+def _check_shape(name: str, report: object) -> None:
+    """ValueError naming ``reports`` unless ``report`` has the shape ``bioavoid run``
+    writes: dict ``config`` with an int ``seed``, dicts ``trials`` and ``crawl`` of
+    per-controller dicts."""
+    if not isinstance(report, dict):
+        raise ValueError(f"reports: {name} is not a results dictionary")
+    for key in ("config", "trials", "crawl"):
+        if not isinstance(report.get(key), dict):
+            raise ValueError(f"reports: {name} has no {key} dictionary")
+    seed = report["config"].get("seed")
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise ValueError(f"reports: {name} config.seed must be an int, got {seed!r}")
+    for kind in ("trials", "crawl"):
+        for c, v in report[kind].items():
+            if not isinstance(v, dict):
+                raise ValueError(f"reports: {name} {kind}[{c!r}] is not a dictionary")
+
+
 def _count(where: str, value: object) -> int:
     if isinstance(value, bool) or not isinstance(value, int) or value < 0:
         raise ValueError(f"reports: {where} must be a count ≥ 0, got {value!r}")
@@ -84,7 +102,11 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
     """
     if not reports:
         raise ValueError("reports: need at least one report")
-    names = names or [f"seed {r['config'].get('seed')}" for r in reports]
+    if names is not None and len(names) != len(reports):
+        raise ValueError(f"names: {len(names)} names for {len(reports)} reports")
+    for k, r in enumerate(reports):
+        _check_shape(names[k] if names else f"report {k}", r)
+    names = names or [f"seed {r['config']['seed']}" for r in reports]
     first = reports[0]["config"]
     for name, r in zip(names[1:], reports[1:], strict=True):
         for key in SAME_SETTINGS:
@@ -117,12 +139,19 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
                     raise ValueError(f"reports: {name} has no {kind} for {c!r}")
                 v = r[kind][c]
                 if kind == "trials":
-                    rows.append({"report": name, "n": _count(f"{name} {c} n", v.get("n")),
-                                 "successes": _count(f"{name} {c} successes",
-                                                     v.get("successes"))})  # fmt: skip
+                    n = _count(f"{name} {c} n", v.get("n"))
+                    k = _count(f"{name} {c} successes", v.get("successes"))
+                    if k > n:
+                        raise ValueError(f"reports: {name} {c} has {k} successes in {n} trials")
+                    rows.append({"report": name, "n": n, "successes": k})
                 else:
                     dist = v.get("distance_m")
-                    if not isinstance(dist, (int, float)) or not math.isfinite(dist) or dist < 0:
+                    if (
+                        isinstance(dist, bool)
+                        or not isinstance(dist, (int, float))
+                        or not math.isfinite(dist)
+                        or dist < 0
+                    ):
                         raise ValueError(
                             f"reports: {name} {c} distance_m must be ≥ 0, got {dist!r}"
                         )
@@ -132,8 +161,6 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
             if kind == "trials":
                 n = sum(row["n"] for row in rows)
                 k = sum(row["successes"] for row in rows)
-                if k > n:
-                    raise ValueError(f"reports: {c} has more successes ({k}) than trials ({n})")
                 ci = [round(x, 3) for x in wilson_interval(k, n)] if n else None
                 out["trials"][c] = {"n": n, "successes": k, "success_rate_ci95": ci,
                                     "per_report": rows}  # fmt: skip
@@ -165,7 +192,8 @@ def format_pooled(pooled: dict[str, Any]) -> str:
         per = ", ".join(f"{row['collisions']} in {row['distance_m']:.1f} m"
                         for row in cr["per_report"])  # fmt: skip
         ci = cr["collisions_per_100m_ci95"]
-        rate = "n/a" if cr["collisions_per_100m"] is None else f"{cr['collisions_per_100m']:.1f}"
+        # From the counts, not the stored 2-decimal rate (rounding twice can go wrong).
+        rate = "n/a" if not cr["distance_m"] else f"{100 * cr['collisions'] / cr['distance_m']:.1f}"
         ci_s = f" [{ci[0]:.1f}-{ci[1]:.1f}]" if ci else ""
         lines.append(f"crawl {c}: {cr['collisions']} collisions in {cr['distance_m']:.1f} m = "
                      f"{rate}{ci_s} per 100 m ({per})")  # fmt: skip

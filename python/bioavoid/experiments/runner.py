@@ -638,7 +638,9 @@ def format_table(results: dict[str, Any]) -> str:
              paper)
         )  # fmt: skip
     for c, cr in results["crawl"].items():
-        per = cr["collisions_per_100m"]
+        # From the counts, not the stored 2-decimal rate: rounding that again to one
+        # decimal can go the wrong way (7.852 -> 7.85 -> "7.8").
+        per = 100.0 * cr["collisions"] / cr["distance_m"] if cr["distance_m"] > 0 else None
         ci = cr.get("collisions_per_100m_ci95")
         per_s = "n/a" if per is None else f"{per:.1f}"
         if per is not None and ci:
