@@ -13,7 +13,7 @@ from bioavoid.commands import CliError
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p = sub.add_parser(
         "pool",
-        help="pool bioavoid run reports of several seeds, with 95 % intervals",
+        help="pool bioavoid run reports of several seeds, with 95 %% intervals",
         description=(
             "Read the results.json of several bioavoid run report folders (runs at other "
             "--seed values: other trial starts and crawl arenas), check that they ran the "
