@@ -121,7 +121,7 @@ def test_rate_shown_from_the_counts():
     # 11 in 140.1 m is 7.852 per 100 m: stored as 7.85, it must still print 7.9.
     pooled = pool_reports([_report(5, (17, 20), (0, 20), (11, 140.1))])
     assert pooled["crawl"]["lstm"]["collisions_per_100m"] == 7.85
-    assert "= 7.9 [" in format_pooled(pooled)
+    assert "= 7.9 [3.9-14.0] per 100 m" in format_pooled(pooled)
 
 
 def test_load_report_errors(tmp_path):
@@ -174,4 +174,5 @@ def test_run_table_rate_shown_from_the_counts():
                    "seed": 5, "camera_hz": 5.0, "perception": "parallax", "workers": 2},
         "timing": {"wall_s": 489.0, "real_time_factor_per_core": 4.01},
     }  # fmt: skip
-    assert "11 collisions (7.9 [3.9-14.1] / 100 m)" in format_table(results)
+    # Its interval is 3.919-14.049: stored as 14.05, it must still print 14.0.
+    assert "11 collisions (7.9 [3.9-14.0] / 100 m)" in format_table(results)

@@ -185,20 +185,22 @@ def format_pooled(pooled: dict[str, Any]) -> str:
     paper_c = PAPER["crawl"]["lstm"]
     for c, t in pooled["trials"].items():
         per = ", ".join(f"{row['successes']}/{row['n']}" for row in t["per_report"])
-        ci = t["success_rate_ci95"]
+        # Intervals and rates from the counts: the stored ones are rounded already,
+        # and rounding twice can go the wrong way (14.0486 -> 14.05 -> "14.1").
+        ci = wilson_interval(t["successes"], t["n"]) if t["n"] else None
         ci_s = f" [{100 * ci[0]:.0f}-{100 * ci[1]:.0f} %]" if ci else ""
         lines.append(f"trials {c}: {t['successes']}/{t['n']}{ci_s} ({per})")
     for c, cr in pooled["crawl"].items():
         per = ", ".join(f"{row['collisions']} in {row['distance_m']:.1f} m"
                         for row in cr["per_report"])  # fmt: skip
-        ci = cr["collisions_per_100m_ci95"]
-        # From the counts, not the stored 2-decimal rate (rounding twice can go wrong).
-        rate = "n/a" if not cr["distance_m"] else f"{100 * cr['collisions'] / cr['distance_m']:.1f}"
+        dist = cr["distance_m"]
+        ci = poisson_rate_interval(cr["collisions"], dist) if dist else None
+        rate = "n/a" if not dist else f"{100 * cr['collisions'] / dist:.1f}"
         ci_s = f" [{ci[0]:.1f}-{ci[1]:.1f}]" if ci else ""
         lines.append(f"crawl {c}: {cr['collisions']} collisions in {cr['distance_m']:.1f} m = "
                      f"{rate}{ci_s} per 100 m ({per})")  # fmt: skip
-    pc = paper_c["collisions_per_100m_ci95"]
-    pt = paper_t["success_rate_ci95"]
+    pc = poisson_rate_interval(paper_c["collisions"], paper_c["distance_m"])
+    pt = wilson_interval(paper_t["successes"], paper_t["n"])
     lines.append(
         f"seed 000 (real robot): trials lstm 17/20 [{100 * pt[0]:.0f}-{100 * pt[1]:.0f} %]; "
         f"crawl lstm 8 in ≈140 m = 5.7 [{pc[0]:.1f}-{pc[1]:.1f}] per 100 m"

@@ -624,13 +624,16 @@ def format_table(results: dict[str, Any]) -> str:
     cfg = results["config"]
     paper_trials = PAPER["trials"]["lstm"]
     paper_crawl = PAPER["crawl"]["lstm"]
+    paper_trials_ci = wilson_interval(paper_trials["successes"], paper_trials["n"])
+    paper_ci = poisson_rate_interval(paper_crawl["collisions"], paper_crawl["distance_m"])
     for c, t in results["trials"].items():
         paper = {
-            "lstm": f"17/20 {_rate_ci(paper_trials['success_rate_ci95'])}",
+            "lstm": f"17/20 {_rate_ci(paper_trials_ci)}",
             "direct": "unable to cope in clutter",
         }.get(c, "—")
         fails = ", ".join(f"{k} {v}" for k, v in sorted(t["outcomes"].items()) if k != "success")
-        ci = t.get("success_rate_ci95")
+        # Intervals from the counts too (the stored ones are rounded already).
+        ci = wilson_interval(t["successes"], t["n"]) if t["n"] else None
         rows.append(
             (f"trials {c}",
              f"{t['successes']}/{t['n']} succeed" + (f" {_rate_ci(ci)}" if ci else "")
@@ -641,13 +644,12 @@ def format_table(results: dict[str, Any]) -> str:
         # From the counts, not the stored 2-decimal rate: rounding that again to one
         # decimal can go the wrong way (7.852 -> 7.85 -> "7.8").
         per = 100.0 * cr["collisions"] / cr["distance_m"] if cr["distance_m"] > 0 else None
-        ci = cr.get("collisions_per_100m_ci95")
+        ci = poisson_rate_interval(cr["collisions"], cr["distance_m"]) if per is not None else None
         per_s = "n/a" if per is None else f"{per:.1f}"
         if per is not None and ci:
             per_s += f" [{ci[0]:.1f}-{ci[1]:.1f}]"
         paper = (
-            f"≈140 m, 8 collisions (5.7 [{paper_crawl['collisions_per_100m_ci95'][0]:.1f}-"
-            f"{paper_crawl['collisions_per_100m_ci95'][1]:.1f}] / 100 m)"
+            f"≈140 m, 8 collisions (5.7 [{paper_ci[0]:.1f}-{paper_ci[1]:.1f}] / 100 m)"
             if c == "lstm"
             else "—"
         )
