@@ -174,9 +174,19 @@ class Sensing:
         )
 
     @property
-    def env_key(self) -> tuple[float, str, str]:
-        """What an env is built from (the sensor errors are the perception's)."""
-        return (self.camera_rate, self.perception, self.lighting)
+    def env_kwargs(self) -> dict[str, Any]:
+        """What an env is built from (:func:`bioavoid.experiments.trials.make_env`'s
+        arguments; the sensor errors are the perception's, not the env's)."""
+        return {
+            "camera_rate": self.camera_rate,
+            "perception": self.perception,
+            "lighting": self.lighting,
+        }
+
+    @property
+    def env_key(self) -> tuple[Any, ...]:
+        """A hashable form of :attr:`env_kwargs`, to reuse a worker's env."""
+        return tuple(self.env_kwargs.values())
 
 
 #: seed 000's experiment: the grey LGMD at CAMERA_HZ under the headlight, exact sensors.

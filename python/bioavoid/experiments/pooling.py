@@ -18,7 +18,12 @@ import os
 from pathlib import Path
 from typing import Any
 
-from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
+from bioavoid.experiments.stats import (
+    collision_rate_text,
+    poisson_rate_interval,
+    success_interval_text,
+    wilson_interval,
+)
 
 __all__ = ["SAME_SETTINGS", "format_pooled", "load_report", "pool_reports"]
 
@@ -56,15 +61,13 @@ def _weights_id(config: dict[str, Any]) -> str:
     """Which network a report ran: the SHA-1 it records; for reports from before
     ``weights_sha1``, the SHA-1 of the file at its path if that is still readable,
     else the path itself (the same file under two paths then counts as two)."""
-    import hashlib
+    from bioavoid.experiments.weights import weights_sha1
 
     if config.get("weights_sha1"):
         return f"sha1:{config['weights_sha1']}"
     path = str(config.get("weights"))
-    try:
-        return f"sha1:{hashlib.sha1(Path(path).read_bytes()).hexdigest()}"
-    except OSError:
-        return f"path:{path}"
+    digest = weights_sha1(path)
+    return f"sha1:{digest}" if digest else f"path:{path}"
 
 
 def _check_shape(name: str, report: object) -> None:
@@ -177,32 +180,23 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
 
 def format_pooled(pooled: dict[str, Any]) -> str:
     """The pooled counts, one line per controller, beside seed 000 §4.2's."""
-    from bioavoid.experiments.runner import PAPER
+    from bioavoid.experiments.runner import paper_crawl_text, paper_trials_text
 
     seeds = ", ".join(str(s) for s in pooled["seeds"])
     lines = [f"pooled over {len(pooled['seeds'])} reports (seeds {seeds}); 95 % intervals"]
-    paper_t = PAPER["trials"]["lstm"]
-    paper_c = PAPER["crawl"]["lstm"]
     for c, t in pooled["trials"].items():
         per = ", ".join(f"{row['successes']}/{row['n']}" for row in t["per_report"])
-        # Intervals and rates from the counts: the stored ones are rounded already,
-        # and rounding twice can go the wrong way (14.0486 -> 14.05 -> "14.1").
-        ci = wilson_interval(t["successes"], t["n"]) if t["n"] else None
-        ci_s = f" [{100 * ci[0]:.0f}-{100 * ci[1]:.0f} %]" if ci else ""
-        lines.append(f"trials {c}: {t['successes']}/{t['n']}{ci_s} ({per})")
+        ci_s = success_interval_text(t["successes"], t["n"])
+        lines.append(f"trials {c}: {t['successes']}/{t['n']}" + (f" {ci_s}" if ci_s else "")
+                     + f" ({per})")  # fmt: skip
     for c, cr in pooled["crawl"].items():
         per = ", ".join(f"{row['collisions']} in {row['distance_m']:.1f} m"
                         for row in cr["per_report"])  # fmt: skip
-        dist = cr["distance_m"]
-        ci = poisson_rate_interval(cr["collisions"], dist) if dist else None
-        rate = "n/a" if not dist else f"{100 * cr['collisions'] / dist:.1f}"
-        ci_s = f" [{ci[0]:.1f}-{ci[1]:.1f}]" if ci else ""
         lines.append(f"crawl {c}: {cr['collisions']} collisions in {cr['distance_m']:.1f} m = "
-                     f"{rate}{ci_s} per 100 m ({per})")  # fmt: skip
-    pc = poisson_rate_interval(paper_c["collisions"], paper_c["distance_m"])
-    pt = wilson_interval(paper_t["successes"], paper_t["n"])
+                     f"{collision_rate_text(cr['collisions'], cr['distance_m'])} per 100 m "
+                     f"({per})")  # fmt: skip
     lines.append(
-        f"seed 000 (real robot): trials lstm 17/20 [{100 * pt[0]:.0f}-{100 * pt[1]:.0f} %]; "
-        f"crawl lstm 8 in ≈140 m = 5.7 [{pc[0]:.1f}-{pc[1]:.1f}] per 100 m"
+        f"seed 000 (real robot): trials lstm 17/20 {paper_trials_text()}; "
+        f"crawl lstm 8 in ≈140 m = {paper_crawl_text()} per 100 m"
     )
     return "\n".join(lines)

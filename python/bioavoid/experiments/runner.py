@@ -37,13 +37,21 @@ import numpy as np
 
 from bioavoid.experiments import camera_rate_or_default
 from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception_label
-from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
+from bioavoid.experiments.stats import (
+    collision_rate_text,
+    poisson_rate_interval,
+    success_interval_text,
+    wilson_interval,
+)
+from bioavoid.experiments.weights import weights_sha1
 
 __all__ = [
     "PAPER",
     "Job",
     "crawl_topup",
     "format_table",
+    "paper_crawl_text",
+    "paper_trials_text",
     "plan_jobs",
     "run_experiment",
     "run_job",
@@ -190,11 +198,7 @@ def run_job(job: Job) -> dict[str, Any]:
     t0 = time.perf_counter()
     sensing = job.sensing
     if _WORKER.get("env_key") != sensing.env_key:
-        _WORKER["env"] = T.make_env(
-            camera_rate=sensing.camera_rate,
-            perception=sensing.perception,
-            lighting=sensing.lighting,
-        )
+        _WORKER["env"] = T.make_env(**sensing.env_kwargs)
         _WORKER["env_key"] = sensing.env_key
     lstm = load_lstm_cached(job.weights, _WORKER)
     if job.kind == "trial":
@@ -236,12 +240,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
     from bioavoid.experiments import trials as T
 
     sensing = job.sensing
-    env = T.make_env(
-        render=True,
-        camera_rate=sensing.camera_rate,
-        perception=sensing.perception,
-        lighting=sensing.lighting,
-    )
+    env = T.make_env(render=True, **sensing.env_kwargs)
     writer: list[Any] = []
     # Render between camera frames (every `every` gait ticks) so the video runs at
     # ≈ VIDEO_FPS whatever the camera rate (5 Hz would be a slide show).
@@ -482,7 +481,7 @@ def run_experiment(
         "config": {
             "seed": seed,
             "weights": str(weights),
-            "weights_sha1": _sha1(weights),
+            "weights_sha1": weights_sha1(weights),
             "trials_per_controller": trials,
             "trial_path_m": path_m,
             "trial_timeout_s": timeout_s,
@@ -516,17 +515,6 @@ def run_experiment(
     with open(outdir / "results.json", "w") as f:
         json.dump(results, f, indent=2)
     return results
-
-
-def _sha1(path: str | os.PathLike[str]) -> str | None:
-    """The weights file's SHA-1 (which network ran, wherever the file was), or None
-    for a controller set that reads no weights file that exists."""
-    import hashlib
-
-    try:
-        return hashlib.sha1(Path(path).read_bytes()).hexdigest()
-    except OSError:
-        return None
 
 
 def _versions() -> dict[str, str]:
@@ -622,37 +610,22 @@ def format_table(results: dict[str, Any]) -> str:
     """This run's numbers beside seed 000 §4.2's."""
     rows = [("", "this run (simulation)", "seed 000 (real robot)")]
     cfg = results["config"]
-    paper_trials = PAPER["trials"]["lstm"]
-    paper_crawl = PAPER["crawl"]["lstm"]
-    paper_trials_ci = wilson_interval(paper_trials["successes"], paper_trials["n"])
-    paper_ci = poisson_rate_interval(paper_crawl["collisions"], paper_crawl["distance_m"])
     for c, t in results["trials"].items():
         paper = {
-            "lstm": f"17/20 {_rate_ci(paper_trials_ci)}",
+            "lstm": f"17/20 {paper_trials_text()}",
             "direct": "unable to cope in clutter",
         }.get(c, "—")
         fails = ", ".join(f"{k} {v}" for k, v in sorted(t["outcomes"].items()) if k != "success")
-        # Intervals from the counts too (the stored ones are rounded already).
-        ci = wilson_interval(t["successes"], t["n"]) if t["n"] else None
+        ci_s = success_interval_text(t["successes"], t["n"])
         rows.append(
             (f"trials {c}",
-             f"{t['successes']}/{t['n']} succeed" + (f" {_rate_ci(ci)}" if ci else "")
+             f"{t['successes']}/{t['n']} succeed" + (f" {ci_s}" if ci_s else "")
              + (f" ({fails})" if fails else ""),
              paper)
         )  # fmt: skip
     for c, cr in results["crawl"].items():
-        # From the counts, not the stored 2-decimal rate: rounding that again to one
-        # decimal can go the wrong way (7.852 -> 7.85 -> "7.8").
-        per = 100.0 * cr["collisions"] / cr["distance_m"] if cr["distance_m"] > 0 else None
-        ci = poisson_rate_interval(cr["collisions"], cr["distance_m"]) if per is not None else None
-        per_s = "n/a" if per is None else f"{per:.1f}"
-        if per is not None and ci:
-            per_s += f" [{ci[0]:.1f}-{ci[1]:.1f}]"
-        paper = (
-            f"≈140 m, 8 collisions (5.7 [{paper_ci[0]:.1f}-{paper_ci[1]:.1f}] / 100 m)"
-            if c == "lstm"
-            else "—"
-        )
+        per_s = collision_rate_text(cr["collisions"], cr["distance_m"])
+        paper = f"≈140 m, 8 collisions ({paper_crawl_text()} / 100 m)" if c == "lstm" else "—"
         extra = f", {cr['stuck_recoveries']} stuck" if cr["stuck_recoveries"] else ""
         rows.append(
             (f"crawl {c}",
@@ -682,5 +655,12 @@ def format_table(results: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def _rate_ci(interval: Sequence[float]) -> str:
-    return f"[{100 * interval[0]:.0f}-{100 * interval[1]:.0f} %]"
+def paper_trials_text() -> str:
+    """The paper's trial interval as printed, "[64-95 %]"."""
+    return success_interval_text(PAPER["trials"]["lstm"]["successes"], PAPER["trials"]["lstm"]["n"])
+
+
+def paper_crawl_text() -> str:
+    """The paper's crawl rate as printed, "5.7 [2.5-11.3]" (8 in 140 m)."""
+    crawl = PAPER["crawl"]["lstm"]
+    return collision_rate_text(crawl["collisions"], crawl["distance_m"])

@@ -40,12 +40,7 @@ def _trial(job: tuple[str, Sensing, int, int]) -> tuple[str, int, bool]:
     weights, sensing, seed, index = job
     os.environ.setdefault("MUJOCO_GL", "egl")
     if _WORKER.get("env_key") != sensing.env_key:
-        _WORKER["env"] = T.make_env(
-            camera_rate=sensing.camera_rate,
-            perception=sensing.perception,
-            family="train",
-            lighting=sensing.lighting,
-        )
+        _WORKER["env"] = T.make_env(family="train", **sensing.env_kwargs)
         _WORKER["env_key"] = sensing.env_key
     lstm = load_lstm_cached(weights, _WORKER)
     rec = T.run_trial(

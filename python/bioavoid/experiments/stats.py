@@ -22,7 +22,12 @@ from __future__ import annotations
 import math
 from statistics import NormalDist
 
-__all__ = ["poisson_rate_interval", "wilson_interval"]
+__all__ = [
+    "collision_rate_text",
+    "poisson_rate_interval",
+    "success_interval_text",
+    "wilson_interval",
+]
 
 
 def _check_confidence(confidence: float) -> float:
@@ -115,3 +120,24 @@ def poisson_rate_interval(
     high_count = _bisect_mean(alpha / 2.0, count, upper=True)
     scale = per / float(exposure)
     return low_count * scale, high_count * scale
+
+
+# The printed forms are made from the counts, never from a stored rounded rate or
+# bound: rounding those again to one decimal can go the wrong way (7.852 is stored
+# as 7.85 and would print 7.8; a bound of 14.0486 as 14.05, printing 14.1).
+def success_interval_text(successes: int, n: int) -> str:
+    """``"[64-95 %]"``: the 95 % Wilson interval of ``successes / n`` in whole
+    per cent; ``""`` for no trials."""
+    if n == 0:
+        return ""
+    low, high = wilson_interval(successes, n)
+    return f"[{100 * low:.0f}-{100 * high:.0f} %]"
+
+
+def collision_rate_text(collisions: int, distance_m: float) -> str:
+    """``"62.1 [49.7-76.6]"``: collisions per 100 m with its exact 95 % interval,
+    to one decimal; ``"n/a"`` for no distance."""
+    if not distance_m > 0:
+        return "n/a"
+    low, high = poisson_rate_interval(collisions, distance_m)
+    return f"{100.0 * collisions / distance_m:.1f} [{low:.1f}-{high:.1f}]"

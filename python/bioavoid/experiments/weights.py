@@ -4,11 +4,12 @@ them; ``bioavoid run`` reads them without training)."""
 from __future__ import annotations
 
 import hashlib
+import os
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-__all__ = ["WEIGHTS_NAME", "load_lstm_cached", "weights_path"]
+__all__ = ["WEIGHTS_NAME", "load_lstm_cached", "weights_path", "weights_sha1"]
 
 WEIGHTS_NAME = "lstm_seed000.npz"
 
@@ -42,3 +43,12 @@ def load_lstm_cached(path: str, cache: dict[str, Any]) -> Any:
     if cache.get("lstm_key") != (path, digest):
         cache["lstm"], cache["lstm_key"] = Lstm.load(path), (path, digest)
     return cache["lstm"]
+
+
+def weights_sha1(path: str | os.PathLike[str]) -> str | None:
+    """The SHA-1 of a weights file (which network ran, wherever the file lies), or
+    None if it cannot be read."""
+    try:
+        return hashlib.sha1(Path(path).read_bytes()).hexdigest()
+    except OSError:
+        return None
