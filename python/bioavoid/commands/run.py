@@ -76,17 +76,19 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="PATH",
         help="LSTM weights .npz (default: the shipped weights of --perception: "
         "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness, "
-        "lstm_parallax_seed000.npz for parallax; none is shipped for grey-derotated)",
+        "lstm_parallax_seed000.npz for parallax; none is shipped for grey-derotated and "
+        "grey-zone)",
     )
     p.add_argument(
         "--perception",
-        choices=("grey", "grey-derotated", "nearness", "parallax"),
+        choices=("grey", "grey-derotated", "grey-zone", "nearness", "parallax"),
         default="grey",
         help="what the LGMD sees: grey = seed 000's camera frames (default); "
-        "grey-derotated = the same frames with the camera's rotation removed; nearness = "
+        "grey-derotated = the same frames with the camera's rotation removed; grey-zone = "
+        "the same frames' rows below the floor's 3 m line only; nearness = "
         "a depth-derived nearness image with the camera's rotation removed; parallax = "
         "no LGMD, how much and how near motion parallax (grey frames, gyro, odometry) "
-        "puts things within 1 m in each camera half (all three extensions, not the seed's "
+        "puts things within 1 m in each camera half (all four extensions, not the seed's "
         "perception; see bioavoid.experiments.perception)",
     )
     add_lighting_option(p)

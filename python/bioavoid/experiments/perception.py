@@ -63,24 +63,28 @@ from bioavoid.lgmd import rotation_homography
 from bioavoid.parallax import GRADED_GAIN, NEAR_M, ParallaxNearness, near_weight, range_cue
 
 __all__ = [
+    "CAMERA_HEIGHT_M",
     "CAMERA_MODE",
     "DEFAULT_TEACHER",
     "PERCEPTIONS",
     "SHIPPED_PERCEPTIONS",
     "WEIGHTS",
+    "ZONE_FLOOR_M",
     "DEFAULT_SENSING",
     "BinocularEye",
     "Sensing",
     "check_perception",
     "check_sensor_errors",
     "perception_label",
+    "zone_first_row",
 ]
 
-PERCEPTIONS = ("grey", "grey-derotated", "nearness", "parallax")
+PERCEPTIONS = ("grey", "grey-derotated", "grey-zone", "nearness", "parallax")
 #: The env's camera mode (``HexapodArenaEnv(camera=...)``) per perception.
 CAMERA_MODE = {
     "grey": "grey",
     "grey-derotated": "grey",
+    "grey-zone": "grey",
     "nearness": "nearness",
     "parallax": "grey",
 }
@@ -89,6 +93,7 @@ CAMERA_MODE = {
 WEIGHTS = {
     "grey": "lstm_seed000.npz",
     "grey-derotated": "lstm_grey_derotated_seed000.npz",
+    "grey-zone": "lstm_grey_zone_seed000.npz",
     "nearness": "lstm_nearness_seed000.npz",
     "parallax": "lstm_parallax_seed000.npz",
 }
@@ -100,10 +105,43 @@ SHIPPED_PERCEPTIONS = ("grey", "nearness", "parallax")
 DEFAULT_TEACHER = {
     "grey": "expert",
     "grey-derotated": "reactive",
+    "grey-zone": "expert",
     "nearness": "reactive",
     "parallax": "reactive",
 }
 HEIGHT, WIDTH, OVERLAP = 144, 176, 0.10
+#: ``grey-zone``: the LGMD sees the rows below the floor's line at this distance (m).
+ZONE_FLOOR_M = 3.0
+#: The forward camera's height above the floor while the robot walks (m; the env's
+#: ``info["camera_position"]`` z after ten 5 Hz frames of walking on arena 0: 0.134).
+CAMERA_HEIGHT_M = 0.134
+
+
+def zone_first_row(
+    fovy_deg: float, camera_height_m: float = CAMERA_HEIGHT_M, floor_m: float = ZONE_FLOOR_M
+) -> int:
+    """The first of the HEIGHT image rows that ``grey-zone``'s LGMD sees.
+
+    A level pinhole camera h above a flat floor sees, at a row β below the
+    horizon, the floor at h / tan β or something standing nearer. So the rows
+    below the floor's ``floor_m`` line (β ≥ atan(h / floor_m)) can only see the
+    floor within ``floor_m`` and what stands within it; far clutter (seed 000 §1)
+    cannot reach them. Row centre (HEIGHT − 1) / 2, focal length from ``fovy_deg``.
+    """
+    for name, value in (("fovy_deg", fovy_deg), ("camera_height_m", camera_height_m),
+                        ("floor_m", floor_m)):  # fmt: skip
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name}: must be finite and > 0, got {value}")
+    if fovy_deg >= 180:
+        raise ValueError(f"fovy_deg: must be < 180, got {fovy_deg}")
+    focal_px = (HEIGHT / 2) / math.tan(math.radians(fovy_deg) / 2)
+    row = math.ceil((HEIGHT - 1) / 2 + focal_px * camera_height_m / floor_m)
+    if row > HEIGHT - 8:
+        raise ValueError(
+            f"floor_m: the zone below the {floor_m} m floor line has {HEIGHT - row} rows; "
+            "at least 8 are needed (a farther line)"
+        )
+    return row
 
 
 def perception_label(perception: str) -> str:
@@ -224,6 +262,8 @@ class BinocularEye:
         # Looked up at call time from this module, so a probe can put a drop-in
         # with the same step(frame) here (experiments/range_input_probe.py does).
         self.derotate = perception in ("grey-derotated", "nearness")
+        #: The first image row the LGMD sees (0 but for ``grey-zone``).
+        self.first_row = zone_first_row(self.fovy_deg) if perception == "grey-zone" else 0
         self.lgmd: Any
         #: The parallax perception's nearness estimate (None for the LGMD ones).
         self.parallax: ParallaxNearness | None = None
@@ -236,7 +276,7 @@ class BinocularEye:
         elif self.derotate:
             self.lgmd = DerotatedBinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
         else:
-            self.lgmd = BinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
+            self.lgmd = BinocularLgmd(HEIGHT - self.first_row, WIDTH, params, overlap=OVERLAP)
         self._previous_rotation: np.ndarray | None = None
 
     def reset(self) -> None:
@@ -255,7 +295,7 @@ class BinocularEye:
             left, right = near_weight(nearness, near_m=NEAR_M, overlap=OVERLAP)
             return range_cue(left, gain=GRADED_GAIN), range_cue(right, gain=GRADED_GAIN)
         if not self.derotate:
-            return self.lgmd.step(obs)
+            return self.lgmd.step(obs[self.first_row :] if self.first_row else obs)
         if "camera_rotation" not in info:
             raise ValueError(
                 f"info: the {self.perception} perception needs info['camera_rotation']"

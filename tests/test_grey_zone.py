@@ -1,0 +1,110 @@
+"""The ``grey-zone`` perception: seed 000's grey LGMD on the rows below the floor's
+3 m line (``bioavoid.experiments.perception.zone_first_row``)."""
+
+import math
+
+import bioavoid
+import numpy as np
+import pytest
+from bioavoid import BinocularLgmd, LgmdParams
+from bioavoid.experiments import trials as T
+from bioavoid.experiments.perception import (
+    CAMERA_HEIGHT_M,
+    HEIGHT,
+    WIDTH,
+    ZONE_FLOOR_M,
+    BinocularEye,
+    zone_first_row,
+)
+
+
+def test_zone_first_row_is_the_first_row_below_the_floor_line():
+    # fovy 67°: focal 72 / tan(33.5°) = 108.8 px; 108.8 · 0.134 / 3 = 4.86 px below 71.5.
+    assert zone_first_row(67.0) == 77
+    assert zone_first_row(67.0, CAMERA_HEIGHT_M, ZONE_FLOOR_M) == 77
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        fovy, h, floor = rng.uniform(30, 120), rng.uniform(0.05, 0.5), rng.uniform(1.0, 10.0)
+        focal = (HEIGHT / 2) / math.tan(math.radians(fovy) / 2)
+        try:
+            row = zone_first_row(fovy, h, floor)
+        except ValueError:
+            assert (HEIGHT - 1) / 2 + focal * h / floor > HEIGHT - 8
+            continue
+        # Row r's centre is (r − 71.5) px below the horizon: at or below the floor
+        # line's depression atan(h / floor); the row above it is not.
+        line = math.atan(h / floor)
+        assert math.atan((row - (HEIGHT - 1) / 2) / focal) >= line - 1e-12
+        assert math.atan((row - 1 - (HEIGHT - 1) / 2) / focal) < line
+    # A farther line gives a zone reaching higher up the frame.
+    assert zone_first_row(67.0, floor_m=10.0) < zone_first_row(67.0, floor_m=1.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"fovy_deg": float("nan")}, "fovy_deg"),
+        ({"fovy_deg": 0.0}, "fovy_deg"),
+        ({"fovy_deg": 180.0}, "fovy_deg"),
+        ({"fovy_deg": 67.0, "camera_height_m": -0.1}, "camera_height_m"),
+        ({"fovy_deg": 67.0, "camera_height_m": float("inf")}, "camera_height_m"),
+        ({"fovy_deg": 67.0, "floor_m": 0.0}, "floor_m"),
+        ({"fovy_deg": 67.0, "floor_m": 0.2}, "floor_m"),  # zone below the frame
+    ],
+)
+def test_zone_first_row_bad_input_names_the_argument(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        zone_first_row(**kwargs)
+
+
+def test_camera_height_constant_is_the_walking_robots():
+    env = T.make_env()
+    _, info = env.reset(seed=0, options={"arena_seed": 0})
+    heights = []
+    for _ in range(20):
+        _, _, _, _, info = env.step(np.zeros(1, np.float32))
+        heights.append(float(info["camera_position"][2]))
+    env.close()
+    assert abs(np.mean(heights[5:]) - CAMERA_HEIGHT_M) < 0.01
+
+
+def test_grey_zone_eye_is_the_seed_lgmd_on_the_zone_rows():
+    env = T.make_env()
+    obs, info = env.reset(seed=0, options={"arena_seed": 1})
+    zone = BinocularEye("grey-zone", fovy_deg=env.camera_fovy_deg)
+    plain = BinocularEye("grey", fovy_deg=env.camera_fovy_deg)
+    assert zone.first_row == zone_first_row(env.camera_fovy_deg) and plain.first_row == 0
+    reference = BinocularLgmd(HEIGHT - zone.first_row, WIDTH, LgmdParams.cizek2017(), overlap=0.1)
+    got, want, whole = [], [], []
+    for k in range(12):
+        got.append(zone.step(obs, info))
+        want.append(reference.step(np.ascontiguousarray(obs[zone.first_row :])))
+        whole.append(plain.step(obs, info))
+        obs, _, _, _, info = env.step(np.array([0.5 if k > 4 else 0.0], np.float32))
+    env.close()
+    np.testing.assert_array_equal(np.array(got), np.array(want))
+    assert not np.allclose(np.array(got)[1:], np.array(whole)[1:])
+    # What the far background does to the whole frame cannot reach the zone: a
+    # change confined to the rows above it leaves the zone's LGMD unmoved.
+    eye_a = BinocularEye("grey-zone")
+    eye_b = BinocularEye("grey-zone")
+    rng = np.random.default_rng(1)
+    for _ in range(4):
+        frame = rng.integers(0, 256, (HEIGHT, WIDTH), dtype=np.uint8)
+        other = frame.copy()
+        other[: eye_a.first_row] = rng.integers(0, 256, (eye_a.first_row, WIDTH), dtype=np.uint8)
+        assert eye_a.step(frame, {}) == eye_b.step(other, {})
+
+
+def test_grey_zone_reaches_the_trials():
+    lstm = bioavoid.Lstm(2, 16, 1)
+    env = T.make_env()
+    brain = T._Brain("direct", lstm, env, "grey-zone")
+    assert brain.lgmd.first_row == 77
+    cols = [T.FRAME_KEYS.index("u_left"), T.FRAME_KEYS.index("u_right")]
+    plain = T.run_trial(env, "direct", lstm, seed=0, index=0, path_m=0.3)["frames"][:, cols]
+    zone = T.run_trial(env, "direct", lstm, seed=0, index=0, path_m=0.3,
+                       perception="grey-zone")["frames"][:, cols]  # fmt: skip
+    env.close()
+    n = min(len(plain), len(zone))
+    assert zone.max() > 0.5 and not np.allclose(plain[:n], zone[:n])
