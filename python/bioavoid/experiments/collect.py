@@ -24,7 +24,6 @@ expert have no randomness) and independent of ``workers``.
 from __future__ import annotations
 
 import math
-import multiprocessing as mp
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -313,11 +312,11 @@ def collect(
                 out[k] = tr
                 bar.update(len(tr))
         else:
-            ctx = mp.get_context("spawn")
-            with ctx.Pool(min(workers, len(jobs))) as pool:
-                for k, tr in pool.imap_unordered(_job, jobs):
-                    out[k] = tr
-                    bar.update(len(tr))
+            from bioavoid.experiments.parallel import imap_unordered
+
+            for k, tr in imap_unordered(_job, jobs, workers, warn=bar.write):
+                out[k] = tr
+                bar.update(len(tr))
     finally:
         bar.close()
     return [out[k] for k in range(len(jobs))]

@@ -25,7 +25,6 @@ from __future__ import annotations
 import csv
 import json
 import math
-import multiprocessing as mp
 import os
 import time
 from collections.abc import Callable, Sequence
@@ -283,15 +282,26 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
 
 
 # -- parent side -----------------------------------------------------------------
-def _execute(jobs: list[Job], workers: int, progress: bool) -> tuple[list[dict[str, Any]], float]:
+def _execute(
+    jobs: Sequence[Any],
+    workers: int,
+    progress: bool,
+    job_fn: Callable[[Any], dict[str, Any]] = run_job,
+) -> tuple[list[dict[str, Any]], float, int]:
+    """Run ``job_fn`` on every job over ``workers`` processes: (records in
+    completion order, wall seconds, pools replaced after a worker process died;
+    :func:`bioavoid.experiments.parallel.imap_unordered`)."""
     from tqdm import tqdm
+
+    from bioavoid.experiments.parallel import imap_unordered
 
     t0 = time.perf_counter()
     results: list[dict[str, Any]] = []
+    counter = {"restarts": 0}
     bar = tqdm(total=len(jobs), desc="bioavoid run", unit="job", disable=not progress)
     if workers <= 1 or len(jobs) <= 1:
         for job in jobs:
-            results.append(run_job(job))
+            results.append(job_fn(job))
             bar.update()
     else:
         os.environ.setdefault("MUJOCO_GL", "egl")
@@ -299,13 +309,14 @@ def _execute(jobs: list[Job], workers: int, progress: bool) -> tuple[list[dict[s
         # default thread pool per process oversubscribes them (measured: 7 → 5 ms per
         # 176×144 frame on a loaded 2-core machine).
         os.environ.setdefault("LP_NUM_THREADS", "1")
-        ctx = mp.get_context("spawn")
-        with ctx.Pool(min(workers, len(jobs)), initializer=_init_worker) as pool:
-            for rec in pool.imap_unordered(run_job, jobs):
-                results.append(rec)
-                bar.update()
+        for rec in imap_unordered(
+            job_fn, jobs, workers, initializer=_init_worker, counter=counter,
+            warn=lambda m: bar.write(f"bioavoid run: {m}"),
+        ):  # fmt: skip
+            results.append(rec)
+            bar.update()
     bar.close()
-    return results, time.perf_counter() - t0
+    return results, time.perf_counter() - t0, counter["restarts"]
 
 
 def _frame_dt(recs: list[dict[str, Any]]) -> float | None:
@@ -436,7 +447,7 @@ def run_experiment(
         video=video_path,
         sensing=sensing,
     )
-    recs, wall = _execute(jobs, workers, progress)
+    recs, wall, restarts = _execute(jobs, workers, progress)
     planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
     next_segment = {c: planned for c in crawl_controllers}
     budget = {c: math.ceil(planned * CRAWL_TOPUP_SHARE) for c in crawl_controllers}
@@ -459,9 +470,10 @@ def run_experiment(
         )
         if not extra:
             break
-        more, more_wall = _execute(extra, workers, progress)
+        more, more_wall, more_restarts = _execute(extra, workers, progress)
         recs += more
         wall += more_wall
+        restarts += more_restarts
     trial_recs = [r for r in recs if r["kind"] == "trial"]
     crawl_recs = [r for r in recs if r["kind"] == "crawl"]
     sim = sum(r["sim_time_s"] for r in recs)
@@ -506,6 +518,8 @@ def run_experiment(
             "simulated_s": round(sim, 1),
             "worker_busy_s": round(busy, 1),
             "real_time_factor_per_core": round(sim / busy, 2) if busy > 0 else None,
+            # Pools replaced after a worker process died (their unfinished jobs rerun).
+            "worker_restarts": restarts,
         },
         "files": {},
     }

@@ -12,11 +12,11 @@ evaluation arenas stay unseen until ``bioavoid run``.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
 from collections.abc import Sequence
 from typing import Any
 
+from bioavoid.experiments.parallel import imap_unordered
 from bioavoid.experiments.perception import Sensing
 
 __all__ = ["closed_loop_successes", "selection_seed"]
@@ -84,10 +84,9 @@ def closed_loop_successes(
                 wins[w] += ok
                 bar.update()
         else:
-            with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
-                for w, _, ok in pool.imap_unordered(_trial, jobs):
-                    wins[w] += ok
-                    bar.update()
+            for w, _, ok in imap_unordered(_trial, jobs, workers, warn=bar.write):
+                wins[w] += ok
+                bar.update()
     finally:
         bar.close()
     return [wins[w] for w in paths]

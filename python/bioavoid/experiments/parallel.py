@@ -1,0 +1,84 @@
+"""Jobs over local worker processes that survive a worker's death.
+
+``multiprocessing.Pool.imap_unordered`` waits forever for the job of a worker
+that died in native code (a segfault): the pool replaces the process but the
+job's result never comes. :func:`imap_unordered` runs the jobs on a
+``concurrent.futures.ProcessPoolExecutor`` instead, which breaks when a worker
+dies; the jobs that had not finished then run again in a new pool, at most
+``restarts`` times, and after that a RuntimeError says so. The experiments' jobs
+are deterministic, so a rerun job gives what it would have given.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from typing import TypeVar
+
+__all__ = ["POOL_RESTARTS", "imap_unordered"]
+
+J = TypeVar("J")
+R = TypeVar("R")
+
+#: How many times a pool whose worker died is replaced.
+POOL_RESTARTS = 2
+
+
+def _warn(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def imap_unordered(
+    fn: Callable[[J], R],
+    jobs: Sequence[J],
+    workers: int,
+    *,
+    initializer: Callable[[], None] | None = None,
+    restarts: int = POOL_RESTARTS,
+    counter: dict[str, int] | None = None,
+    warn: Callable[[str], None] = _warn,
+) -> Iterator[R]:
+    """Yield ``fn(job)`` for every job, in completion order, from ``workers``
+    spawned processes (each runs ``initializer`` first).
+
+    When a worker dies, the unfinished jobs run again in a new pool (up to
+    ``restarts`` times; ``warn`` is told each time and ``counter["restarts"]``
+    counts them). Exceptions raised by ``fn`` propagate as they are.
+    """
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    if workers < 1:
+        raise ValueError(f"workers: must be >= 1, got {workers}")
+    if restarts < 0:
+        raise ValueError(f"restarts: must be >= 0, got {restarts}")
+    ctx = mp.get_context("spawn")
+    pending = list(range(len(jobs)))
+    done = 0
+    while pending:
+        finished: set[int] = set()
+        try:
+            with ProcessPoolExecutor(
+                min(workers, len(pending)), mp_context=ctx, initializer=initializer
+            ) as pool:
+                futures = {pool.submit(fn, jobs[i]): i for i in pending}
+                for future in as_completed(futures):
+                    result = future.result()
+                    finished.add(futures[future])
+                    yield result
+        except BrokenProcessPool:
+            left = len(pending) - len(finished)
+            if done >= restarts:
+                raise RuntimeError(
+                    f"a worker process died {done + 1} times (the pool was replaced "
+                    f"{done} times); {left} of {len(jobs)} jobs unfinished"
+                ) from None
+            done += 1
+            if counter is not None:
+                counter["restarts"] = done
+            warn(
+                f"a worker process died; rerunning the {left} unfinished jobs in a new "
+                f"pool (restart {done} of {restarts})"
+            )
+        pending = [i for i in pending if i not in finished]
