@@ -1,4 +1,4 @@
-"""What the seed 000 controllers see: the binocular LGMD on one of three perceptions,
+"""What the seed 000 controllers see: the binocular LGMD on one of four perceptions,
 or a range cue from the grey camera's motion parallax.
 
 - ``grey`` (the default, seed 000 §3.2, §4): the forward camera's grey frame into
@@ -10,6 +10,16 @@ or a range cue from the grey camera's motion parallax.
   weights (measured in ``sims/README.md``, "Room lamps and the derotated grey
   LGMD": 2/20 trials, under the headlight or room lamps, with the guide that
   gives the nearness weights).
+- ``grey-zone`` (an extension): the grey frame's rows below the floor's
+  :data:`ZONE_FLOOR_M` = 3 m line (:func:`zone_first_row`: rows 77–143 for the
+  67° vertical field and the camera's 0.134 m height) into the plain binocular
+  LGMD. With a level camera over a flat floor those rows can only see the floor
+  within 3 m and what stands within it, so far clutter (seed 000 §1) cannot
+  excite the LGMD; a camera-only "danger zone" in the sense of seed 000's [9].
+  No shipped weights. Offline it is the first grey variant whose outputs tell
+  the side of a near obstacle as well as the working perceptions' do, but closed
+  loop it passes 1/20 with either teacher (``sims/README.md``, "The grey LGMD
+  on the rows that can only see what is near").
 - ``nearness`` (an extension, not seed 000's perception): the same camera's
   nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
   floor removed; walls, ceiling and furniture stay) into
