@@ -56,9 +56,9 @@ def test_a_dead_worker_reruns_the_unfinished_jobs(tmp_path):
 
 def test_a_worker_that_keeps_dying_is_an_error_not_a_hang(tmp_path):
     jobs = [(k, str(tmp_path)) for k in range(4)]
-    with pytest.raises(RuntimeError, match="died 3 times"):
+    with pytest.raises(RuntimeError, match="pool 3 of 3"):
         list(imap_unordered(_crash_always, jobs, 2, restarts=2, warn=lambda m: None))
-    with pytest.raises(RuntimeError, match="died 1 times"):
+    with pytest.raises(RuntimeError, match="pool 1 of 1"):
         list(imap_unordered(_crash_always, jobs, 2, restarts=0, warn=lambda m: None))
 
 

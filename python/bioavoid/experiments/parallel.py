@@ -58,21 +58,21 @@ def imap_unordered(
     done = 0
     while pending:
         finished: set[int] = set()
+        pool = ProcessPoolExecutor(
+            min(workers, len(pending)), mp_context=ctx, initializer=initializer
+        )
         try:
-            with ProcessPoolExecutor(
-                min(workers, len(pending)), mp_context=ctx, initializer=initializer
-            ) as pool:
-                futures = {pool.submit(fn, jobs[i]): i for i in pending}
-                for future in as_completed(futures):
-                    result = future.result()
-                    finished.add(futures[future])
-                    yield result
+            futures = {pool.submit(fn, jobs[i]): i for i in pending}
+            for future in as_completed(futures):
+                result = future.result()
+                finished.add(futures[future])
+                yield result
         except BrokenProcessPool:
             left = len(pending) - len(finished)
             if done >= restarts:
                 raise RuntimeError(
-                    f"a worker process died {done + 1} times (the pool was replaced "
-                    f"{done} times); {left} of {len(jobs)} jobs unfinished"
+                    f"a worker process died in pool {done + 1} of {restarts + 1} (no restart "
+                    f"left); {left} of {len(jobs)} jobs unfinished"
                 ) from None
             done += 1
             if counter is not None:
@@ -81,4 +81,8 @@ def imap_unordered(
                 f"a worker process died; rerunning the {left} unfinished jobs in a new "
                 f"pool (restart {done} of {restarts})"
             )
+        finally:
+            # As multiprocessing.Pool's exit: do not wait for jobs nobody will read
+            # (a job's exception, Ctrl-C, or the caller leaving the loop).
+            pool.shutdown(wait=False, cancel_futures=True)
         pending = [i for i in pending if i not in finished]
