@@ -1,13 +1,13 @@
 """Probe: the grey LGMD on the image rows that can only see what is near.
 
-Why: with a level camera h ≈ 0.17 m above a flat floor, a pixel β below the
-horizon sees the floor at h / tan β, or something nearer standing on it. So the
-rows below the floor's 1 m line see only the floor within 1 m and the obstacles
-within 1 m, without a depth sensor: a geometric near mask, from the camera's
-height alone. The far clutter that seed 000 §1 blames never reaches those rows.
-(The oracle near mask of ``sims/README.md``, "The grey LGMD counting only what is
-near", took its pixels from the depth render; this one is camera-only, and keeps
-the near floor.)
+Why: with a level camera h above a flat floor (0.134 m while walking, measured
+here), a pixel β below the horizon sees the floor at h / tan β, or something
+nearer standing on it. So the rows below the floor's 1 m line see only the floor
+within 1 m and the obstacles within 1 m, without a depth sensor: a geometric
+near mask, from the camera's height alone. The far clutter that seed 000 §1
+blames never reaches those rows. (The oracle near mask of ``sims/README.md``,
+"The grey LGMD counting only what is near", took its pixels from the depth
+render; this one is camera-only, and keeps the near floor.)
 
 Same walks (the expert on training arenas 0–5, 5 Hz), read-outs and scores as
 ``lgmd_blur_probe.py``; the seed's binocular LGMD (cizek2017, 10 % overlap) runs
@@ -21,8 +21,8 @@ grey-derotated``) on the same rows, the rotation homography moved to the zone's
 rows (a previous-frame point above the zone counts as unseen, as one outside the
 frame does).
 
-Measured values are in ``sims/README.md`` ("A camera pitched down, and the Yue &
-Rind (2006) LGMD").
+Measured values are in ``sims/README.md`` ("The grey LGMD on the rows that can
+only see what is near").
 """
 
 import math

@@ -18,7 +18,7 @@ scale and the shared ridge penalty is not scale-free. Exploratory (not a test;
 
     MUJOCO_GL=egl python experiments/lgmd_model_probe.py
 
-Measured values are in ``sims/README.md`` ("The Yue & Rind (2006) LGMD on the walks").
+Measured values are in ``sims/README.md`` ("A camera pitched down, and the Yue & Rind (2006) LGMD").
 """
 
 import multiprocessing as mp

@@ -1,7 +1,7 @@
 """Probe: does pitching the forward camera down make the grey LGMD see the obstacles?
 
-Why: the env's forward camera is level, about 0.17 m above the floor, so the upper
-half of every frame is far background (room walls, shelves, posters, the furniture
+Why: the env's forward camera is level, 0.134 m above the floor while walking,
+so the upper half of every frame is far background (room walls, shelves, posters, the furniture
 ring 2–3 m away). The gait shakes those edges and the robot's turning sweeps them,
 whatever their depth (seed 000 §1: the LGMD output "is heavily influenced by a lot
 of stimuli from the distinctive edges in a far distance"). A camera pitched down
@@ -12,7 +12,7 @@ The expert walks training arenas 0–5 exactly as in ``lgmd_blur_probe.py`` (sam
 walk, read-outs and scores, imported from it), with the forward camera turned
 PITCH degrees down about its horizontal image axis (0: the env as shipped); the
 seed's binocular LGMD (cizek2017, 10 % overlap) runs on the frames. Exploratory
-(not a test; ≈ 3 min per pitch on 2 cores)::
+(not a test; ≈ 4 min per pitch on 2 cores)::
 
     MUJOCO_GL=egl python experiments/lgmd_pitch_probe.py [PITCH_DEG ...]
 

@@ -13,7 +13,7 @@ it is a fair screen; if it does not, the probes' verdicts need another reading.
 
 The eyes run online during the walk, which they do not steer (the expert does),
 so the grey and the nearness walks are the same trajectory (checked: the
-expert's e must be identical). Exploratory (not a test; ≈ 12 min on 2 cores)::
+expert's e must be identical). Exploratory (not a test; ≈ 10 min on 2 cores)::
 
     MUJOCO_GL=egl python experiments/probe_calibration.py
 

@@ -16,9 +16,10 @@ or a range cue from the grey camera's motion parallax.
   LGMD. With a level camera over a flat floor those rows can only see the floor
   within 3 m and what stands within it, so far clutter (seed 000 §1) cannot
   excite the LGMD; a camera-only "danger zone" in the sense of seed 000's [9].
-  No shipped weights. Offline it is the first grey variant whose outputs tell
-  the side of a near obstacle as well as the working perceptions' do, but closed
-  loop it passes 1/20 with either teacher (``sims/README.md``, "The grey LGMD
+  No shipped weights. Offline its outputs tell the side of a near obstacle
+  nearly as well as the working perceptions' do (the first screened grey variant
+  to meet the probes' condition), but closed loop it passes 1/20 at seed 0 with
+  either training command and 3/20 at seed 1 (``sims/README.md``, "The grey LGMD
   on the rows that can only see what is near").
 - ``nearness`` (an extension, not seed 000's perception): the same camera's
   nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
