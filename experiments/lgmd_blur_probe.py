@@ -40,15 +40,20 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import lgmd_information_probe as info  # noqa: E402
 
 
-def walk(arena: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
+def walk(
+    arena: int, before_reset=None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
     """The information probe's expert walk, keeping the frames (and the camera's
-    rotations and vertical field) instead of u."""
+    rotations and vertical field) instead of u. ``before_reset(env)``, if given,
+    may change the model first (``lgmd_pitch_probe.py`` pitches the camera)."""
     from bioavoid.envs.hexapod import HexapodArenaEnv
     from bioavoid.experiments.expert import Expert
 
     env = HexapodArenaEnv(
         family="train", arena_seed=arena, camera_rate=info.RATE, max_episode_steps=10**6
     )
+    if before_reset is not None:
+        before_reset(env)  # reset keeps the model (same arena)
     obs, step_info = env.reset(seed=0)
     expert = Expert(side_bias=1.0)
     expert.reset()

@@ -8,8 +8,8 @@ of stimuli from the distinctive edges in a far distance"). A camera pitched down
 gives more of the frame to the near floor (plain) and to the near obstacles' bodies,
 less to the far clutter. Seed 000 §4 does not state the C920's pitch.
 
-The expert walks training arenas 0–5 exactly as in ``lgmd_blur_probe.py`` (same
-walk, read-outs and scores, imported from it), with the forward camera turned
+The expert walks training arenas 0–5 exactly as in ``lgmd_blur_probe.py`` (its
+walk, read-outs and scores), with the forward camera turned
 PITCH degrees down about its horizontal image axis (0: the env as shipped); the
 seed's binocular LGMD (cizek2017, 10 % overlap) runs on the frames. Exploratory
 (not a test; ≈ 4 min per pitch on 2 cores)::
@@ -19,6 +19,7 @@ seed's binocular LGMD (cizek2017, 10 % overlap) runs on the frames. Exploratory
 Measured values are in ``sims/README.md`` ("A camera pitched down").
 """
 
+import functools
 import multiprocessing as mp
 import os
 import sys
@@ -46,32 +47,6 @@ def pitch_camera_down(env, pitch_deg: float) -> None:
     env.model.cam_quat[cam] = pitched
 
 
-def walk(arena: int, pitch_deg: float):
-    """``lgmd_blur_probe.walk`` with the camera pitched (the env is built the same way)."""
-    from bioavoid.envs.hexapod import HexapodArenaEnv
-    from bioavoid.experiments.expert import Expert
-
-    env = HexapodArenaEnv(
-        family="train", arena_seed=arena, camera_rate=info.RATE, max_episode_steps=10**6
-    )
-    pitch_camera_down(env, pitch_deg)  # before reset, which keeps the model (same arena)
-    obs, step_info = env.reset(seed=0)
-    expert = Expert(side_bias=1.0)
-    expert.reset()
-    scans = info.record_scans(expert)
-    frames, rotations, e = [], [], []
-    for _ in range(info.FRAMES):
-        frames.append(obs.copy())
-        rotations.append(step_info["camera_rotation"])
-        e.append(expert.step(env))
-        obs, _, terminated, _, step_info = env.step(np.array([expert.steering(e[-1])], np.float32))
-        if terminated:
-            break
-    env.close()
-    return (np.array(frames), np.array(e), np.array(scans), np.degrees(expert.angles),
-            np.array(rotations), env.camera_fovy_deg)  # fmt: skip
-
-
 if __name__ == "__main__":
     os.environ.setdefault("MUJOCO_GL", "egl")
     with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
@@ -82,7 +57,8 @@ if __name__ == "__main__":
             "sat_turning sat_straight"
         )
         for pitch in PITCHES:
-            runs = pool.starmap(walk, [(a, pitch) for a in info.ARENAS])
+            pitch_it = functools.partial(pitch_camera_down, pitch_deg=pitch)
+            runs = pool.starmap(blur.walk, [(a, pitch_it) for a in info.ARENAS])
             us = pool.starmap(blur.lgmd_outputs, [(r[0], r[4], r[5], 0.0) for r in runs])
             s = blur.scores(runs, us)
             print(
