@@ -44,6 +44,8 @@ def test_zone_first_row_is_the_first_row_below_the_floor_line():
     ("kwargs", "name"),
     [
         ({"fovy_deg": float("nan")}, "fovy_deg"),
+        ({"fovy_deg": "67"}, "fovy_deg"),
+        ({"fovy_deg": 67.0, "floor_m": None}, "floor_m"),
         ({"fovy_deg": 0.0}, "fovy_deg"),
         ({"fovy_deg": 180.0}, "fovy_deg"),
         ({"fovy_deg": 67.0, "camera_height_m": -0.1}, "camera_height_m"),

@@ -141,6 +141,8 @@ def zone_first_row(
     """
     for name, value in (("fovy_deg", fovy_deg), ("camera_height_m", camera_height_m),
                         ("floor_m", floor_m)):  # fmt: skip
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ValueError(f"{name}: expected a number, got {value!r}")
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"{name}: must be finite and > 0, got {value}")
     if fovy_deg >= 180:
