@@ -19,10 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from bioavoid.experiments.stats import (
+    collision_rate_fields,
     collision_rate_text,
-    poisson_rate_interval,
+    success_interval_fields,
     success_interval_text,
-    wilson_interval,
 )
 
 __all__ = ["SAME_SETTINGS", "format_pooled", "load_report", "pool_reports"]
@@ -164,17 +164,13 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
             if kind == "trials":
                 n = sum(row["n"] for row in rows)
                 k = sum(row["successes"] for row in rows)
-                ci = [round(x, 3) for x in wilson_interval(k, n)] if n else None
-                out["trials"][c] = {"n": n, "successes": k, "success_rate_ci95": ci,
+                out["trials"][c] = {"n": n, "successes": k,
+                                    "success_rate_ci95": success_interval_fields(k, n),
                                     "per_report": rows}  # fmt: skip
             else:
                 dist = math.fsum(row["distance_m"] for row in rows)
                 coll = sum(row["collisions"] for row in rows)
-                rate = round(100.0 * coll / dist, 2) if dist > 0 else None
-                ci = [round(x, 2) for x in poisson_rate_interval(coll, dist)] if dist > 0 else None
-                out["crawl"][c] = {"distance_m": round(dist, 2), "collisions": coll,
-                                   "collisions_per_100m": rate, "collisions_per_100m_ci95": ci,
-                                   "per_report": rows}  # fmt: skip
+                out["crawl"][c] = {**collision_rate_fields(coll, dist), "per_report": rows}
     return out
 
 

@@ -37,10 +37,10 @@ import numpy as np
 from bioavoid.experiments import camera_rate_or_default
 from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception_label
 from bioavoid.experiments.stats import (
+    collision_rate_fields,
     collision_rate_text,
-    poisson_rate_interval,
+    success_interval_fields,
     success_interval_text,
-    wilson_interval,
 )
 from bioavoid.experiments.weights import weights_sha1
 
@@ -57,15 +57,11 @@ __all__ = [
 ]
 
 
-def _rounded(interval: tuple[float, float], digits: int = 3) -> list[float]:
-    return [round(interval[0], digits), round(interval[1], digits)]
-
-
 #: Seed 000 §4.2's figures for the real robot, with 95 % intervals computed as for this run's
 #: (Wilson for the trials, exact Poisson for the crawl; :mod:`bioavoid.experiments.stats`).
 PAPER = {
     "trials": {
-        "lstm": {"n": 20, "successes": 17, "success_rate_ci95": _rounded(wilson_interval(17, 20))},
+        "lstm": {"n": 20, "successes": 17, "success_rate_ci95": success_interval_fields(17, 20)},
         "direct": "unable to operate (no count)",
     },
     "crawl": {
@@ -74,7 +70,7 @@ PAPER = {
             "collisions": 8,
             "collisions_per_100m": 5.7,
             # "≈ 140 m" in the paper; the interval takes it as 140 m.
-            "collisions_per_100m_ci95": _rounded(poisson_rate_interval(8, 140.0), 2),
+            "collisions_per_100m_ci95": collision_rate_fields(8, 140.0)["collisions_per_100m_ci95"],
         }
     },
 }
@@ -339,7 +335,7 @@ def _summarise_trials(recs: list[dict[str, Any]]) -> dict[str, Any]:
     return {
         "n": len(recs),
         "successes": successes,
-        "success_rate_ci95": _rounded(wilson_interval(successes, len(recs))) if recs else None,
+        "success_rate_ci95": success_interval_fields(successes, len(recs)),
         "outcomes": outcomes,
         "by_target": dict(sorted(by_target.items())),
         "mean_path_m": float(np.mean([r["path_m"] for r in recs])) if recs else 0.0,
@@ -363,12 +359,7 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
     dist = float(sum(r["distance_m"] for r in recs))
     coll = int(sum(r["collisions"] for r in recs))
     return {
-        "distance_m": round(dist, 2),
-        "collisions": coll,
-        "collisions_per_100m": round(100.0 * coll / dist, 2) if dist > 0 else None,
-        "collisions_per_100m_ci95": _rounded(poisson_rate_interval(coll, dist), 2)
-        if dist > 0
-        else None,
+        **collision_rate_fields(coll, dist),
         "stuck_recoveries": int(sum(r["stuck"] for r in recs)),
         "fallen": int(sum(r["fallen"] for r in recs)),
         "sim_time_s": round(float(sum(r["sim_time_s"] for r in recs)), 1),

@@ -21,10 +21,13 @@ from __future__ import annotations
 
 import math
 from statistics import NormalDist
+from typing import Any
 
 __all__ = [
+    "collision_rate_fields",
     "collision_rate_text",
     "poisson_rate_interval",
+    "success_interval_fields",
     "success_interval_text",
     "wilson_interval",
 ]
@@ -120,6 +123,32 @@ def poisson_rate_interval(
     high_count = _bisect_mean(alpha / 2.0, count, upper=True)
     scale = per / float(exposure)
     return low_count * scale, high_count * scale
+
+
+# The stored forms (results.json, pooled JSON): rounded once, from the counts.
+def success_interval_fields(successes: int, n: int) -> list[float] | None:
+    """The 95 % Wilson interval of ``successes / n`` as stored, to 3 decimals;
+    None for no trials."""
+    if n == 0:
+        return None
+    low, high = wilson_interval(successes, n)
+    return [round(low, 3), round(high, 3)]
+
+
+def collision_rate_fields(collisions: int, distance_m: float) -> dict[str, Any]:
+    """A crawl's ``distance_m``, ``collisions``, ``collisions_per_100m`` and its
+    exact 95 % interval ``collisions_per_100m_ci95`` as stored (2 decimals; the
+    rate and interval None for no distance)."""
+    walked = distance_m > 0
+    interval = poisson_rate_interval(collisions, distance_m) if walked else None
+    return {
+        "distance_m": round(distance_m, 2),
+        "collisions": collisions,
+        "collisions_per_100m": round(100.0 * collisions / distance_m, 2) if walked else None,
+        "collisions_per_100m_ci95": [round(interval[0], 2), round(interval[1], 2)]
+        if interval
+        else None,
+    }
 
 
 # The printed forms are made from the counts, never from a stored rounded rate or
