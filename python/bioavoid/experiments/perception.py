@@ -308,7 +308,7 @@ class BinocularEye:
             left, right = near_weight(nearness, near_m=NEAR_M, overlap=OVERLAP)
             return range_cue(left, gain=GRADED_GAIN), range_cue(right, gain=GRADED_GAIN)
         if not self.derotate:
-            return self.lgmd.step(obs[self.first_row :] if self.first_row else obs)
+            return self.lgmd.step(obs[self.first_row :])
         if "camera_rotation" not in info:
             raise ValueError(
                 f"info: the {self.perception} perception needs info['camera_rotation']"
