@@ -110,3 +110,54 @@ def test_grey_zone_reaches_the_trials():
     env.close()
     n = min(len(plain), len(zone))
     assert zone.max() > 0.5 and not np.allclose(plain[:n], zone[:n])
+
+
+def test_grey_zone_derotated_eye_is_the_derotated_lgmd_on_the_zone_rows():
+    from bioavoid import DerotatedBinocularLgmd
+    from bioavoid.lgmd import rotation_homography
+
+    env = T.make_env()
+    obs, info = env.reset(seed=0, options={"arena_seed": 2})
+    fovy = env.camera_fovy_deg
+    eye = BinocularEye("grey-zone-derotated", fovy_deg=fovy)
+    row = eye.first_row
+    assert row == zone_first_row(fovy) and eye.derotate
+    reference = DerotatedBinocularLgmd(HEIGHT - row, WIDTH, LgmdParams.cizek2017(), overlap=0.1)
+    rotations, got, want = [], [], []
+    previous = None
+    for k in range(12):
+        rotation = np.asarray(info["camera_rotation"], dtype=np.float64)
+        got.append(eye.step(obs, info))
+        h = None
+        if previous is not None:
+            full = rotation_homography(
+                rotation, previous, fovy_deg=fovy, height=HEIGHT, width=WIDTH
+            )
+            # A zone pixel (x, y) is the whole frame's (x, y + row).
+            to_full = np.array([[1.0, 0, 0], [0, 1, row], [0, 0, 1]])
+            h = np.linalg.inv(to_full) @ full @ to_full
+            # The same point, mapped in either frame's rows, lands on the same place.
+            p = np.array([40.0, 30.0, 1.0])
+            zone_p, full_p = h @ p, full @ (p + [0, row, 0])
+            np.testing.assert_allclose(zone_p[:2] / zone_p[2] + [0, row], full_p[:2] / full_p[2])
+        want.append(reference.step(np.ascontiguousarray(obs[row:]), h))
+        rotations.append(info)
+        previous = rotation
+        obs, _, _, _, info = env.step(np.array([0.8 if k > 3 else 0.0], np.float32))
+    env.close()
+    np.testing.assert_array_equal(np.array(got), np.array(want))
+    # The rows above the zone still cannot reach it, even through the warp.
+    eye_a = BinocularEye("grey-zone-derotated", fovy_deg=fovy)
+    eye_b = BinocularEye("grey-zone-derotated", fovy_deg=fovy)
+    rng = np.random.default_rng(2)
+    for frame_info in rotations[3:9]:
+        frame = rng.integers(0, 256, (HEIGHT, WIDTH), dtype=np.uint8)
+        other = frame.copy()
+        other[:row] = rng.integers(0, 256, (row, WIDTH), dtype=np.uint8)
+        assert eye_a.step(frame, frame_info) == eye_b.step(other, frame_info)
+
+
+def test_grey_zone_derotated_needs_the_camera_rotation():
+    eye = BinocularEye("grey-zone-derotated")
+    with pytest.raises(ValueError, match="camera_rotation"):
+        eye.step(np.zeros((HEIGHT, WIDTH), np.uint8), {})

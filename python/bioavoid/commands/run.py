@@ -76,19 +76,27 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         metavar="PATH",
         help="LSTM weights .npz (default: the shipped weights of --perception: "
         "lstm_seed000.npz for grey, lstm_nearness_seed000.npz for nearness, "
-        "lstm_parallax_seed000.npz for parallax; none is shipped for grey-derotated and "
-        "grey-zone)",
+        "lstm_parallax_seed000.npz for parallax; none is shipped for grey-derotated, "
+        "grey-zone and grey-zone-derotated)",
     )
     p.add_argument(
         "--perception",
-        choices=("grey", "grey-derotated", "grey-zone", "nearness", "parallax"),
+        choices=(
+            "grey",
+            "grey-derotated",
+            "grey-zone",
+            "grey-zone-derotated",
+            "nearness",
+            "parallax",
+        ),
         default="grey",
         help="what the LGMD sees: grey = seed 000's camera frames (default); "
         "grey-derotated = the same frames with the camera's rotation removed; grey-zone = "
-        "the same frames' rows below the floor's 3 m line only; nearness = "
+        "the same frames' rows below the floor's 3 m line only; grey-zone-derotated = "
+        "those rows with the camera's rotation removed; nearness = "
         "a depth-derived nearness image with the camera's rotation removed; parallax = "
         "no LGMD, how much and how near motion parallax (grey frames, gyro, odometry) "
-        "puts things within 1 m in each camera half (all four extensions, not the seed's "
+        "puts things within 1 m in each camera half (all five extensions, not the seed's "
         "perception; see bioavoid.experiments.perception)",
     )
     add_lighting_option(p)

@@ -108,15 +108,24 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "DIR/lstm_nearness_seed000.npz with --perception nearness, "
         "DIR/lstm_grey_derotated_seed000.npz with grey-derotated, "
         "DIR/lstm_grey_zone_seed000.npz with grey-zone, "
+        "DIR/lstm_grey_zone_derotated_seed000.npz with grey-zone-derotated, "
         "DIR/lstm_parallax_seed000.npz with parallax)",
     )
     h.add_argument(
         "--perception",
-        choices=("grey", "grey-derotated", "grey-zone", "nearness", "parallax"),
+        choices=(
+            "grey",
+            "grey-derotated",
+            "grey-zone",
+            "grey-zone-derotated",
+            "nearness",
+            "parallax",
+        ),
         default="grey",
         help="what the LGMD sees: grey = seed 000's camera frames (default); "
         "grey-derotated = the same frames with the camera's rotation removed; grey-zone = "
-        "the same frames' rows below the floor's 3 m line only; nearness = "
+        "the same frames' rows below the floor's 3 m line only; grey-zone-derotated = "
+        "those rows with the camera's rotation removed; nearness = "
         "a depth-derived nearness image with the camera's rotation removed; parallax = "
         "no LGMD, how much and how near motion parallax (grey frames, gyro, odometry) "
         "puts things within 1 m in each camera half",
@@ -129,7 +138,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="who guides the walks: expert = the privileged planner (memory, 4 s "
         "lookahead, --expert-side-bias); reactive = ReactiveGuide, which reacts only "
         "to what is in the camera's field (default: expert for grey and grey-zone, "
-        "reactive for grey-derotated, nearness and parallax)",
+        "reactive for grey-derotated, grey-zone-derotated, nearness and parallax)",
     )
     h.add_argument(
         "--fits",

@@ -1,4 +1,4 @@
-"""What the seed 000 controllers see: the binocular LGMD on one of four perceptions,
+"""What the seed 000 controllers see: the binocular LGMD on one of five perceptions,
 or a range cue from the grey camera's motion parallax.
 
 - ``grey`` (the default, seed 000 §3.2, §4): the forward camera's grey frame into
@@ -21,6 +21,14 @@ or a range cue from the grey camera's motion parallax.
   to meet the probes' condition), but closed loop it passes 1/20 at seed 0 with
   either training command and 3/20 at seed 1 (``sims/README.md``, "The grey LGMD
   on the rows that can only see what is near").
+- ``grey-zone-derotated`` (an extension): the same rows into
+  :class:`~bioavoid.DerotatedBinocularLgmd`, the previous frame registered by the
+  camera's rotation as for ``grey-derotated`` (the whole frame's homography moved
+  to the zone's rows; a previous-frame point above the zone counts as unseen).
+  It removes the robot's own turning, which the ``grey-zone`` network seemed to
+  follow. No shipped weights. With the nearness command it passes 4/20 and 3/20
+  at seeds 0 and 1 (``sims/README.md``, "The derotated zone"); a guide turning
+  from 0.6 m instead of 0.9 m gave fits that pass 2–7 of 40 selection trials.
 - ``nearness`` (an extension, not seed 000's perception): the same camera's
   nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
   floor removed; walls, ceiling and furniture stay) into
@@ -90,12 +98,15 @@ __all__ = [
     "zone_first_row",
 ]
 
-PERCEPTIONS = ("grey", "grey-derotated", "grey-zone", "nearness", "parallax")
+PERCEPTIONS = (
+    "grey", "grey-derotated", "grey-zone", "grey-zone-derotated", "nearness", "parallax",
+)  # fmt: skip
 #: The env's camera mode (``HexapodArenaEnv(camera=...)``) per perception.
 CAMERA_MODE = {
     "grey": "grey",
     "grey-derotated": "grey",
     "grey-zone": "grey",
+    "grey-zone-derotated": "grey",
     "nearness": "nearness",
     "parallax": "grey",
 }
@@ -105,6 +116,7 @@ WEIGHTS = {
     "grey": "lstm_seed000.npz",
     "grey-derotated": "lstm_grey_derotated_seed000.npz",
     "grey-zone": "lstm_grey_zone_seed000.npz",
+    "grey-zone-derotated": "lstm_grey_zone_derotated_seed000.npz",
     "nearness": "lstm_nearness_seed000.npz",
     "parallax": "lstm_parallax_seed000.npz",
 }
@@ -117,6 +129,7 @@ DEFAULT_TEACHER = {
     "grey": "expert",
     "grey-derotated": "reactive",
     "grey-zone": "expert",
+    "grey-zone-derotated": "reactive",
     "nearness": "reactive",
     "parallax": "reactive",
 }
@@ -274,9 +287,10 @@ class BinocularEye:
         params = LgmdParams.cizek2017()
         # Looked up at call time from this module, so a probe can put a drop-in
         # with the same step(frame) here (experiments/range_input_probe.py does).
-        self.derotate = perception in ("grey-derotated", "nearness")
-        #: The first image row the LGMD sees (0 but for ``grey-zone``).
-        self.first_row = zone_first_row(self.fovy_deg) if perception == "grey-zone" else 0
+        self.derotate = perception in ("grey-derotated", "grey-zone-derotated", "nearness")
+        #: The first image row the LGMD sees (0 but for the two zone perceptions).
+        zone = perception in ("grey-zone", "grey-zone-derotated")
+        self.first_row = zone_first_row(self.fovy_deg) if zone else 0
         self.lgmd: Any
         #: The parallax perception's nearness estimate (None for the LGMD ones).
         self.parallax: ParallaxNearness | None = None
@@ -287,7 +301,9 @@ class BinocularEye:
             )  # fmt: skip
             self.lgmd = None
         elif self.derotate:
-            self.lgmd = DerotatedBinocularLgmd(HEIGHT, WIDTH, params, overlap=OVERLAP)
+            self.lgmd = DerotatedBinocularLgmd(
+                HEIGHT - self.first_row, WIDTH, params, overlap=OVERLAP
+            )
         else:
             self.lgmd = BinocularLgmd(HEIGHT - self.first_row, WIDTH, params, overlap=OVERLAP)
         self._previous_rotation: np.ndarray | None = None
@@ -320,6 +336,12 @@ class BinocularEye:
                 rotation, self._previous_rotation, fovy_deg=self.fovy_deg, height=HEIGHT,
                 width=WIDTH,
             )  # fmt: skip
-        out = self.lgmd.step(obs, homography)
+            if self.first_row:
+                # The whole frame's homography in the zone's own pixel rows: a
+                # previous-frame point above the zone counts as unseen, like one
+                # outside the frame.
+                shift = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, self.first_row], [0.0, 0.0, 1.0]])
+                homography = np.linalg.inv(shift) @ homography @ shift
+        out = self.lgmd.step(obs[self.first_row :], homography)
         self._previous_rotation = rotation
         return out
