@@ -11,6 +11,9 @@ see. Exploratory (≈ 2 min on 2 cores)::
 
     MUJOCO_GL=egl python experiments/headon_range_probe.py [PERCEPTION ...]
 
+``HEADON_HZ=2.5`` runs the camera (and so the LGMD) at that rate instead of
+``bioavoid.experiments.CAMERA_HZ`` = 5 Hz.
+
 Measured values are in ``sims/README.md`` ("The derotated zone", eighteenth session).
 """
 
@@ -23,6 +26,7 @@ import numpy as np
 
 PERCEPTIONS = tuple(sys.argv[1:]) or ("grey-zone-derotated", "parallax", "grey")
 TRIAL_SEED = 700
+RATE_HZ = float(os.environ["HEADON_HZ"]) if "HEADON_HZ" in os.environ else None
 BINS_M = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.2, 1.5)
 
 
@@ -30,7 +34,7 @@ def job(index: int) -> np.ndarray:
     from bioavoid.experiments import trials as T
     from bioavoid.experiments.perception import BinocularEye
 
-    env = T.make_env()
+    env = T.make_env(camera_rate=RATE_HZ)
     st = T.find_trial_start(env, TRIAL_SEED, index)
     obs, info = env.reset(
         seed=TRIAL_SEED,
