@@ -161,3 +161,51 @@ def test_grey_zone_derotated_needs_the_camera_rotation():
     eye = BinocularEye("grey-zone-derotated")
     with pytest.raises(ValueError, match="camera_rotation"):
         eye.step(np.zeros((HEIGHT, WIDTH), np.uint8), {})
+
+
+@pytest.mark.parametrize("perception", ["grey-derotated", "grey-zone-derotated"])
+def test_derotated_gyro_error_is_seeded_and_misregisters_a_still_scene(perception):
+    """A still camera over a still textured scene gives the exact derotated LGMD
+    nothing to excite it (u = 0.5); a gyro error misregisters the previous frame
+    by a fresh rotation each interval, so u rises, more for a larger σ, and the
+    draws repeat with the seed and the restart's position."""
+    rng = np.random.default_rng(3)
+    frame = rng.integers(0, 256, (HEIGHT, WIDTH), dtype=np.uint8)
+    info = {"camera_rotation": np.eye(3), "camera_position": np.array([0.5, -1.0, 0.134])}
+
+    def outputs(gyro_deg, seed=0, position=None):
+        eye = BinocularEye(perception, sensor_errors=(gyro_deg, 0.0), seed=seed)
+        step_info = dict(info, camera_position=info["camera_position"] if position is None
+                         else position)  # fmt: skip
+        return np.array([eye.step(frame, step_info) for _ in range(8)])
+
+    exact = outputs(0.0)
+    np.testing.assert_array_equal(exact, 0.5)
+    small, large = outputs(0.2), outputs(2.0)
+    np.testing.assert_array_equal(small, outputs(0.2))
+    assert small[1:].min() > 0.5 and large[1:].mean() > small[1:].mean()
+    assert not np.array_equal(small, outputs(0.2, seed=1))
+    assert not np.array_equal(small, outputs(0.2, position=np.array([0.0, 0.0, 0.134])))
+    # After a reset the draws start again from the restart's position.
+    eye = BinocularEye(perception, sensor_errors=(0.2, 0.0))
+    first = [eye.step(frame, info) for _ in range(8)]
+    eye.reset()
+    np.testing.assert_array_equal([eye.step(frame, info) for _ in range(8)], first)
+    with pytest.raises(ValueError, match="camera_position"):
+        BinocularEye(perception, sensor_errors=(0.2, 0.0)).step(
+            frame, {"camera_rotation": np.eye(3)}
+        )
+
+
+def test_gyro_error_only_where_a_rotation_is_read():
+    from bioavoid.experiments.perception import DEROTATED, Sensing, check_sensor_errors
+
+    for perception in ("parallax", *DEROTATED):
+        assert check_sensor_errors((0.1, 0.0), perception) == (0.1, 0.0)
+        assert Sensing(perception, sensor_errors=(0.1, 0.0)).sensor_errors == (0.1, 0.0)
+    for perception in ("grey", "grey-zone"):
+        with pytest.raises(ValueError, match="sensor_errors.*rotation"):
+            check_sensor_errors((0.1, 0.0), perception)
+    for perception in DEROTATED:
+        with pytest.raises(ValueError, match="sensor_errors.*odometry"):
+            check_sensor_errors((0.0, 0.1), perception)

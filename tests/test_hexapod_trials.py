@@ -388,6 +388,8 @@ def test_parallax_perception_reaches_env_brain_and_results(tmp_path, weights):
     assert res["config"]["sensor_errors"] == {"gyro_deg": 0.1, "odometry": 0.1}
     table = runner.format_table(res)
     assert "parallax range cue (gyro error 0.1 deg, odometry error 10 % per frame)" in table
+    res["config"]["sensor_errors"]["odometry"] = 0.0  # a gyro error alone names only it
+    assert "range cue (gyro error 0.1 deg per frame)" in runner.format_table(res)
 
 
 def test_parallax_sensor_errors_are_seeded_and_only_for_parallax(capsys):
@@ -417,7 +419,10 @@ def test_parallax_sensor_errors_are_seeded_and_only_for_parallax(capsys):
     with pytest.raises(ValueError, match="sensor_errors"):
         runner.run_experiment("unused", weights="unused.npz", sensor_errors=(0.1, 0.0))
     assert main(["run", "--gyro-error-deg", "0.1"]) == 2
-    assert "--perception parallax" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "--gyro-error-deg" in err and "parallax" in err and "'grey'" in err
+    assert main(["run", "--perception", "nearness", "--odometry-error", "0.1"]) == 2
+    assert "odometry error" in capsys.readouterr().err
     assert main(["run", "--perception", "parallax", "--odometry-error", "-1"]) == 2
     assert "--odometry-error" in capsys.readouterr().err
 

@@ -14,7 +14,9 @@ camera's rotation removed (no shipped weights: pass ``--weights``);
 ``--perception parallax`` on a range cue from the grey camera's motion parallax
 (:mod:`bioavoid.parallax`; no LGMD), with its own shipped weights;
 ``--gyro-error-deg`` and ``--odometry-error`` give its gyro and odometry
-Gaussian errors per frame interval, a model of real sensors' (default: exact).
+Gaussian errors per frame interval, a model of real sensors' (default: exact);
+the gyro's also applies to the derotated perceptions (``grey-derotated``,
+``grey-zone-derotated``, ``nearness``), which read the camera's rotation.
 ``--lighting room`` lights the rooms by their lamps instead of mostly by a lamp
 on the camera (:func:`bioavoid.envs.arena.build_arena`).
 """
@@ -116,8 +118,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         type=float,
         default=0.0,
         metavar="DEG",
-        help="with --perception parallax: the gyro's error per frame interval, σ in "
-        "degrees about each camera axis (default 0: exact)",
+        help="with --perception parallax, nearness, grey-derotated or grey-zone-derotated: "
+        "the gyro's error per frame interval, σ in degrees about each camera axis "
+        "(default 0: exact)",
     )
     p.add_argument(
         "--odometry-error",
@@ -191,9 +194,7 @@ def _run(args: argparse.Namespace) -> int:
             (args.gyro_error_deg, args.odometry_error), args.perception
         )
     except ValueError as exc:
-        raise CliError(
-            f"--gyro-error-deg, --odometry-error (only with --perception parallax): {exc}"
-        ) from None
+        raise CliError(f"--gyro-error-deg, --odometry-error: {exc}") from None
     weights = _resolve_weights(args.weights, args.perception)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]

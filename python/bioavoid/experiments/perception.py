@@ -71,9 +71,11 @@ all; each perception has its own weights file (:data:`WEIGHTS`), shipped for
 from __future__ import annotations
 
 import math
+import zlib
 from dataclasses import dataclass
 from typing import Any
 
+import cv2
 import numpy as np
 
 from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
@@ -85,6 +87,7 @@ __all__ = [
     "CAMERA_HEIGHT_M",
     "CAMERA_MODE",
     "DEFAULT_TEACHER",
+    "DEROTATED",
     "PERCEPTIONS",
     "SHIPPED_PERCEPTIONS",
     "WEIGHTS",
@@ -120,6 +123,8 @@ WEIGHTS = {
     "nearness": "lstm_nearness_seed000.npz",
     "parallax": "lstm_parallax_seed000.npz",
 }
+#: The perceptions whose LGMD registers the previous frame by the camera's rotation.
+DEROTATED = ("grey-derotated", "grey-zone-derotated", "nearness")
 #: The perceptions whose weights the package ships.
 SHIPPED_PERCEPTIONS = ("grey", "nearness", "parallax")
 #: The teacher ``bioavoid train hexapod`` uses by default per perception: the
@@ -177,9 +182,10 @@ def perception_label(perception: str) -> str:
 
 def check_sensor_errors(sensor_errors: object, perception: str = "parallax") -> tuple[float, float]:
     """(gyro σ in degrees, odometry σ as a share of the step) if both are finite
-    and ≥ 0 (the gyro's at most 90°) and, unless both are 0, ``perception`` is
-    ``parallax`` (the only one that models them); else ValueError naming
-    ``sensor_errors``."""
+    and ≥ 0 (the gyro's at most 90°), a gyro error only for a perception that reads
+    the camera's rotation (``parallax`` and :data:`DEROTATED`) and an odometry
+    error only for ``parallax`` (the only one that reads the camera's position);
+    else ValueError naming ``sensor_errors``."""
     try:
         gyro_deg, odometry = (float(v) for v in sensor_errors)  # type: ignore[attr-defined]
     except (TypeError, ValueError):
@@ -190,9 +196,14 @@ def check_sensor_errors(sensor_errors: object, perception: str = "parallax") -> 
         raise ValueError(f"sensor_errors: gyro σ must be in [0, 90] degrees, got {gyro_deg}")
     if not (math.isfinite(odometry) and odometry >= 0.0):
         raise ValueError(f"sensor_errors: odometry σ must be finite and ≥ 0, got {odometry}")
-    if (gyro_deg, odometry) != (0.0, 0.0) and perception != "parallax":
+    if gyro_deg and perception != "parallax" and perception not in DEROTATED:
         raise ValueError(
-            f"sensor_errors: only the parallax perception models them, not {perception!r}"
+            "sensor_errors: a gyro error needs a perception that reads the camera's "
+            f"rotation (parallax, {', '.join(DEROTATED)}), not {perception!r}"
+        )
+    if odometry and perception != "parallax":
+        raise ValueError(
+            f"sensor_errors: an odometry error is modelled by parallax only, not {perception!r}"
         )
     return gyro_deg, odometry
 
@@ -215,7 +226,8 @@ class Sensing:
       :data:`bioavoid.experiments.CAMERA_HZ`;
     - ``lighting``: how the rooms are lit (:data:`bioavoid.envs.arena.LIGHTINGS`);
     - ``sensor_errors``: (gyro σ in degrees, odometry σ as a share of the step)
-      per frame interval, modelled by the ``parallax`` perception only.
+      per frame interval: the gyro's modelled by ``parallax`` and the
+      :data:`DEROTATED` perceptions, the odometry's by ``parallax`` only.
 
     Built checked: a bad field raises ValueError naming it (``camera_rate``,
     ``perception``, ``lighting`` or ``sensor_errors``), and the fields are
@@ -264,8 +276,11 @@ class BinocularEye:
     ``sensor_errors`` = (gyro σ in degrees per camera axis, odometry σ as a share
     of the step), per frame interval, are the parallax estimate's
     (:class:`bioavoid.parallax.ParallaxNearness`'s ``gyro_noise_deg`` and
-    ``odometry_noise``, drawn from ``seed`` and each restart's position); the
-    other perceptions take none.
+    ``odometry_noise``, drawn from ``seed`` and each restart's position). The
+    :data:`DEROTATED` perceptions take the gyro's, the same model: the rotation
+    their homography is built from has an independent Gaussian error per frame
+    interval, drawn the same way (from ``seed`` and the CRC-32 of the camera's
+    position at each restart). The other perceptions take none.
 
     ``fovy_deg`` is the forward camera's vertical field (``env.camera_fovy_deg``),
     used by ``nearness`` to build the rotation homography
@@ -287,7 +302,7 @@ class BinocularEye:
         params = LgmdParams.cizek2017()
         # Looked up at call time from this module, so a probe can put a drop-in
         # with the same step(frame) here (experiments/range_input_probe.py does).
-        self.derotate = perception in ("grey-derotated", "grey-zone-derotated", "nearness")
+        self.derotate = perception in DEROTATED
         #: The first image row the LGMD sees (0 but for the two zone perceptions).
         zone = perception in ("grey-zone", "grey-zone-derotated")
         self.first_row = zone_first_row(self.fovy_deg) if zone else 0
@@ -307,6 +322,11 @@ class BinocularEye:
         else:
             self.lgmd = BinocularLgmd(HEIGHT - self.first_row, WIDTH, params, overlap=OVERLAP)
         self._previous_rotation: np.ndarray | None = None
+        #: The derotated perceptions' gyro error (σ in degrees per camera axis per
+        #: frame interval) and its seed; the parallax estimate keeps its own.
+        self.gyro_deg = gyro_deg if self.derotate else 0.0
+        self.seed = int(seed)
+        self._gyro_rng: np.random.Generator | None = None
 
     def reset(self) -> None:
         if self.parallax is not None:
@@ -331,9 +351,24 @@ class BinocularEye:
             )
         rotation = np.asarray(info["camera_rotation"], dtype=np.float64)
         homography = None
+        if self._previous_rotation is None and self.gyro_deg:
+            # Seeded as the parallax estimate's errors are: the CRC-32 of the
+            # restart's camera position, started from seed.
+            if "camera_position" not in info:
+                raise ValueError(
+                    "info: a gyro error needs info['camera_position'] to seed its draws"
+                )
+            position = np.round(np.asarray(info["camera_position"], dtype=np.float64), 6)
+            self._gyro_rng = np.random.default_rng(zlib.crc32(position.tobytes(), self.seed))
         if self._previous_rotation is not None:
+            sensed = rotation
+            if self._gyro_rng is not None:
+                # The gyro's error over this frame interval, independent of the
+                # last (no bias, no drift), as ParallaxNearness models it.
+                angles = self._gyro_rng.normal(0.0, math.radians(self.gyro_deg), 3)
+                sensed = rotation @ cv2.Rodrigues(angles)[0]
             homography = rotation_homography(
-                rotation, self._previous_rotation, fovy_deg=self.fovy_deg, height=HEIGHT,
+                sensed, self._previous_rotation, fovy_deg=self.fovy_deg, height=HEIGHT,
                 width=WIDTH,
             )  # fmt: skip
             if self.first_row:

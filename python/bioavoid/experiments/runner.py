@@ -172,9 +172,9 @@ def crawl_topup(
 def _errors_label(cfg: dict[str, Any]) -> str:
     errors = cfg.get("sensor_errors") or {}
     gyro, odometry = errors.get("gyro_deg", 0.0), errors.get("odometry", 0.0)
-    if not gyro and not odometry:
-        return ""
-    return f" (gyro error {gyro:g} deg, odometry error {100 * odometry:g} % per frame)"
+    parts = [f"gyro error {gyro:g} deg"] if gyro else []
+    parts += [f"odometry error {100 * odometry:g} %"] if odometry else []
+    return f" ({', '.join(parts)} per frame)" if parts else ""
 
 
 # -- worker side -----------------------------------------------------------------

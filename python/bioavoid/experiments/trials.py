@@ -466,8 +466,8 @@ def run_trial(
 ) -> dict[str, Any]:
     """One seed 000 §4.2 trial (see the module docstring); ``perception`` is the
     LGMD's (default: the env's camera mode, ``grey`` or ``nearness``); ``sensor_errors``
-    the parallax perception's gyro and odometry errors (:class:`BinocularEye`,
-    drawn from ``seed``). Returns a record with
+    the gyro and odometry errors of the perceptions that model them
+    (:class:`BinocularEye`, drawn from ``seed``). Returns a record with
     the start, ``outcome`` ("success" | "collision" | "fallen" | "timeout"),
     ``success``, ``path_m``, ``sim_time_s``, ``frames`` (FRAME_KEYS columns) and the
     arena map. For a video, set ``env.tick_hook`` (the runner's ``--video`` does)."""
