@@ -579,23 +579,32 @@ def test_closed_loop_selection_uses_the_lighting_and_perception(weights, monkeyp
         closed_loop_successes([weights], trials=1, seed=0, workers=1, lighting="sun")
 
 
-def test_cli_lighting_choices_are_the_arenas(capsys):
-    """--lighting lists the choices by hand (so --help does not load MuJoCo): they
-    must be bioavoid.envs.arena.LIGHTINGS, and anything else is refused."""
+@pytest.mark.parametrize(
+    ("option", "module", "constant", "default"),
+    [
+        ("lighting", "bioavoid.envs.arena", "LIGHTINGS", "headlight"),
+        ("perception", "bioavoid.experiments.perception", "PERCEPTIONS", "grey"),
+    ],
+)
+def test_cli_choices_are_the_package_constants(capsys, option, module, constant, default):
+    """--lighting and --perception list their choices by hand (so --help does not
+    load MuJoCo): they must be the package's LIGHTINGS and PERCEPTIONS, and
+    anything else is refused by both commands."""
     import argparse
+    import importlib
 
-    from bioavoid.commands import add_lighting_option
-    from bioavoid.envs.arena import LIGHTINGS
+    from bioavoid import commands
 
     parser = argparse.ArgumentParser()
-    add_lighting_option(parser)
-    (action,) = [a for a in parser._actions if a.dest == "lighting"]
-    assert tuple(action.choices) == LIGHTINGS and action.default == LIGHTINGS[0]
+    getattr(commands, f"add_{option}_option")(parser)
+    (action,) = [a for a in parser._actions if a.dest == option]
+    expected = getattr(importlib.import_module(module), constant)
+    assert tuple(action.choices) == expected and action.default == default
     for argv in (
-        ["run", "--lighting", "sun"],
-        ["train", "hexapod", "--out", "x", "--lighting", "sun"],
+        ["run", f"--{option}", "sun"],
+        ["train", "hexapod", "--out", "x", f"--{option}", "sun"],
     ):
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 2
-        assert "--lighting" in capsys.readouterr().err
+        assert f"--{option}" in capsys.readouterr().err

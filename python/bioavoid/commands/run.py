@@ -29,7 +29,7 @@ import os
 import sys
 from pathlib import Path
 
-from bioavoid.commands import CliError, add_lighting_option
+from bioavoid.commands import CliError, add_lighting_option, add_perception_option
 
 CONTROLLER_CHOICES = ("lstm", "direct", "expert", "all")
 
@@ -81,25 +81,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "lstm_parallax_seed000.npz for parallax; none is shipped for grey-derotated, "
         "grey-zone and grey-zone-derotated)",
     )
-    p.add_argument(
-        "--perception",
-        choices=(
-            "grey",
-            "grey-derotated",
-            "grey-zone",
-            "grey-zone-derotated",
-            "nearness",
-            "parallax",
-        ),
-        default="grey",
-        help="what the LGMD sees: grey = seed 000's camera frames (default); "
-        "grey-derotated = the same frames with the camera's rotation removed; grey-zone = "
-        "the same frames' rows below the floor's 3 m line only; grey-zone-derotated = "
-        "those rows with the camera's rotation removed; nearness = "
-        "a depth-derived nearness image with the camera's rotation removed; parallax = "
-        "no LGMD, how much and how near motion parallax (grey frames, gyro, odometry) "
-        "puts things within 1 m in each camera half (all five extensions, not the seed's "
-        "perception; see bioavoid.experiments.perception)",
+    add_perception_option(
+        p,
+        " (all five extensions, not the seed's perception; see bioavoid.experiments.perception)",
     )
     add_lighting_option(p)
     p.add_argument("--path-m", type=float, default=4.0, help="trial path length in m (4)")

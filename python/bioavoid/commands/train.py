@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from bioavoid.cli import CliError
-from bioavoid.commands import add_lighting_option
+from bioavoid.commands import add_lighting_option, add_perception_option
 
 _KEY = re.compile(r"^(inputs|targets)_(\d+)$")
 
@@ -111,25 +111,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "DIR/lstm_grey_zone_derotated_seed000.npz with grey-zone-derotated, "
         "DIR/lstm_parallax_seed000.npz with parallax)",
     )
-    h.add_argument(
-        "--perception",
-        choices=(
-            "grey",
-            "grey-derotated",
-            "grey-zone",
-            "grey-zone-derotated",
-            "nearness",
-            "parallax",
-        ),
-        default="grey",
-        help="what the LGMD sees: grey = seed 000's camera frames (default); "
-        "grey-derotated = the same frames with the camera's rotation removed; grey-zone = "
-        "the same frames' rows below the floor's 3 m line only; grey-zone-derotated = "
-        "those rows with the camera's rotation removed; nearness = "
-        "a depth-derived nearness image with the camera's rotation removed; parallax = "
-        "no LGMD, how much and how near motion parallax (grey frames, gyro, odometry) "
-        "puts things within 1 m in each camera half",
-    )
+    add_perception_option(h)
     add_lighting_option(h)
     h.add_argument(
         "--teacher",
