@@ -17,7 +17,10 @@ The rule each trial steers with is built by ``MAKE_DETECTOR[0](trial index)``;
 ``experiments/smoothed_direct_probe.py`` puts its own rule there and reuses
 ``job``. The printed "turning" share is the mean over trials of each trial's
 share of frames with the rule turning. ``CEILING_LIGHTING=room`` lights the arenas
-by their lamps (:func:`bioavoid.envs.arena.build_arena`). Measured values are in ``sims/README.md``
+by their lamps (:func:`bioavoid.envs.arena.build_arena`);
+``CEILING_PERCEPTION=grey-zone-derotated`` (or another grey-camera perception of
+:mod:`bioavoid.experiments.perception`) gives the rule that perception's
+(u_left, u_right) instead of the grey LGMD's. Measured values are in ``sims/README.md``
 ("The LGMD rate, and what the two LGMD outputs can carry", and later sections).
 """
 
@@ -34,6 +37,7 @@ from bioavoid.experiments import trials as T
 #: Set from the command line in __main__ (fork workers inherit it).
 CONFIG = {"rate": 5.0, "theta": 0.05, "hold_s": 2.0, "side": "right"}
 LIGHTING = os.environ.get("CEILING_LIGHTING", "headlight")
+PERCEPTION = os.environ.get("CEILING_PERCEPTION", "grey")
 
 
 class LoomingSumDetector:
@@ -106,7 +110,9 @@ def job(index: int) -> tuple[str, str, float, float]:
     _INDEX[0] = index
     T._Brain.step, T._Brain.reset = _brain_step, _brain_reset
     env = T.make_env(camera_rate=CONFIG["rate"], lighting=LIGHTING)
-    rec = T.run_trial(env, "direct", Lstm(2, 16, 1, seed=0), seed=0, index=index)
+    rec = T.run_trial(
+        env, "direct", Lstm(2, 16, 1, seed=0), seed=0, index=index, perception=PERCEPTION
+    )
     e = rec["frames"][:, T.FRAME_KEYS.index("e_control")]
     return rec["start"]["target_kind"], rec["outcome"], rec["path_m"], float(np.mean(e != 0))
 
@@ -120,7 +126,8 @@ if __name__ == "__main__":
         runs = pool.map(job, range(20))
     ok = sum(r[1] == "success" for r in runs)
     print(
-        f"{RATE:g} Hz, theta {THETA:g}, hold {HOLD_S:g} s, side {SIDE}: {ok}/20 succeed, "
+        f"{PERCEPTION}, {RATE:g} Hz, theta {THETA:g}, hold {HOLD_S:g} s, side {SIDE}: "
+        f"{ok}/20 succeed, "
         f"mean path {np.mean([r[2] for r in runs]):.2f} m, "
         f"turning {100 * np.mean([r[3] for r in runs]):.0f} % of frames"
     )

@@ -344,12 +344,14 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
     argv = ["train", "hexapod", "--out", str(out), "--trajectories", "2", "--samples", "60",
             "--iterations", "4", "--workers", "1", "--perception", "nearness", "--fits", "3",
             "--guide-trigger-m", "0.9", "--guide-release-m", "1.05", "--guide-rays", "41",
-            "--guide-see-centre", "--guide-side-deg", "100", "--no-progress"]  # fmt: skip
+            "--guide-see-centre", "--guide-side-deg", "100", "--guide-margin-m", "inf",
+            "--no-progress"]  # fmt: skip
     assert main(argv) == 0
-    report = json.loads((out / "train_report.json").read_text())
+    text = (out / "train_report.json").read_text()
+    report = json.loads(text, parse_constant=lambda c: pytest.fail(f"not JSON: {c}"))
     assert (report["perception"], report["teacher"]) == ("nearness", "reactive")
     guide = report["guide"]  # every setting of the guide the walks were collected with
-    assert (guide["trigger"], guide["release"], guide["margin"]) == (0.9, 1.05, 0.1)
+    assert (guide["trigger"], guide["release"], guide["margin"]) == (0.9, 1.05, "inf")
     assert (guide["n_rays"], guide["blind_centre"], guide["inner_deg"]) == (41, False, 2.9)
     assert guide["side_deg"] == 100.0
     fits = report["lstm"]["fits"]
@@ -360,7 +362,8 @@ def test_train_hexapod_nearness_with_fits_reports_every_fit(tmp_path: Path) -> N
     model = Lstm.load(out / "lstm_nearness_seed000.npz")
     assert (model.input_size, model.output_size) == (2, 1)
     walks = load_trajectories(out / "trajectories.npz")
-    assert set(np.unique(np.concatenate([w.arrays["e"] for w in walks]))) <= {-0.5, 0.0, 0.5}
+    # An infinite margin: every turn of the guide is to the right (e > 0).
+    assert set(np.unique(np.concatenate([w.arrays["e"] for w in walks]))) <= {0.0, 0.5}
 
 
 def test_closed_loop_select_keeps_the_most_successes_ties_to_lower_loss(
@@ -456,6 +459,10 @@ def test_train_hexapod_rejects_bad_flags(capsys: pytest.CaptureFixture[str]) -> 
     assert "--guide-side-deg: side_deg" in capsys.readouterr().err
     assert main([*argv, "--guide-side-memory-s", "-2"]) == 2
     assert "--guide-side-memory-s: side_memory_s" in capsys.readouterr().err
+    assert main([*argv, "--guide-margin-m", "-0.1"]) == 2
+    assert "--guide-margin-m: margin" in capsys.readouterr().err
+    assert main(["train", "hexapod", "--out", "x", "--guide-margin-m", "inf"]) == 2
+    assert "--guide-margin-m" in capsys.readouterr().err  # the expert has no margin
     assert main(["train", "hexapod", "--out", "x", "--trajectories", "0"]) == 2
     assert "--trajectories" in capsys.readouterr().err
     assert main(["train", "hexapod", "--out", "x", "--samples", "3"]) == 2

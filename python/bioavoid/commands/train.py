@@ -190,6 +190,14 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         "table leg dead ahead goes unseen)",
     )
     h.add_argument(
+        "--guide-margin-m",
+        type=float,
+        default=None,
+        help="ReactiveGuide turns right when the two camera halves' nearest hits are "
+        "within this many m of each other (teacher reactive only; 0.1; inf: it always "
+        "turns right, a habit the LGMD sum alone can predict)",
+    )
+    h.add_argument(
         "--guide-side-deg",
         type=float,
         default=None,
@@ -398,6 +406,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         ("--guide-release-m", "release", args.guide_release_m),
         ("--guide-rays", "n_rays", args.guide_rays),
         ("--guide-see-centre", "blind_centre", False if args.guide_see_centre else None),
+        ("--guide-margin-m", "margin", args.guide_margin_m),
         ("--guide-side-deg", "side_deg", args.guide_side_deg),
         ("--guide-side-memory-s", "side_memory_s", args.guide_side_memory_s),
     ):
@@ -417,7 +426,11 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             made = ReactiveGuide(**guide)
         except (ValueError, TypeError) as exc:
             raise CliError(f"{'/'.join(guide_flags)}: {exc}") from None
-        guide_used = made.settings()
+        # JSON has no infinity: an always-right margin is reported as "inf".
+        guide_used = {
+            k: "inf" if isinstance(v, float) and math.isinf(v) else v
+            for k, v in made.settings().items()
+        }
     try:
         arenas = arena_seeds(args.seed, args.trajectories)
     except ValueError as exc:
