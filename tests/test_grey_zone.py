@@ -163,7 +163,7 @@ def test_grey_zone_derotated_needs_the_camera_rotation():
         eye.step(np.zeros((HEIGHT, WIDTH), np.uint8), {})
 
 
-@pytest.mark.parametrize("perception", ["grey-derotated", "grey-zone-derotated"])
+@pytest.mark.parametrize("perception", ["grey-derotated", "grey-zone-derotated", "nearness"])
 def test_derotated_gyro_error_is_seeded_and_misregisters_a_still_scene(perception):
     """A still camera over a still textured scene gives the exact derotated LGMD
     nothing to excite it (u = 0.5); a gyro error misregisters the previous frame

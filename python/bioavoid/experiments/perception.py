@@ -29,7 +29,8 @@ or a range cue from the grey camera's motion parallax.
   follow. No shipped weights. With the nearness command it passes 4/20 and 3/20
   at seeds 0 and 1 (``sims/README.md``, "The derotated zone"); a guide turning
   from 0.6 m instead of 0.9 m gave fits that pass 2–7 of 40 selection trials,
-  one that always turns right 6–10. A hand-made rule on its outputs passes 14/20.
+  one that always turns right 6–10. A hand-made rule on its outputs passes 10/20
+  (14/20 always turning right).
 - ``nearness`` (an extension, not seed 000's perception): the same camera's
   nearness image (``HexapodArenaEnv(camera="nearness")``: 255·min(1, 0.25 m / depth),
   floor removed; walls, ceiling and furniture stay) into
