@@ -20,8 +20,11 @@ share of frames with the rule turning. ``CEILING_LIGHTING=room`` lights the aren
 by their lamps (:func:`bioavoid.envs.arena.build_arena`);
 ``CEILING_PERCEPTION=grey-zone-derotated`` (or another grey-camera perception of
 :mod:`bioavoid.experiments.perception`) gives the rule that perception's
-(u_left, u_right) instead of the grey LGMD's. Measured values are in ``sims/README.md``
-("The LGMD rate, and what the two LGMD outputs can carry", and later sections).
+(u_left, u_right) instead of the grey LGMD's. ``CEILING_FAMILY=train
+CEILING_SEED=500 CEILING_TRIALS=40`` runs the closed-loop selection's aimed
+trials (training-family arenas) instead. Measured values are in
+``sims/README.md`` ("The LGMD rate, and what the two LGMD outputs can carry",
+and later sections).
 """
 
 import math
@@ -38,6 +41,9 @@ from bioavoid.experiments import trials as T
 CONFIG = {"rate": 5.0, "theta": 0.05, "hold_s": 2.0, "side": "right"}
 LIGHTING = os.environ.get("CEILING_LIGHTING", "headlight")
 PERCEPTION = os.environ.get("CEILING_PERCEPTION", "grey")
+TRIAL_SEED = int(os.environ.get("CEILING_SEED", "0"))
+TRIALS = int(os.environ.get("CEILING_TRIALS", "20"))
+FAMILY = os.environ.get("CEILING_FAMILY", "eval")
 
 
 class LoomingSumDetector:
@@ -109,9 +115,9 @@ _INDEX = [0]
 def job(index: int) -> tuple[str, str, float, float]:
     _INDEX[0] = index
     T._Brain.step, T._Brain.reset = _brain_step, _brain_reset
-    env = T.make_env(camera_rate=CONFIG["rate"], lighting=LIGHTING)
+    env = T.make_env(camera_rate=CONFIG["rate"], lighting=LIGHTING, family=FAMILY)
     rec = T.run_trial(
-        env, "direct", Lstm(2, 16, 1, seed=0), seed=0, index=index, perception=PERCEPTION
+        env, "direct", Lstm(2, 16, 1, seed=0), seed=TRIAL_SEED, index=index, perception=PERCEPTION
     )
     e = rec["frames"][:, T.FRAME_KEYS.index("e_control")]
     return rec["start"]["target_kind"], rec["outcome"], rec["path_m"], float(np.mean(e != 0))
@@ -123,11 +129,11 @@ if __name__ == "__main__":
     CONFIG.update(rate=RATE, theta=THETA, hold_s=HOLD_S, side=SIDE)
     os.environ.setdefault("MUJOCO_GL", "egl")
     with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
-        runs = pool.map(job, range(20))
+        runs = pool.map(job, range(TRIALS))
     ok = sum(r[1] == "success" for r in runs)
     print(
         f"{PERCEPTION}, {RATE:g} Hz, theta {THETA:g}, hold {HOLD_S:g} s, side {SIDE}: "
-        f"{ok}/20 succeed, "
+        f"{ok}/{TRIALS} succeed ({FAMILY} family, trial seed {TRIAL_SEED}), "
         f"mean path {np.mean([r[2] for r in runs]):.2f} m, "
         f"turning {100 * np.mean([r[3] for r in runs]):.0f} % of frames"
     )
