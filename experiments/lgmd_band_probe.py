@@ -25,7 +25,6 @@ Measured values are in ``sims/README.md`` ("The grey LGMD on the rows that can
 only see what is near").
 """
 
-import math
 import multiprocessing as mp
 import os
 import sys
@@ -36,20 +35,12 @@ import numpy as np
 del sys.argv[1:]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import lgmd_blur_probe as blur  # noqa: E402
+from bioavoid.experiments.perception import zone_first_row  # noqa: E402
 
 info = blur.info
 #: Floor lines (m): the LGMD sees only the rows below the floor at this distance.
 BANDS_M = (None, 3.0, 1.5, 1.0)
 DEROTATE = os.environ.get("BAND_DEROTATE") == "1"
-
-
-def first_row(camera_height_m: float, fovy_deg: float, floor_m: float | None) -> int:
-    """The first image row (of 144) below the floor line at ``floor_m`` for a level
-    pinhole camera (row centre 71.5; focal length from the vertical field)."""
-    if floor_m is None:
-        return 0
-    focal_px = 72.0 / math.tan(math.radians(fovy_deg) / 2)
-    return int(math.ceil(71.5 + focal_px * camera_height_m / floor_m))
 
 
 def outputs(frames: np.ndarray, rotations: np.ndarray, fovy_deg: float, row: int) -> np.ndarray:
@@ -61,16 +52,14 @@ def outputs(frames: np.ndarray, rotations: np.ndarray, fovy_deg: float, row: int
         lgmd = BinocularLgmd(144 - row, 176, params, overlap=0.10)
         return np.array([lgmd.step(np.ascontiguousarray(f[row:])) for f in frames])
     lgmd = DerotatedBinocularLgmd(144 - row, 176, params, overlap=0.10)
-    to_full = np.array([[1.0, 0, 0], [0, 1, row], [0, 0, 1]])
-    to_zone = np.array([[1.0, 0, 0], [0, 1, -row], [0, 0, 1]])
     out = []
     for k, f in enumerate(frames):
         h = None
         if k > 0:
-            full = rotation_homography(
-                rotations[k], rotations[k - 1], fovy_deg=fovy_deg, height=144, width=176
-            )
-            h = to_zone @ full @ to_full
+            h = rotation_homography(
+                rotations[k], rotations[k - 1], fovy_deg=fovy_deg, height=144, width=176,
+                first_row=row,
+            )  # fmt: skip
         out.append(lgmd.step(np.ascontiguousarray(f[row:]), h))
     return np.array(out)
 
@@ -101,7 +90,7 @@ if __name__ == "__main__":
         print("floor line  rows     front20 front39   side turning      e  side_sign  "
               "sat_turning sat_straight")  # fmt: skip
         for band in BANDS_M:
-            row = first_row(height, fovy, band)
+            row = 0 if band is None else zone_first_row(fovy, height, band)
             us = pool.starmap(outputs, [(r[0], r[4], r[5], row) for r in runs])
             s = blur.scores(runs, us)
             label = "whole" if band is None else f"{band:.1f} m"

@@ -216,6 +216,14 @@ def test_rotation_homography_geometry_and_checks() -> None:
         rotation_homography(np.eye(3), np.eye(3), fovy_deg=FOVY, height=True, width=W)
     with pytest.raises(ValueError, match="rotation"):
         rotation_homography("eye", np.eye(3), fovy_deg=FOVY, height=H, width=W)  # type: ignore[arg-type]
+    # first_row: the same map in the rows [first_row, H) of the frame.
+    zone = rotation_homography(rot, np.eye(3), fovy_deg=FOVY, height=H, width=W, first_row=20)
+    p = zone @ np.array([cx, cy - 20, 1.0])
+    assert p[:2] / p[2] + [0, 20] == pytest.approx(x[:2] / x[2], abs=1e-9)
+    for bad in (-1, H, 2.0, True):
+        with pytest.raises(ValueError, match="first_row"):
+            rotation_homography(np.eye(3), np.eye(3), fovy_deg=FOVY, height=H, width=W,
+                                first_row=bad)  # fmt: skip
     with pytest.raises(ValueError, match="homography.*negative determinant"):
         DerotatedBinocularLgmd(H, W).step(np.zeros((H, W), np.uint8), -np.eye(3))
     # A legitimate large rotation is not refused: its pixels are just mostly unseen.

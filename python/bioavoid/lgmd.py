@@ -136,9 +136,15 @@ def rotation_homography(
     fovy_deg: float,
     height: int,
     width: int,
+    first_row: int = 0,
 ) -> npt.NDArray[np.float64]:
     """The homography H = K·R_prevᵀ·R·K⁻¹ from a pixel (u, v, 1) of the current frame
     to the previous frame's pixel, for :class:`~bioavoid.DerotatedBinocularLgmd`.
+
+    ``first_row`` > 0: the same map for an LGMD that sees only the rows
+    [first_row, height) of the frame, in that sub-frame's own row numbers (row 0 is
+    the frame's ``first_row``), so a previous-frame point above them counts as
+    unseen, like one outside the frame.
 
     ``rotation`` and ``previous_rotation`` are the camera's orientation (camera →
     world, columns = camera axes in world coordinates, OpenGL/MuJoCo convention:
@@ -157,8 +163,16 @@ def rotation_homography(
     for name, v in (("height", height), ("width", width)):
         if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < 1:
             raise ValueError(f"{name}: must be a positive integer, got {v!r}")
+    if isinstance(first_row, bool) or not isinstance(first_row, int | np.integer):
+        raise ValueError(f"first_row: must be an integer, got {first_row!r}")
+    if not 0 <= first_row < height:
+        raise ValueError(f"first_row: expected 0 ≤ first_row < height ({height}), got {first_row}")
     f = (height / 2.0) / math.tan(math.radians(fovy_deg) / 2.0)
     cx, cy = (width - 1) / 2.0, (height - 1) / 2.0
     # (u·s, v·s, s) = K·d for a ray d in camera coordinates, with s = −z (depth).
     k = np.array([[f, 0.0, -cx], [0.0, -f, -cy], [0.0, 0.0, -1.0]])
-    return k @ rot_prev.T @ rot @ np.linalg.inv(k)
+    full = k @ rot_prev.T @ rot @ np.linalg.inv(k)
+    if not first_row:
+        return full
+    to_frame = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, float(first_row)], [0.0, 0.0, 1.0]])
+    return np.linalg.inv(to_frame) @ full @ to_frame

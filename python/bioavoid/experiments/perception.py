@@ -371,14 +371,8 @@ class BinocularEye:
                 sensed = rotation @ cv2.Rodrigues(angles)[0]
             homography = rotation_homography(
                 sensed, self._previous_rotation, fovy_deg=self.fovy_deg, height=HEIGHT,
-                width=WIDTH,
+                width=WIDTH, first_row=self.first_row,
             )  # fmt: skip
-            if self.first_row:
-                # The whole frame's homography in the zone's own pixel rows: a
-                # previous-frame point above the zone counts as unseen, like one
-                # outside the frame.
-                shift = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, self.first_row], [0.0, 0.0, 1.0]])
-                homography = np.linalg.inv(shift) @ homography @ shift
         out = self.lgmd.step(obs[self.first_row :], homography)
         self._previous_rotation = rotation
         return out
