@@ -3,12 +3,24 @@ task with a stated held-out error, determinism, validation, and `bioavoid train 
 
 from __future__ import annotations
 
+import math
+import os
+import platform
+import subprocess
+import sys
+
 import lstm_reference as ref
 import numpy as np
 import pytest
 from bioavoid import Lstm
 from bioavoid.cli import main
-from bioavoid.train import TrainingHistory, adam_step, fit_lstm, leaky_integral_task
+from bioavoid.train import (
+    TrainingHistory,
+    adam_step,
+    fit_lstm,
+    global_norm,
+    leaky_integral_task,
+)
 
 
 def sequences(rng, lens, i, o, softmax=False):
@@ -285,3 +297,42 @@ def test_fit_candidates_share_the_split_and_fit_zero_is_the_plain_fit() -> None:
         fit_candidates(xs, ts, fits=0, **opts)
     with pytest.raises(ValueError, match="validation"):
         fit_candidates(xs, ts, fits=2, validation=0.0, **opts)
+
+
+def test_global_norm_is_the_euclidean_norm_exactly_rounded() -> None:
+    assert global_norm(np.array([3.0, 4.0])) == 5.0
+    grad = np.random.default_rng(7).normal(size=1233) * 1e-3
+    assert global_norm(grad) == pytest.approx(float(np.linalg.norm(grad)), rel=1e-14)
+    # A sum whose naive order loses the small terms: fsum keeps them.
+    assert global_norm(np.array([1e8, 1.0, 1.0, 1.0, 1.0])) == math.sqrt(1e16 + 4.0)
+
+
+_FIT_SCRIPT = """
+import hashlib
+from bioavoid.train import fit_lstm, leaky_integral_task
+xs, ts = leaky_integral_task([300] * 4, seed=3)
+m, _ = fit_lstm(xs, ts, hidden=8, iterations=200, lr=0.03, clip_norm=0.05, seed=1, progress=False)
+print(hashlib.sha1(m.parameters().tobytes()).hexdigest())
+"""
+
+
+def _openblas_x86() -> bool:
+    config = str(np.show_config(mode="dicts")).lower() if hasattr(np, "show_config") else ""
+    return platform.machine() in ("x86_64", "AMD64") and "openblas" in config
+
+
+@pytest.mark.skipif(not _openblas_x86(), reason="needs x86-64 NumPy built on OpenBLAS")
+def test_clipped_fit_does_not_depend_on_the_blas_kernel() -> None:
+    # OpenBLAS picks its dot-product kernel by CPU; Prescott (SSE3) runs on any
+    # x86-64. Before global_norm the clip norm went through it and the two fits
+    # differed (on an AVX-512 Xeon: three kernels, three networks).
+    digests = set()
+    for coretype in ("Prescott", None):
+        env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_CORETYPE"}
+        if coretype:
+            env["OPENBLAS_CORETYPE"] = coretype
+        out = subprocess.run(
+            [sys.executable, "-c", _FIT_SCRIPT], env=env, capture_output=True, text=True, check=True
+        )
+        digests.add(out.stdout.strip())
+    assert len(digests) == 1

@@ -7,6 +7,7 @@ this module only runs the optimiser, the validation split and the progress bar.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
@@ -18,7 +19,14 @@ from tqdm.auto import tqdm
 
 from bioavoid._core import Lstm
 
-__all__ = ["TrainingHistory", "adam_step", "fit_candidates", "fit_lstm", "leaky_integral_task"]
+__all__ = [
+    "TrainingHistory",
+    "adam_step",
+    "fit_candidates",
+    "fit_lstm",
+    "global_norm",
+    "leaky_integral_task",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -53,6 +61,18 @@ class TrainingHistory:
 
     def __array__(self, dtype: object = None, copy: object = None) -> FloatArray:
         return np.asarray(self.loss, dtype=dtype)
+
+
+def global_norm(grad: npt.NDArray[np.float64]) -> float:
+    """‖grad‖₂, the same to the last bit on every machine.
+
+    ``grad @ grad`` goes through BLAS, whose dot-product kernel (and so its
+    rounding) is chosen by the CPU: OpenBLAS's AVX-512 and AVX2 kernels differ in
+    the last bits, and 1000 clipped Adam steps grow that into different networks
+    (the shipped ``lstm_seed000.npz`` came out again only under
+    ``OPENBLAS_CORETYPE=Haswell`` on an AVX-512 Xeon). Each square is correctly
+    rounded and ``math.fsum`` rounds the sum once, so no kernel is involved."""
+    return math.sqrt(math.fsum((grad * grad).tolist()))
 
 
 def adam_step(
@@ -203,7 +223,7 @@ def fit_lstm(
             if val_losses[k] < best[0]:
                 best = (val_losses[k], k, theta.copy())
         if clip_norm is not None:
-            norm = float(np.sqrt(grad @ grad))
+            norm = global_norm(grad)
             if norm > clip_norm:
                 grad *= clip_norm / norm
         adam_step(theta, grad, m, v, k + 1, lr, betas, eps)
