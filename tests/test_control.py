@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from bioavoid import Lstm
 from bioavoid.control import (
+    E_LIMIT,
     STRAIGHT_MM,
     DirectController,
     LstmController,
@@ -126,3 +127,26 @@ def test_lstm_controller_load_and_validation(tmp_path):
         LstmController(Lstm(3, 4, 1))
     with pytest.raises(TypeError, match="model"):
         LstmController("weights.npz")  # type: ignore[arg-type]
+
+
+def test_lstm_controller_gain_scales_the_estimate_and_limits_it():
+    model = Lstm(2, 16, 1, seed=3)
+    plain, twice = LstmController(model.copy()), LstmController(model.copy(), gain=2.0)
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        ul, ur = rng.uniform(0.5, 1.0, 2)
+        plain.step(ul, ur)
+        turn = twice.step(ul, ur)
+        assert twice.last_error == pytest.approx(2.0 * plain.last_error, abs=1e-15)
+        assert turn == turn_radius_from_error(twice.last_error)
+    # Head bias +3, zero head weights: e ≈ 0.453, so gain 2 gives 0.906, limited to 0.5.
+    sd = Lstm(2, 4, 1, seed=0).state_dict()
+    sd["head.weight"][:] = 0.0
+    sd["head.bias"][:] = 3.0
+    strong = LstmController(Lstm.from_state_dict(sd), gain=2.0)
+    assert strong.step(0.6, 0.6) == 100.0 and strong.last_error == E_LIMIT == 0.5
+    sd["head.bias"][:] = -3.0
+    assert LstmController(Lstm.from_state_dict(sd), gain=2.0).step(0.6, 0.6) == -100.0
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="gain"):
+            LstmController(model, gain=bad)

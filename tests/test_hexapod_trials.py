@@ -608,3 +608,34 @@ def test_cli_choices_are_the_package_constants(capsys, option, module, constant,
             main(argv)
         assert exc.value.code == 2
         assert f"--{option}" in capsys.readouterr().err
+
+
+def test_lstm_gain_reaches_trials_crawl_and_results(tmp_path, weights, monkeypatch):
+    """--lstm-gain K: e_rnn = K · (y − 0.5) in trial and crawl frames (the first frame
+    after the straight warm-up sees the same inputs and state whatever the gain);
+    results.json and the table record K; the CLI passes it and refuses K ≤ 0."""
+    kwargs = dict(weights=weights, controllers=("lstm",), crawl_controllers=("lstm",), trials=1,
+                  crawl_m=0.2, path_m=0.2, timeout_s=5.0, workers=1, progress=False,
+                  plots=False)  # fmt: skip
+    plain = runner.run_experiment(tmp_path / "k1", **kwargs)
+    gained = runner.run_experiment(tmp_path / "k2", lstm_gain=2.0, **kwargs)
+    assert plain["config"]["lstm_gain"] == 1.0 and gained["config"]["lstm_gain"] == 2.0
+    assert "LSTM gain 2" in runner.format_table(gained)
+    assert "LSTM gain" not in runner.format_table(plain)
+    col = T.FRAME_KEYS.index("e_rnn")
+    a, b = np.load(plain["files"]["frames_npz"]), np.load(gained["files"]["frames_npz"])
+    for key in ("lstm_trial00", "lstm_crawl00"):
+        assert a[key][0, col] != 0.0
+        assert b[key][0, col] == pytest.approx(np.clip(2.0 * a[key][0, col], -0.5, 0.5))
+    env = T.make_env()
+    direct = T.run_trial(env, "lstm", bioavoid.Lstm.load(weights), seed=0, index=0, path_m=0.2,
+                         timeout_s=5.0, lstm_gain=2.0)  # fmt: skip
+    np.testing.assert_array_equal(b["lstm_trial00"], direct["frames"])
+    with pytest.raises(ValueError, match="lstm_gain"):
+        runner.run_experiment(tmp_path / "k0", lstm_gain=0.0, **kwargs)
+    seen = {}
+    monkeypatch.setattr(runner, "run_experiment", lambda out, **kw: seen.update(kw) or gained)
+    assert main(["run", "--lstm-gain", "1.5", "--out", str(tmp_path / "cli"), "--weights",
+                 str(weights), "--trials", "1", "--no-crawl"]) == 0  # fmt: skip
+    assert seen["lstm_gain"] == 1.5
+    assert main(["run", "--lstm-gain", "-1", "--weights", str(weights)]) == 2

@@ -67,6 +67,7 @@ def test_one_report_pools_to_itself():
             "sensor_errors",
         ),
         (lambda r: r["config"].update(trial_path_m=2.0), "trial_path_m"),
+        (lambda r: r["config"].update(lstm_gain=2.0), "lstm_gain"),
         (lambda r: r["config"].update(weights_sha1="ffff"), "other weights"),
         (lambda r: r["config"].update(seed=0), "seed 0 appears more than once"),
         (lambda r: r["crawl"].clear(), "no crawl for 'lstm'"),
@@ -176,3 +177,12 @@ def test_run_table_rate_shown_from_the_counts():
     }  # fmt: skip
     # Its interval is 3.919-14.049: stored as 14.05, it must still print 14.0.
     assert "11 collisions (7.9 [3.9-14.0] / 100 m)" in format_table(results)
+
+
+def test_reports_from_before_lstm_gain_count_as_gain_one():
+    older, newer = copy.deepcopy(SEEDS[:2])
+    newer["config"]["lstm_gain"] = 1.0  # older has no such key, as before --lstm-gain
+    assert pool_reports([older, newer])["settings"]["lstm_gain"] == 1.0
+    newer["config"]["lstm_gain"] = 2.0
+    with pytest.raises(ValueError, match="lstm_gain"):
+        pool_reports([older, newer])

@@ -9,6 +9,7 @@ CPG's ``turn`` parameter (§3.1); positive = turning centre on the robot's right
 
 from __future__ import annotations
 
+import math
 import os
 from typing import Any, overload
 
@@ -18,6 +19,7 @@ import numpy.typing as npt
 from bioavoid._core import Lstm
 
 __all__ = [
+    "E_LIMIT",
     "STRAIGHT_MM",
     "DirectController",
     "LstmController",
@@ -28,6 +30,8 @@ __all__ = [
 
 #: The ``turn`` value meaning "walk straight" (seed 000 eq. 9, in mm).
 STRAIGHT_MM = 10000.0
+#: Seed 000 §4.1: e ∈ [−0.5, 0.5]; a gained LSTM estimate is limited to it.
+E_LIMIT = 0.5
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -160,6 +164,14 @@ class LstmController:
     the error estimate is its output minus ``offset`` (0.5); Φ is
     :func:`turn_radius_from_error`. The LSTM keeps its state between steps; call
     :meth:`reset` at the start of an episode.
+
+    ``gain`` (default 1, the seed's controller) scales the estimate before Φ:
+    e = gain · (y − 0.5), limited to seed 000 §4.1's range [−0.5, 0.5] (the
+    tightest turn, Φ = 100 mm). A mean-squared-error fit answers the conditional
+    mean of its teacher's e, so an estimate that rises before an obstacle but
+    stays inside eq. (9)'s dead zone (|e| < 0.2) never turns; a gain > 1 lets it
+    (not the seed's method; measured in ``sims/README.md``, "A gain on the
+    network's estimate").
     """
 
     def __init__(
@@ -169,6 +181,7 @@ class LstmController:
         offset: float = 0.5,
         numerator: float = 100.0,
         threshold: float = 0.2,
+        gain: float = 1.0,
     ) -> None:
         if not isinstance(model, Lstm):
             raise TypeError(f"model: expected a bioavoid.Lstm, got {type(model).__name__}")
@@ -177,7 +190,10 @@ class LstmController:
                 "model: expected 2 inputs (u_left, u_right) and 1 output, got "
                 f"{model.input_size} inputs and {model.output_size} outputs"
             )
+        if not (math.isfinite(gain) and gain > 0):
+            raise ValueError(f"gain: must be a positive finite number, got {gain}")
         self.model = model
+        self.gain = float(gain)
         self.offset = float(offset)
         self.numerator = numerator
         self.threshold = threshold
@@ -194,7 +210,10 @@ class LstmController:
         """Advance the LSTM one step and return its estimate of e."""
         self._x[0] = u_left
         self._x[1] = u_right
-        self.last_error = float(self.model.step(self._x)[0]) - self.offset
+        e = float(self.model.step(self._x)[0]) - self.offset
+        if self.gain != 1.0:
+            e = min(E_LIMIT, max(-E_LIMIT, self.gain * e))
+        self.last_error = e
         return self.last_error
 
     def step(self, u_left: float, u_right: float) -> float:

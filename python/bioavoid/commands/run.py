@@ -18,7 +18,8 @@ Gaussian errors per frame interval, a model of real sensors' (default: exact);
 the gyro's also applies to the derotated perceptions (``grey-derotated``,
 ``grey-zone-derotated``, ``nearness``), which read the camera's rotation.
 ``--lighting room`` lights the rooms by their lamps instead of mostly by a lamp
-on the camera (:func:`bioavoid.envs.arena.build_arena`).
+on the camera (:func:`bioavoid.envs.arena.build_arena`). ``--lstm-gain K`` scales
+the LSTM's estimate of e before eq. (9) (:class:`bioavoid.control.LstmController`).
 """
 
 from __future__ import annotations
@@ -114,6 +115,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="with --perception parallax: the leg odometry's error per frame interval, "
         "σ per axis as a share of the step (e.g. 0.1; default 0: exact)",
     )
+    p.add_argument(
+        "--lstm-gain",
+        type=float,
+        default=1.0,
+        metavar="K",
+        help="scale the LSTM's e by K before eq. (9), limited to ±0.5 (default 1: seed 000's "
+        "controller; not the seed's method, see sims/README.md, 'A gain on the network's "
+        "estimate')",
+    )
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     p.set_defaults(func=_run)
@@ -179,6 +189,8 @@ def _run(args: argparse.Namespace) -> int:
         )
     except ValueError as exc:
         raise CliError(f"--gyro-error-deg, --odometry-error: {exc}") from None
+    if not (math.isfinite(args.lstm_gain) and args.lstm_gain > 0):
+        raise CliError(f"--lstm-gain: must be a positive finite number, got {args.lstm_gain}")
     weights = _resolve_weights(args.weights, args.perception)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]
@@ -223,6 +235,7 @@ def _run(args: argparse.Namespace) -> int:
             perception=args.perception,
             lighting=args.lighting,
             sensor_errors=sensor_errors,
+            lstm_gain=args.lstm_gain,
         )
     except OSError as exc:
         raise CliError(f"--out: {args.out}: {exc.strerror or exc}") from None

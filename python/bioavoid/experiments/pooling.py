@@ -33,6 +33,7 @@ SAME_SETTINGS = (
     "camera_hz",
     "lighting",
     "sensor_errors",
+    "lstm_gain",
     "trial_path_m",
     "trial_timeout_s",
     "start_distance_m",
@@ -55,6 +56,14 @@ def load_report(path: str | os.PathLike[str]) -> dict[str, Any]:
     if not isinstance(data, dict) or not {"trials", "crawl", "config"} <= data.keys():
         raise ValueError(f"path: {p}: not a bioavoid run results.json (no trials/crawl/config)")
     return data
+
+
+#: Values of settings that reports from before the setting existed ran with.
+_SETTING_DEFAULTS = {"lstm_gain": 1.0}
+
+
+def _setting(config: dict[str, Any], key: str) -> Any:
+    return config.get(key, _SETTING_DEFAULTS.get(key))
 
 
 def _weights_id(config: dict[str, Any]) -> str:
@@ -113,10 +122,10 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
     first = reports[0]["config"]
     for name, r in zip(names[1:], reports[1:], strict=True):
         for key in SAME_SETTINGS:
-            if r["config"].get(key) != first.get(key):
+            if _setting(r["config"], key) != _setting(first, key):
                 raise ValueError(
-                    f"reports: {name} has {key}={r['config'].get(key)!r}, {names[0]} has "
-                    f"{first.get(key)!r}; only runs under the same settings are pooled"
+                    f"reports: {name} has {key}={_setting(r['config'], key)!r}, {names[0]} has "
+                    f"{_setting(first, key)!r}; only runs under the same settings are pooled"
                 )
     ids = [_weights_id(r["config"]) for r in reports]
     for name, r, wid in zip(names[1:], reports[1:], ids[1:], strict=True):
@@ -130,8 +139,9 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
     if repeated:
         raise ValueError(f"reports: seed {repeated[0]} appears more than once (same trials)")
     weights = sorted({str(r["config"].get("weights")) for r in reports})
-    out: dict[str, Any] = {"seeds": seeds, "settings": {k: first.get(k) for k in SAME_SETTINGS},
-                           "weights": weights, "trials": {}, "crawl": {}}  # fmt: skip
+    settings = {k: _setting(first, k) for k in SAME_SETTINGS}
+    out: dict[str, Any] = {"seeds": seeds, "settings": settings, "weights": weights,
+                           "trials": {}, "crawl": {}}  # fmt: skip
     for kind in ("trials", "crawl"):
         # In the order the reports list them (lstm, then direct, as bioavoid run does).
         controllers = list(dict.fromkeys(c for r in reports for c in r[kind]))

@@ -99,6 +99,7 @@ class Job:
     distance_m: float = 0.0
     video: str | None = None
     sensing: Sensing = DEFAULT_SENSING
+    lstm_gain: float = 1.0
 
 
 def crawl_segments(crawl_m: float) -> int:
@@ -119,6 +120,7 @@ def plan_jobs(
     timeout_s: float,
     video: str | None = None,
     sensing: Sensing = DEFAULT_SENSING,
+    lstm_gain: float = 1.0,
 ) -> list[Job]:
     """All jobs, longest first (crawl segments, then trials), for load balance."""
     if trials < 0:
@@ -131,13 +133,16 @@ def plan_jobs(
         for c in crawl_controllers:
             for k in range(n):
                 dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
-                jobs.append(Job("crawl", c, k, seed, weights, distance_m=dist, sensing=sensing))
+                jobs.append(
+                    Job("crawl", c, k, seed, weights, distance_m=dist, sensing=sensing,
+                        lstm_gain=lstm_gain)
+                )  # fmt: skip
     for i in range(trials):
         for c in controllers:
             v = video if (video and i == 0 and c == controllers[0]) else None
             jobs.append(
                 Job("trial", c, i, seed, weights, path_m=path_m, timeout_s=timeout_s, video=v,
-                    sensing=sensing)
+                    sensing=sensing, lstm_gain=lstm_gain)
             )  # fmt: skip
     return jobs
 
@@ -151,6 +156,7 @@ def crawl_topup(
     seed: int,
     weights: str,
     sensing: Sensing = DEFAULT_SENSING,
+    lstm_gain: float = 1.0,
 ) -> list[Job]:
     """One extra crawl segment per controller whose crawl has walked less than
     ``crawl_m`` (``walked_m``), while its ``budget`` of extra segments lasts and the
@@ -163,7 +169,10 @@ def crawl_topup(
             continue
         dist = min(CRAWL_SEGMENT_M, short)
         index = next_segment[c]
-        jobs.append(Job("crawl", c, index, seed, weights, distance_m=dist, sensing=sensing))
+        jobs.append(
+            Job("crawl", c, index, seed, weights, distance_m=dist, sensing=sensing,
+                lstm_gain=lstm_gain)
+        )  # fmt: skip
         next_segment[c] += 1
         budget[c] -= 1
     return jobs
@@ -210,6 +219,7 @@ def run_job(job: Job) -> dict[str, Any]:
                 timeout_s=job.timeout_s,
                 perception=sensing.perception,
                 sensor_errors=sensing.sensor_errors,
+                lstm_gain=job.lstm_gain,
             )
     elif job.kind == "crawl":
         rec = T.run_crawl_segment(
@@ -221,6 +231,7 @@ def run_job(job: Job) -> dict[str, Any]:
             distance_m=job.distance_m,
             perception=sensing.perception,
             sensor_errors=sensing.sensor_errors,
+            lstm_gain=job.lstm_gain,
         )
     else:
         raise ValueError(f"job.kind: expected 'trial' or 'crawl', got {job.kind!r}")
@@ -270,6 +281,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
             timeout_s=job.timeout_s,
             perception=sensing.perception,
             sensor_errors=sensing.sensor_errors,
+            lstm_gain=job.lstm_gain,
         )
     finally:
         if writer:
@@ -404,6 +416,7 @@ def run_experiment(
     perception: str = "grey",
     lighting: str = "headlight",
     sensor_errors: tuple[float, float] = (0.0, 0.0),
+    lstm_gain: float = 1.0,
 ) -> dict[str, Any]:
     """Run the seed 000 §4.2 experiment and write the report folder ``out``
     (module docstring). Returns the results dictionary written to results.json."""
@@ -417,6 +430,8 @@ def run_experiment(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     T._check_seed(seed)
+    if not (math.isfinite(lstm_gain) and lstm_gain > 0):
+        raise ValueError(f"lstm_gain: must be a positive finite number, got {lstm_gain}")
     sensing = Sensing(
         perception=perception,
         camera_rate=camera_rate_or_default(camera_rate),
@@ -437,6 +452,7 @@ def run_experiment(
         timeout_s=timeout_s,
         video=video_path,
         sensing=sensing,
+        lstm_gain=lstm_gain,
     )
     recs, wall, restarts = _execute(jobs, workers, progress)
     planned = crawl_segments(crawl_m) if crawl_m > 0 else 0
@@ -458,6 +474,7 @@ def run_experiment(
             seed=seed,
             weights=str(weights),
             sensing=sensing,
+            lstm_gain=lstm_gain,
         )
         if not extra:
             break
@@ -485,6 +502,7 @@ def run_experiment(
             "seed": seed,
             "weights": str(weights),
             "weights_sha1": weights_sha1(weights),
+            "lstm_gain": lstm_gain,
             "trials_per_controller": trials,
             "trial_path_m": path_m,
             "trial_timeout_s": timeout_s,
@@ -653,7 +671,8 @@ def format_table(results: dict[str, Any]) -> str:
         f"evaluation arenas; seed {cfg['seed']}; camera {cfg.get('camera_hz', '?')} Hz, "
         f"{perception_label(cfg.get('perception', 'grey'))}{_errors_label(cfg)}, "
         f"{cfg.get('lighting', 'headlight')} lighting; "
-        f"{tm['wall_s']:.0f} s wall on "
+        + (f"LSTM gain {cfg['lstm_gain']:g}; " if cfg.get("lstm_gain", 1.0) != 1.0 else "")
+        + f"{tm['wall_s']:.0f} s wall on "
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core; "
         "[ ]: 95 % intervals, Wilson for trials, exact Poisson for collisions)"
     )

@@ -368,6 +368,7 @@ class _Brain:
         perception: str | None = None,
         sensor_errors: tuple[float, float] = (0.0, 0.0),
         seed: int = 0,
+        lstm_gain: float = 1.0,
     ) -> None:
         if controller not in CONTROLLERS:
             raise ValueError(f"controller: expected one of {CONTROLLERS}, got {controller!r}")
@@ -383,7 +384,7 @@ class _Brain:
             perception, fovy_deg=raw.camera_fovy_deg, sensor_errors=sensor_errors, seed=seed
         )
         self.direct = DirectController()
-        self.lstm = LstmController(lstm)
+        self.lstm = LstmController(lstm, gain=lstm_gain)
         self.expert: Any = None
         if controller == "expert":
             mod = importlib.import_module("bioavoid.experiments.expert")
@@ -463,11 +464,13 @@ def run_trial(
     timeout_s: float = TRIAL_TIMEOUT_S,
     perception: str | None = None,
     sensor_errors: tuple[float, float] = (0.0, 0.0),
+    lstm_gain: float = 1.0,
 ) -> dict[str, Any]:
     """One seed 000 §4.2 trial (see the module docstring); ``perception`` is the
     LGMD's (default: the env's camera mode, ``grey`` or ``nearness``); ``sensor_errors``
     the gyro and odometry errors of the perceptions that model them
-    (:class:`BinocularEye`, drawn from ``seed``). Returns a record with
+    (:class:`BinocularEye`, drawn from ``seed``); ``lstm_gain`` the LSTM
+    controller's gain (:class:`~bioavoid.control.LstmController`). Returns a record with
     the start, ``outcome`` ("success" | "collision" | "fallen" | "timeout"),
     ``success``, ``path_m``, ``sim_time_s``, ``frames`` (FRAME_KEYS columns) and the
     arena map. For a video, set ``env.tick_hook`` (the runner's ``--video`` does)."""
@@ -481,7 +484,7 @@ def run_trial(
         seed=seed,
         options={"arena_seed": start.arena_seed, "start_pose": (start.x, start.y, start.yaw)},
     )
-    brain = _Brain(controller, lstm, env, perception, sensor_errors, seed)
+    brain = _Brain(controller, lstm, env, perception, sensor_errors, seed, lstm_gain)
     obs, _, _, _, info = env.step(_act(0.0))  # a first frame from the start pose
     brain.reset()
     obs, info, _ = _warm_up(env, brain, obs, info)  # ≥ 1 m from anything: no contact
@@ -550,12 +553,13 @@ def run_crawl_segment(
     max_sim_s: float | None = None,
     perception: str | None = None,
     sensor_errors: tuple[float, float] = (0.0, 0.0),
+    lstm_gain: float = 1.0,
 ) -> dict[str, Any]:
     """One segment of the continuous crawl (module docstring): walk ``distance_m``
     of controlled path on evaluation arena :func:`crawl_arena_seed`, recovering
     from each collision. ``max_sim_s`` (default distance / 0.04 m/s, a third of
-    the tripod's speed) caps the simulated time; ``perception`` and ``sensor_errors`` as for
-    :func:`run_trial`. Returns distance, collisions,
+    the tripod's speed) caps the simulated time; ``perception``, ``sensor_errors`` and
+    ``lstm_gain`` as for :func:`run_trial`. Returns distance, collisions,
     stuck and fallen counts, ``sim_time_s``, the frames (FRAME_KEYS) with a
     ``recovery`` marker list and the arena map."""
     if not distance_m > 0:
@@ -563,7 +567,7 @@ def run_crawl_segment(
     cap = distance_m / 0.04 if max_sim_s is None else float(max_sim_s)
     rng = np.random.default_rng([int(seed), int(segment), 0xC4A])
     env.reset(seed=seed, options={"arena_seed": crawl_arena_seed(seed, segment)})
-    brain = _Brain(controller, lstm, env, perception, sensor_errors, seed)
+    brain = _Brain(controller, lstm, env, perception, sensor_errors, seed, lstm_gain)
     dt = env.frame_dt
     backoff = max(1, round(BACKOFF_S / dt))
     stuck_n = max(1, round(STUCK_S / dt))
