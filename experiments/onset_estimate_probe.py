@@ -5,7 +5,7 @@ hexapod`` run's walks (``OUT/trajectories.npz``) and, at every clean turn onset
 of the teacher (no turning in the 10 frames before, at least 15 frames into the
 walk), prints e signed by the turn's side for frames −10 … +5, the share of
 onsets with signed e ≥ 0.2 (eq. (9)'s threshold) and ≥ 0.1, and e on the
-straight frames more than 10 frames before any onset. Then a hit / false-alarm
+straight frames outside the 10 frames (2 s) before each onset. Then a hit / false-alarm
 table: a hit when any of frames −3 … 0 reaches the threshold, a false alarm per
 straight frame that does, for |e| and for the sum-rise rule's cue of
 ``lgmd_detector_ceiling.py`` (u_left + u_right, averaged over 0.4 s minus over
