@@ -17,6 +17,7 @@ import math
 import sys
 
 import numpy as np
+from lgmd_detector_ceiling import sum_rise_cue
 
 path = sys.argv[1]
 dt = 1.0 / (float(sys.argv[2]) if len(sys.argv) > 2 else 5.0)
@@ -27,12 +28,7 @@ cues, labels = [], []
 for k in range(n_traj):
     total = data[f"u_left_{k}"] + data[f"u_right_{k}"]
     turning = np.abs(data[f"e_{k}"]) >= 0.2
-    fast = slow = float(total[0])
-    cue = np.empty(len(total))
-    for i, v in enumerate(total):
-        fast += (1 - math.exp(-dt / 0.4)) * (v - fast)
-        slow += (1 - math.exp(-dt / 4.0)) * (v - slow)
-        cue[i] = fast - slow
+    cue = sum_rise_cue(total, dt)
     for i in range(2 * horizon, len(total) - horizon):
         if turning[i - horizon : i + 1].any():
             continue

@@ -80,6 +80,18 @@ class LoomingSumDetector:
         return 50.0 / self.last_error if self.last_error else 10000.0
 
 
+def sum_rise_cue(total: np.ndarray, dt: float) -> np.ndarray:
+    """The rule's looming cue for a whole walk: u_left + u_right averaged over
+    0.4 s minus averaged over 4 s (both started at the first frame), per frame."""
+    fast = slow = float(total[0])
+    cue = np.empty(len(total))
+    for i, v in enumerate(total):
+        fast += (1 - math.exp(-dt / 0.4)) * (v - fast)
+        slow += (1 - math.exp(-dt / 4.0)) * (v - slow)
+        cue[i] = fast - slow
+    return cue
+
+
 _step, _reset = T._Brain.step, T._Brain.reset
 
 
@@ -121,6 +133,23 @@ def job(index: int) -> tuple[str, str, float, float]:
     )
     e = rec["frames"][:, T.FRAME_KEYS.index("e_control")]
     return rec["start"]["target_kind"], rec["outcome"], rec["path_m"], float(np.mean(e != 0))
+
+
+def run_rule_trials(label: str, trials: int = TRIALS) -> list[tuple[str, str, float, float]]:
+    """Run ``trials`` aimed trials with ``MAKE_DETECTOR[0]`` on all cores and
+    print one line: successes (by aimed obstacle), mean path, share turning."""
+    with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
+        runs = pool.map(job, range(trials))
+    ok = sum(r[1] == "success" for r in runs)
+    by_kind = {k: [r[1] == "success" for r in runs if r[0] == k] for k in {r[0] for r in runs}}
+    kinds = ", ".join(f"{k} {sum(v)}/{len(v)}" for k, v in sorted(by_kind.items()))
+    print(
+        f"{label}: {ok}/{trials} ({FAMILY} family, trial seed {TRIAL_SEED}; {kinds}), "
+        f"mean path {np.mean([r[2] for r in runs]):.2f} m, "
+        f"turning {100 * np.mean([r[3] for r in runs]):.0f} % of frames",
+        flush=True,
+    )
+    return runs
 
 
 if __name__ == "__main__":

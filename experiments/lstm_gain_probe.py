@@ -19,12 +19,10 @@ seed, number of trials)::
 Measured values: ``sims/README.md``, "A gain on the network's estimate".
 """
 
-import multiprocessing as mp
 import os
 import sys
 
 import lgmd_detector_ceiling as L
-import numpy as np
 from bioavoid import Lstm
 from bioavoid.control import LstmController
 
@@ -51,14 +49,4 @@ if __name__ == "__main__":
         sys.exit("usage: GAIN_WEIGHTS=W.npz lstm_gain_probe.py GAIN [GAIN ...]")
     for gain in (float(v) for v in sys.argv[1:]):
         L.MAKE_DETECTOR[0] = lambda _index, g=gain: GainedLstm(WEIGHTS, g)
-        with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
-            runs = pool.map(L.job, range(L.TRIALS))
-        ok = sum(r[1] == "success" for r in runs)
-        by_kind = {k: [r[1] == "success" for r in runs if r[0] == k] for k in {r[0] for r in runs}}
-        kinds = ", ".join(f"{k} {sum(v)}/{len(v)}" for k, v in sorted(by_kind.items()))
-        print(
-            f"{L.PERCEPTION}, gain {gain:g}: {ok}/{L.TRIALS} ({L.FAMILY} family, trial seed "
-            f"{L.TRIAL_SEED}; {kinds}), mean path {np.mean([r[2] for r in runs]):.2f} m, "
-            f"turning {100 * np.mean([r[3] for r in runs]):.0f} % of frames",
-            flush=True,
-        )
+        L.run_rule_trials(f"{L.PERCEPTION}, gain {gain:g}")

@@ -17,25 +17,15 @@ Measured values: ``sims/README.md``, "What the network's e does before the guide
 turns".
 """
 
-import math
 import sys
 
 import numpy as np
 from bioavoid import Lstm
 from bioavoid.control import LstmController
+from lgmd_detector_ceiling import sum_rise_cue
 
 FRAMES = np.arange(-10, 6)
 DT_S = 0.2
-
-
-def _sum_rise(total: np.ndarray) -> np.ndarray:
-    fast = slow = float(total[0])
-    cue = np.empty(len(total))
-    for t, v in enumerate(total):
-        fast += (1 - math.exp(-DT_S / 0.4)) * (v - fast)
-        slow += (1 - math.exp(-DT_S / 4.0)) * (v - slow)
-        cue[t] = fast - slow
-    return cue
 
 
 def main() -> None:
@@ -47,7 +37,7 @@ def main() -> None:
         ul, ur, label = data[f"u_left_{i}"], data[f"u_right_{i}"], data[f"e_{i}"]
         ctl = LstmController(Lstm.load(weights))
         e = np.array([ctl.error(a, b) for a, b in zip(ul, ur, strict=True)])
-        cue = _sum_rise(ul + ur)
+        cue = sum_rise_cue(ul + ur, DT_S)
         turning = np.abs(label) > 1e-9
         onsets = np.flatnonzero(turning[1:] & ~turning[:-1]) + 1
         onsets = [

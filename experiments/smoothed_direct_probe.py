@@ -25,7 +25,6 @@ frames where eq. (9) turns (|e| ≥ 0.2). Measured values are in ``sims/README.m
 """
 
 import math
-import multiprocessing as mp
 import os
 import sys
 
@@ -66,14 +65,4 @@ if __name__ == "__main__":
     dt = 1.0 / L.CONFIG["rate"]
     for gain, tau_s in zip(args[::2], args[1::2], strict=True):
         L.MAKE_DETECTOR[0] = lambda _index, g=gain, t=tau_s: SmoothedDifference(dt, g, t)
-        with mp.get_context("fork").Pool(os.cpu_count() or 1) as pool:
-            runs = pool.map(L.job, range(20))
-        ok = sum(r[1] == "success" for r in runs)
-        by_kind = {k: [r[1] == "success" for r in runs if r[0] == k] for k in {r[0] for r in runs}}
-        kinds = ", ".join(f"{k} {sum(v)}/{len(v)}" for k, v in sorted(by_kind.items()))
-        print(
-            f"gain {gain:g}, tau {tau_s:g} s: {ok}/20 ({kinds}), mean path "
-            f"{np.mean([r[2] for r in runs]):.2f} m, turning "
-            f"{100 * np.mean([r[3] for r in runs]):.0f} % of frames",
-            flush=True,
-        )
+        L.run_rule_trials(f"gain {gain:g}, tau {tau_s:g} s", 20)
