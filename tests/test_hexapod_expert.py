@@ -594,3 +594,42 @@ def test_train_and_run_pass_lighting_and_perception_on(
         main(["run", "--weights", str(weights), "--lighting", "room", "--perception",
               "grey-derotated", "--out", str(tmp_path / "r"), "--no-progress"])  # fmt: skip
     assert seen["run"]["lighting"] == "room" and seen["run"]["perception"] == "grey-derotated"
+
+
+def test_select_gains_score_the_kept_fit_at_each_gain(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--select-gains: after the fit is chosen, the same selection trials run the
+    kept fit at each gain; the report and the printed line name the gain with the
+    most successes (a tie keeps the lower gain); bad gains are refused."""
+    from bioavoid.experiments import selection
+
+    calls = []
+
+    def fake(paths, **kw):
+        calls.append((list(paths), kw.get("lstm_gain", 1.0)))
+        if kw.get("lstm_gain", 1.0) == 1.0:
+            return [3, 5][: len(paths)]
+        return [{1.5: 7, 2.0: 9, 3.0: 9}[kw["lstm_gain"]]]
+
+    monkeypatch.setattr(selection, "closed_loop_successes", fake)
+    argv = ["train", "hexapod", "--trajectories", "2", "--samples", "60", "--iterations",
+            "4", "--workers", "1", "--fits", "2", "--no-progress", "--select", "closed-loop",
+            "--select-trials", "10", "--select-gains", "3", "1.5", "2"]  # fmt: skip
+    out = tmp_path / "g"
+    assert main([*argv, "--out", str(out)]) == 0
+    report = json.loads((out / "train_report.json").read_text())["lstm"]
+    assert report["chosen_fit"] == 1
+    assert report["select_gains"] == {
+        "successes": {"1": 5, "1.5": 7, "2": 9, "3": 9},
+        "kept_gain": 2.0,
+    }
+    kept_path = str(out / "fits" / "fit1.npz")
+    assert [c for c in calls[1:]] == [([kept_path], 1.5), ([kept_path], 2.0), ([kept_path], 3.0)]
+    assert "best gain 2 (run it with bioavoid run --lstm-gain 2)" in capsys.readouterr().out
+    for bad, flags in (("1", ["--select-gains", "1"]), ("nan", ["--select-gains", "nan"])):
+        assert main([*argv[:-4], *flags, "--out", str(tmp_path / "b")]) == 2
+        assert "--select-gains" in capsys.readouterr().err, bad
+    no_select = ["train", "hexapod", "--out", "x", "--fits", "2", "--select-gains", "2"]
+    assert main(no_select) == 2
+    assert "needs --select closed-loop" in capsys.readouterr().err

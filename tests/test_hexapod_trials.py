@@ -639,3 +639,22 @@ def test_lstm_gain_reaches_trials_crawl_and_results(tmp_path, weights, monkeypat
                  str(weights), "--trials", "1", "--no-crawl"]) == 0  # fmt: skip
     assert seen["lstm_gain"] == 1.5
     assert main(["run", "--lstm-gain", "-1", "--weights", str(weights)]) == 2
+
+
+def test_selection_runs_the_lstm_at_the_given_gain(weights, monkeypatch):
+    from bioavoid.experiments import selection
+
+    seen = []
+    monkeypatch.setattr(selection, "_WORKER", {})
+    run_trial = T.run_trial
+
+    def recording(*a, **kw):
+        seen.append(kw.get("lstm_gain"))
+        return run_trial(*a, **kw)
+
+    monkeypatch.setattr(T, "run_trial", recording)
+    args = {"trials": 1, "seed": 500, "workers": 1, "progress": False}
+    selection.closed_loop_successes([weights], lstm_gain=2.0, **args)
+    assert seen == [2.0]
+    with pytest.raises(ValueError, match="lstm_gain"):
+        selection.closed_loop_successes([weights], lstm_gain=0.0, **args)

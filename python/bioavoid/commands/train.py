@@ -144,6 +144,17 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="aimed trials per fit for --select closed-loop, 1-100 (20)",
     )
     h.add_argument(
+        "--select-gains",
+        type=float,
+        nargs="+",
+        default=None,
+        metavar="K",
+        help="with --select closed-loop: after choosing the fit, run the same trials with "
+        "the kept fit at each LSTM gain K > 1 (bioavoid run --lstm-gain) and report the "
+        "gain with the most successes (ties: the lower gain; gain 1 is the fit's own "
+        "count); not the seed's method",
+    )
+    h.add_argument(
         "--camera-hz",
         type=float,
         default=None,
@@ -374,6 +385,12 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         raise CliError(f"--select-trials: expected 1 … 100, got {args.select_trials}")
     if args.select == "closed-loop" and args.fits < 2:
         raise CliError("--select closed-loop: chooses among fits; pass --fits 2 or more")
+    if args.select_gains is not None:
+        if args.select != "closed-loop":
+            raise CliError("--select-gains: needs --select closed-loop")
+        bad = [k for k in args.select_gains if not (math.isfinite(k) and k > 1)]
+        if bad:
+            raise CliError(f"--select-gains: each gain must be a finite number > 1, got {bad[0]}")
     if args.samples < 2 * args.trajectories:
         raise CliError(
             f"--samples: need at least 2 per trajectory ({2 * args.trajectories}), "
@@ -478,6 +495,8 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     ]
     chosen = int(np.argmin(scores))
     successes: list[int] | None = None
+    gain_successes: dict[float, int] | None = None
+    kept_gain = 1.0
     t_select = 0.0
     if len(fits) > 1:
         fit_paths = [os.path.join(args.out, "fits", f"fit{k}.npz") for k in range(len(fits))]
@@ -498,8 +517,23 @@ def _train_hexapod(args: argparse.Namespace) -> int:
                 workers=args.workers,
                 progress=not args.no_progress,
             )
-            t_select = time.perf_counter() - t1
             chosen = max(range(len(fits)), key=lambda k: (successes[k], -scores[k]))
+            gain_successes = {1.0: successes[chosen]}
+            for gain in sorted(set(args.select_gains or ())):
+                gain_successes[gain] = closed_loop_successes(
+                    [fit_paths[chosen]],
+                    perception=args.perception,
+                    lighting=args.lighting,
+                    trials=args.select_trials,
+                    seed=selection_seed(args.seed),
+                    camera_rate=camera_hz,
+                    workers=args.workers,
+                    progress=not args.no_progress,
+                    lstm_gain=gain,
+                )[0]
+            # Most successes; a tie keeps the lower gain (nearer the seed's controller).
+            kept_gain = max(gain_successes, key=lambda g: (gain_successes[g], -g))
+            t_select = time.perf_counter() - t1
     model, history = fits[chosen]
     try:
         folder = os.path.dirname(os.path.abspath(weights))
@@ -572,6 +606,14 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             "select_trials": args.select_trials if successes is not None else None,
             "select_trial_seed": selection_seed(args.seed) if successes is not None else None,
             "chosen_fit": chosen,
+            "select_gains": (
+                None
+                if gain_successes is None or len(gain_successes) < 2
+                else {
+                    "successes": {f"{g:g}": v for g, v in gain_successes.items()},
+                    "kept_gain": kept_gain,
+                }
+            ),
         },
         "weights": os.path.abspath(weights),
         "seconds": {
@@ -594,6 +636,12 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         print(
             f"per fit (init seed: best validation loss) {listed}; kept init seed "
             f"{args.seed + chosen}"
+        )
+    if gain_successes is not None and len(gain_successes) > 1:
+        listed = ", ".join(f"{g:g}: {v}/{args.select_trials}" for g, v in gain_successes.items())
+        print(
+            f"kept fit per LSTM gain {listed}; best gain {kept_gain:g} (run it with "
+            f"bioavoid run --lstm-gain {kept_gain:g})"
         )
     print(
         f"collected {n} samples on {len(trajs)} training arenas ({distance:.1f} m, "

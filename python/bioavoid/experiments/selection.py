@@ -12,6 +12,7 @@ evaluation arenas stay unseen until ``bioavoid run``.
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from typing import Any
@@ -33,19 +34,20 @@ def selection_seed(train_seed: int) -> int:
     return (train_seed + 500) % 1000
 
 
-def _trial(job: tuple[str, Sensing, int, int]) -> tuple[str, int, bool]:
+def _trial(job: tuple[str, Sensing, int, int, float]) -> tuple[str, int, bool]:
     from bioavoid.experiments import trials as T
     from bioavoid.experiments.weights import load_lstm_cached
 
-    weights, sensing, seed, index = job
+    weights, sensing, seed, index, lstm_gain = job
     os.environ.setdefault("MUJOCO_GL", "egl")
     if _WORKER.get("env_key") != sensing.env_key:
         _WORKER["env"] = T.make_env(family="train", **sensing.env_kwargs)
         _WORKER["env_key"] = sensing.env_key
     lstm = load_lstm_cached(weights, _WORKER)
     rec = T.run_trial(
-        _WORKER["env"], "lstm", lstm, seed=seed, index=index, perception=sensing.perception
-    )
+        _WORKER["env"], "lstm", lstm, seed=seed, index=index, perception=sensing.perception,
+        lstm_gain=lstm_gain,
+    )  # fmt: skip
     return weights, index, bool(rec["success"])
 
 
@@ -59,10 +61,12 @@ def closed_loop_successes(
     camera_rate: float | None = None,
     workers: int | None = None,
     progress: bool = True,
+    lstm_gain: float = 1.0,
 ) -> list[int]:
     """Successes of each LSTM weights file in ``trials`` aimed trials (LSTM
-    controller) on training-family arenas of trial seed ``seed``, spread over
-    ``workers`` processes (default: all cores), lit by ``lighting``
+    controller at ``lstm_gain``, :class:`bioavoid.control.LstmController`) on
+    training-family arenas of trial seed ``seed``, spread over ``workers``
+    processes (default: all cores), lit by ``lighting``
     (:func:`bioavoid.envs.arena.build_arena`). Deterministic for a seed."""
     from tqdm.auto import tqdm
 
@@ -73,7 +77,9 @@ def closed_loop_successes(
     if not 1 <= trials <= 100:  # trial indices 0 … 99 (trials.trial_arena_seed)
         raise ValueError(f"trials: expected 1 … 100, got {trials}")
     paths = [str(w) for w in weights]
-    jobs = [(w, sensing, seed, i) for w in paths for i in range(trials)]
+    if not (math.isfinite(lstm_gain) and lstm_gain > 0):
+        raise ValueError(f"lstm_gain: must be a positive finite number, got {lstm_gain}")
+    jobs = [(w, sensing, seed, i, float(lstm_gain)) for w in paths for i in range(trials)]
     workers = workers or os.cpu_count() or 1
     wins = dict.fromkeys(paths, 0)
     bar = tqdm(total=len(jobs), unit="trial", desc="select", disable=not progress)
