@@ -507,29 +507,21 @@ def _train_hexapod(args: argparse.Namespace) -> int:
             from bioavoid.experiments.selection import closed_loop_successes, selection_seed
 
             t1 = time.perf_counter()
-            successes = closed_loop_successes(
-                fit_paths,
-                perception=args.perception,
-                lighting=args.lighting,
-                trials=args.select_trials,
-                seed=selection_seed(args.seed),
-                camera_rate=camera_hz,
-                workers=args.workers,
-                progress=not args.no_progress,
-            )
+            select_options = {
+                "perception": args.perception,
+                "lighting": args.lighting,
+                "trials": args.select_trials,
+                "seed": selection_seed(args.seed),
+                "camera_rate": camera_hz,
+                "workers": args.workers,
+                "progress": not args.no_progress,
+            }
+            successes = closed_loop_successes(fit_paths, **select_options)
             chosen = max(range(len(fits)), key=lambda k: (successes[k], -scores[k]))
             gain_successes = {1.0: successes[chosen]}
             for gain in sorted(set(args.select_gains or ())):
                 gain_successes[gain] = closed_loop_successes(
-                    [fit_paths[chosen]],
-                    perception=args.perception,
-                    lighting=args.lighting,
-                    trials=args.select_trials,
-                    seed=selection_seed(args.seed),
-                    camera_rate=camera_hz,
-                    workers=args.workers,
-                    progress=not args.no_progress,
-                    lstm_gain=gain,
+                    [fit_paths[chosen]], lstm_gain=gain, **select_options
                 )[0]
             # Most successes; a tie keeps the lower gain (nearer the seed's controller).
             kept_gain = max(gain_successes, key=lambda g: (gain_successes[g], -g))
