@@ -21,6 +21,7 @@ from bioavoid._core import Lstm
 __all__ = [
     "E_LIMIT",
     "STRAIGHT_MM",
+    "check_gain",
     "DirectController",
     "LstmController",
     "proportional_wheels",
@@ -34,6 +35,14 @@ STRAIGHT_MM = 10000.0
 E_LIMIT = 0.5
 
 FloatArray = npt.NDArray[np.float64]
+
+
+def check_gain(gain: float, name: str = "gain") -> float:
+    """``gain`` as a float if it is a positive finite number (an
+    :class:`LstmController` gain), else ValueError naming ``name``."""
+    if not (math.isfinite(gain) and gain > 0):
+        raise ValueError(f"{name}: must be a positive finite number, got {gain}")
+    return float(gain)
 
 
 @overload
@@ -190,10 +199,8 @@ class LstmController:
                 "model: expected 2 inputs (u_left, u_right) and 1 output, got "
                 f"{model.input_size} inputs and {model.output_size} outputs"
             )
-        if not (math.isfinite(gain) and gain > 0):
-            raise ValueError(f"gain: must be a positive finite number, got {gain}")
+        self.gain = check_gain(gain)
         self.model = model
-        self.gain = float(gain)
         self.offset = float(offset)
         self.numerator = numerator
         self.threshold = threshold

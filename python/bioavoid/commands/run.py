@@ -189,8 +189,12 @@ def _run(args: argparse.Namespace) -> int:
         )
     except ValueError as exc:
         raise CliError(f"--gyro-error-deg, --odometry-error: {exc}") from None
-    if not (math.isfinite(args.lstm_gain) and args.lstm_gain > 0):
-        raise CliError(f"--lstm-gain: must be a positive finite number, got {args.lstm_gain}")
+    from bioavoid.control import check_gain
+
+    try:
+        check_gain(args.lstm_gain, "--lstm-gain")
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
     weights = _resolve_weights(args.weights, args.perception)
     if args.controller is None:
         controllers, crawl = ["lstm", "direct"], ["lstm", "direct"]

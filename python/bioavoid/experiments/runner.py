@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from bioavoid.control import check_gain
 from bioavoid.experiments import camera_rate_or_default
 from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception_label
 from bioavoid.experiments.stats import (
@@ -430,8 +431,7 @@ def run_experiment(
     if workers < 1:
         raise ValueError(f"workers: must be ≥ 1, got {workers}")
     T._check_seed(seed)
-    if not (math.isfinite(lstm_gain) and lstm_gain > 0):
-        raise ValueError(f"lstm_gain: must be a positive finite number, got {lstm_gain}")
+    check_gain(lstm_gain, "lstm_gain")  # in the parent, before any worker starts
     sensing = Sensing(
         perception=perception,
         camera_rate=camera_rate_or_default(camera_rate),

@@ -12,11 +12,11 @@ evaluation arenas stay unseen until ``bioavoid run``.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Sequence
 from typing import Any
 
+from bioavoid.control import check_gain
 from bioavoid.experiments.parallel import imap_unordered
 from bioavoid.experiments.perception import Sensing
 
@@ -77,9 +77,8 @@ def closed_loop_successes(
     if not 1 <= trials <= 100:  # trial indices 0 … 99 (trials.trial_arena_seed)
         raise ValueError(f"trials: expected 1 … 100, got {trials}")
     paths = [str(w) for w in weights]
-    if not (math.isfinite(lstm_gain) and lstm_gain > 0):
-        raise ValueError(f"lstm_gain: must be a positive finite number, got {lstm_gain}")
-    jobs = [(w, sensing, seed, i, float(lstm_gain)) for w in paths for i in range(trials)]
+    gain = check_gain(lstm_gain, "lstm_gain")  # in the parent, before any worker starts
+    jobs = [(w, sensing, seed, i, gain) for w in paths for i in range(trials)]
     workers = workers or os.cpu_count() or 1
     wins = dict.fromkeys(paths, 0)
     bar = tqdm(total=len(jobs), unit="trial", desc="select", disable=not progress)
