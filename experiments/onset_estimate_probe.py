@@ -22,6 +22,7 @@ import sys
 import numpy as np
 from bioavoid import Lstm
 from bioavoid.control import LstmController
+from bioavoid.experiments.collect import load_trajectories
 from lgmd_detector_ceiling import sum_rise_cue
 
 FRAMES = np.arange(-10, 6)
@@ -30,11 +31,9 @@ DT_S = 0.2
 
 def main() -> None:
     walks, weights = sys.argv[1], sys.argv[2]
-    data = np.load(walks, allow_pickle=True)
-    n = sum(1 for k in data.files if k.startswith("u_left_"))
     around, hit_e, hit_cue, far_e, far_cue = [], [], [], [], []
-    for i in range(n):
-        ul, ur, label = data[f"u_left_{i}"], data[f"u_right_{i}"], data[f"e_{i}"]
+    for walk in load_trajectories(walks):
+        ul, ur, label = (walk.arrays[k] for k in ("u_left", "u_right", "e"))
         ctl = LstmController(Lstm.load(weights))
         e = np.array([ctl.error(a, b) for a, b in zip(ul, ur, strict=True)])
         cue = sum_rise_cue(ul + ur, DT_S)

@@ -16,16 +16,16 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+from bioavoid.experiments.collect import load_trajectories
 from bioavoid.train import fit_candidates
 
 
 def main() -> None:
     walks, weights, fits = sys.argv[1], sys.argv[2], int(sys.argv[3])
     seed = int(sys.argv[4]) if len(sys.argv) > 4 else 0
-    data = np.load(walks, allow_pickle=True)
-    n = sum(1 for k in data.files if k.startswith("u_left_"))
-    inputs = [np.stack([data[f"u_left_{i}"], data[f"u_right_{i}"]], axis=1) for i in range(n)]
-    targets = [(data[f"e_{i}"] + 0.5)[:, None] for i in range(n)]
+    trajectories = load_trajectories(walks)
+    inputs = [tr.inputs for tr in trajectories]
+    targets = [tr.targets for tr in trajectories]
     results = fit_candidates(inputs, targets, fits=fits, seed=seed, validation=0.2, hidden=16,
                              iterations=1000, lr=0.03, head_activation="sigmoid", clip_norm=0.05,
                              progress=False)  # fmt: skip
