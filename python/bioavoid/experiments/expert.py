@@ -402,7 +402,8 @@ class ReactiveGuide(Expert):
     The shipped nearness weights were trained on it with trigger 0.9 m, release
     1.05 m, 79 rays and ``blind_centre=False`` (``--guide-trigger-m``,
     ``--guide-release-m``, ``--guide-rays``, ``--guide-see-centre``): 16/20 and
-    19/20 on two sets of trial starts (2026-12-13).
+    19/20 on two sets of trial starts (2026-12-13); regenerated with the current
+    trainer, 17/20, 17/20 and 19/20 on three (2026-12-18).
     """
 
     def __init__(

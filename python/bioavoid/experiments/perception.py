@@ -41,10 +41,13 @@ or a range cue from the grey camera's motion parallax.
   and sway removed, so the excitation comes mostly from what the robot walks
   towards (near edges change by many grey levels, far ones by a few).
   Measured in ``sims/README.md`` ("The nearness perception in the package" and
-  "A guide that sees straight ahead": the shipped weights pass 16/20 trials at
-  seed 0 and 19/20 at seed 1 and crawl with 2.1 and 0.7 collisions per 100 m;
+  "A guide that sees straight ahead" for the weights before; "The nearness and
+  parallax weights regenerated with the current trainer"): the shipped weights,
+  regenerated in the twentieth session, pass 17/20, 17/20 and 19/20 trials at
+  seeds 0–2 and crawl with 5.7, 0.7 and 2.1 collisions per 100 m (those before
+  them 16, 19 and 19);
   with earlier guides fits gave 8–16/20; the seed's controllers give 0–5/20 on
-  every grey variant measured).
+  every grey variant measured.
 
 - ``parallax`` (an extension, not an LGMD): the grey frame, the camera's rotation
   and position (``info["camera_rotation"]``, ``info["camera_position"]``: what a
@@ -58,11 +61,13 @@ or a range cue from the grey camera's motion parallax.
   grey LGMD counting only what the estimate put within 1 m passed no more trials
   with its grey differences than without them. Until the fifteenth session the
   cue was σ(10 · the share within 1 m) (:func:`bioavoid.parallax.near_share`);
-  on the depth render the graded form passes more. The shipped weights pass
-  15/20, 14/20, 17/20, 16/20, 15/20 and 17/20 trials at seeds 0–5 (94/120) and
-  crawl with 5.7, 2.9, 2.1, 5.0, 5.0 and 7.9 collisions per 100 m
-  (``sims/README.md``, "The range cue on the depth render, and a graded cue", and
-  ``docs/experiments.md``, sixteenth session).
+  on the depth render the graded form passes more. The shipped weights,
+  regenerated in the twentieth session, pass 10, 10, 12, 11, 17 and 13 of 20
+  trials at seeds 0–5 (73/120) and crawl with 9.5 collisions per 100 m pooled;
+  the fifteenth session's fit (``experiments/weights/lstm_parallax_old_trainer.npz``)
+  passed 94/120 with 4.8 (``sims/README.md``, "The range cue on the depth
+  render, and a graded cue" and "The nearness and parallax weights regenerated
+  with the current trainer").
 
 All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
 direct mapping (eq. (9)), the 2-16-1 LSTM and the trial runner are the same for
