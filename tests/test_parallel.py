@@ -79,3 +79,32 @@ def test_runner_execute_counts_restarts(tmp_path):
     assert restarts == 1 and wall >= 0
     recs, _, restarts = runner._execute(jobs, 1, progress=False, job_fn=_square)
     assert [r["job"] for r in recs] == list(range(5)) and restarts == 0
+
+
+def test_a_script_without_the_main_guard_is_told_why_its_workers_die(tmp_path):
+    """Spawned workers re-import the main script; an unguarded top-level call used to
+    end in a bare "a worker process died" after three pools."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "unguarded.py"
+    script.write_text(
+        "from bioavoid.experiments.parallel import imap_unordered\n"
+        "print(list(imap_unordered(abs, [-1, -2], 2, warn=lambda m: None)))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path
+    )
+    assert done.returncode != 0
+    assert "2 of 2 jobs unfinished" in done.stderr
+    assert 'if __name__ == "__main__":' in done.stderr
+    guarded = tmp_path / "guarded.py"
+    guarded.write_text(
+        "from bioavoid.experiments.parallel import imap_unordered\n"
+        'if __name__ == "__main__":\n'
+        "    print(sorted(imap_unordered(abs, [-1, -2], 2)))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, str(guarded)], capture_output=True, text=True, timeout=300, cwd=tmp_path
+    )
+    assert done.returncode == 0 and done.stdout.strip() == "[1, 2]"

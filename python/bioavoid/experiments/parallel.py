@@ -24,6 +24,11 @@ R = TypeVar("R")
 #: How many times a pool whose worker died is replaced.
 POOL_RESTARTS = 2
 
+_UNGUARDED = (
+    "worker processes are spawned and re-import the main script, so the call that "
+    'starts them must be under `if __name__ == "__main__":`'
+)
+
 
 def _warn(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
@@ -70,9 +75,11 @@ def imap_unordered(
         except BrokenProcessPool:
             left = len(pending) - len(finished)
             if done >= restarts:
+                # No job finished at all: most often the workers died starting up.
+                hint = f" (if this runs from a script: {_UNGUARDED})" if left == len(jobs) else ""
                 raise RuntimeError(
                     f"a worker process died in pool {done + 1} of {restarts + 1} (no restart "
-                    f"left); {left} of {len(jobs)} jobs unfinished"
+                    f"left); {left} of {len(jobs)} jobs unfinished{hint}"
                 ) from None
             done += 1
             if counter is not None:
