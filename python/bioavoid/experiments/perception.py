@@ -61,13 +61,15 @@ or a range cue from the grey camera's motion parallax.
   grey LGMD counting only what the estimate put within 1 m passed no more trials
   with its grey differences than without them. Until the fifteenth session the
   cue was σ(10 · the share within 1 m) (:func:`bioavoid.parallax.near_share`);
-  on the depth render the graded form passes more. The shipped weights,
-  regenerated in the twentieth session, pass 10, 10, 12, 11, 17 and 13 of 20
-  trials at seeds 0–5 (73/120) and crawl with 9.5 collisions per 100 m pooled;
-  the fifteenth session's fit (``experiments/weights/lstm_parallax_old_trainer.npz``)
-  passed 94/120 with 4.8 (``sims/README.md``, "The range cue on the depth
-  render, and a graded cue" and "The nearness and parallax weights regenerated
-  with the current trainer").
+  on the depth render the graded form passes more. The shipped weights, the
+  kept fit of eight (twenty-first session), pass 15, 16, 12, 14, 16 and 16 of
+  20 trials at seeds 0–5 (89/120) and crawl with 9.2 collisions per 100 m
+  pooled; the twentieth session's kept fit of four
+  (``experiments/weights/lstm_parallax_four_fits.npz``) passed 73/120 with 9.5,
+  the fifteenth session's (``experiments/weights/lstm_parallax_old_trainer.npz``)
+  94/120 with 4.8 (``sims/README.md``, "The range cue on the depth render, and
+  a graded cue", "The nearness and parallax weights regenerated with the
+  current trainer" and "Eight fits instead of four").
 
 All give (u_left, u_right) in the same range (0.5 when nothing is seen), so the
 direct mapping (eq. (9)), the 2-16-1 LSTM and the trial runner are the same for
