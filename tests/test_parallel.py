@@ -3,6 +3,8 @@ instead of hanging the run (a segfault once left `bioavoid run` waiting forever)
 
 import os
 import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -84,9 +86,6 @@ def test_runner_execute_counts_restarts(tmp_path):
 def test_a_script_without_the_main_guard_is_told_why_its_workers_die(tmp_path):
     """Spawned workers re-import the main script; an unguarded top-level call used to
     end in a bare "a worker process died" after three pools."""
-    import subprocess
-    import sys
-
     script = tmp_path / "unguarded.py"
     script.write_text(
         "from bioavoid.experiments.parallel import imap_unordered\n"
