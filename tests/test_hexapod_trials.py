@@ -8,10 +8,11 @@ import sys
 from pathlib import Path
 
 import bioavoid
+import mujoco
 import numpy as np
 import pytest
 from bioavoid.cli import main
-from bioavoid.experiments import runner
+from bioavoid.experiments import MUJOCO_MEASURED, runner
 from bioavoid.experiments import trials as T
 
 
@@ -206,6 +207,11 @@ def test_results_schema_and_determinism(tmp_path, weights):
     assert data["config"]["weights_sha1"] == hashlib.sha1(Path(weights).read_bytes()).hexdigest()
     table = runner.format_table(data)
     assert "17/20 [64-95 %]" in table and "5.7 [2.5-11.3]" in table
+    # The table says so when the MuJoCo is not the one the docs' numbers come from.
+    assert data["config"]["versions"]["mujoco"] == mujoco.__version__
+    assert ("note: MuJoCo" in table) == (mujoco.__version__ != MUJOCO_MEASURED)
+    data["config"]["versions"]["mujoco"] = "0.0.0"
+    assert f"note: MuJoCo 0.0.0, not the {MUJOCO_MEASURED}" in runner.format_table(data)
 
 
 def test_run_help(capsys):

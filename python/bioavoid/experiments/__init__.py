@@ -14,6 +14,12 @@ import math
 #: (16 frames × 0.2 s × 0.12 m/s ≈ 0.4 m).
 CAMERA_HZ = 5.0
 
+#: The MuJoCo release the shipped weights were made and the docs' numbers measured
+#: with (``pyproject.toml`` pins it). Other releases change the simulation in its
+#: last bits, which closed loop grows into other walks: under 4.2.0 the grey
+#: crawl of ``bioavoid run`` has 94 collisions instead of 91 (same trial counts).
+MUJOCO_MEASURED = "4.1.0"
+
 
 def camera_rate_or_default(camera_rate: float | None) -> float:
     """``camera_rate`` (Hz) as a float, :data:`CAMERA_HZ` for None; ValueError

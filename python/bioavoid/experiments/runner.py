@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from bioavoid.control import check_gain
-from bioavoid.experiments import camera_rate_or_default
+from bioavoid.experiments import MUJOCO_MEASURED, camera_rate_or_default
 from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception_label
 from bioavoid.experiments.stats import (
     collision_rate_fields,
@@ -676,6 +676,12 @@ def format_table(results: dict[str, Any]) -> str:
         f"{cfg['workers']} workers, {tm['real_time_factor_per_core']}x real time per core; "
         "[ ]: 95 % intervals, Wilson for trials, exact Poisson for collisions)"
     )
+    mujoco_version = cfg.get("versions", {}).get("mujoco", MUJOCO_MEASURED)
+    if mujoco_version != MUJOCO_MEASURED:
+        lines.append(
+            f"note: MuJoCo {mujoco_version}, not the {MUJOCO_MEASURED} the shipped weights and "
+            "the docs' numbers come from; counts can differ from the docs'"
+        )
     return "\n".join(lines)
 
 
