@@ -6,10 +6,13 @@ seed 500 (``selection_seed(0)``), so weights from different training runs can be
 compared on the same trials without touching the evaluation arenas::
 
     MUJOCO_GL=egl python experiments/selection_score_probe.py [--trials N] \
-        [--perception P] [--lighting L] WEIGHTS...
+        [--perception P] [--lighting L] [--crawl-m M] WEIGHTS...
 
-Prints each file with its successes out of N (100). ≈ 4 min per 100 trials on
-2 cores. Measured values are in ``sims/README.md`` ("Turning into what it passed").
+Prints each file with its successes out of N (100; ``--trials 0``: none) and,
+with ``--crawl-m M``, its collisions in an M m continuous crawl on
+training-family layouts of the same seed (``selection.crawl_collisions``).
+≈ 4 min per 100 trials on 2 cores of a 2.0 GHz Xeon. Measured values are in
+``sims/README.md`` ("Turning into what it passed").
 """
 
 from __future__ import annotations
@@ -19,7 +22,11 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from bioavoid.experiments.selection import closed_loop_successes, selection_seed  # noqa: E402
+from bioavoid.experiments.selection import (  # noqa: E402
+    closed_loop_successes,
+    crawl_collisions,
+    selection_seed,
+)
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -29,7 +36,22 @@ if __name__ == "__main__":
         "--perception", default="nearness", help="grey | grey-derotated | nearness (nearness)"
     )
     ap.add_argument("--lighting", default="headlight", help="headlight | room (headlight)")
+    ap.add_argument("--crawl-m", type=float, default=0.0, help="crawl per file, m (0: none)")
     args = ap.parse_args()
+    if args.crawl_m > 0:
+        crawls = crawl_collisions(
+            args.weights,
+            perception=args.perception,
+            lighting=args.lighting,
+            crawl_m=args.crawl_m,
+            seed=selection_seed(0),
+            camera_rate=5.0,
+            progress=False,
+        )
+        for path, (hits, walked) in zip(args.weights, crawls, strict=True):
+            print(f"{path}: crawl {hits} collisions in {walked:.1f} m", flush=True)
+    if args.trials == 0:
+        raise SystemExit(0)
     wins = closed_loop_successes(
         args.weights,
         perception=args.perception,

@@ -14,6 +14,7 @@ import pytest
 from bioavoid.cli import main
 from bioavoid.experiments import MUJOCO_MEASURED, runner
 from bioavoid.experiments import trials as T
+from bioavoid.experiments.stats import segment_dispersion
 
 
 @pytest.fixture(scope="module")
@@ -205,6 +206,12 @@ def test_results_schema_and_determinism(tmp_path, weights):
     assert data["paper"]["crawl"]["lstm"]["collisions_per_100m_ci95"] == [2.47, 11.26]
     assert set(data["config"]["versions"]) == {"bioavoid", "mujoco", "numpy", "opencv", "python"}
     assert data["config"]["weights_sha1"] == hashlib.sha1(Path(weights).read_bytes()).hexdigest()
+    segs = cr["segments"]
+    assert cr["segment_dispersion"] == (
+        None if len(segs) < 2 or cr["collisions"] == 0 else pytest.approx(
+            segment_dispersion([g["collisions"] for g in segs],
+                               [g["distance_m"] for g in segs]), abs=0.01)
+    )  # fmt: skip
     table = runner.format_table(data)
     assert "17/20 [64-95 %]" in table and "5.7 [2.5-11.3]" in table
     # The table says so when the MuJoCo is not the one the docs' numbers come from.
@@ -473,6 +480,34 @@ def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights, mo
     for bad in (0, 101):
         with pytest.raises(ValueError, match="trials"):
             closed_loop_successes([weights], trials=bad, seed=0)
+
+
+def test_selection_crawl_runs_crawl_segments_on_training_arenas(weights, monkeypatch):
+    """selection.crawl_collisions crawls training-family layouts (never an evaluation
+    arena), gives run_crawl_segment's counts on them, and checks crawl_m."""
+    from bioavoid.experiments import selection
+
+    families = []
+    make_env = T.make_env
+
+    def recording_make_env(*a, **kw):
+        families.append(kw.get("family", "eval"))
+        return make_env(*a, **kw)
+
+    monkeypatch.setattr(T, "make_env", recording_make_env)
+    monkeypatch.setattr(selection, "_WORKER", {})
+    args = {"crawl_m": 0.3, "seed": selection.selection_seed(0), "workers": 1, "progress": False}
+    [(hits, walked)] = selection.crawl_collisions([weights], **args)
+    assert families == ["train"]
+    ref = T.run_crawl_segment(
+        make_env(family="train"), "lstm", bioavoid.Lstm.load(weights), seed=args["seed"], segment=0,
+        distance_m=0.3,
+    )  # fmt: skip
+    assert (hits, walked) == (ref["collisions"], ref["distance_m"]) and walked >= 0.3
+    assert selection.crawl_collisions([weights], **args) == [(hits, walked)]
+    for bad in (0.0, -1.0, float("nan"), 1e4):
+        with pytest.raises(ValueError, match="crawl_m"):
+            selection.crawl_collisions([weights], crawl_m=bad, seed=0)
 
 
 def test_worker_weights_cache_reloads_a_rewritten_file(tmp_path):

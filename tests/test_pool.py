@@ -186,3 +186,24 @@ def test_reports_from_before_lstm_gain_count_as_gain_one():
     newer["config"]["lstm_gain"] = 2.0
     with pytest.raises(ValueError, match="lstm_gain"):
         pool_reports([older, newer])
+
+
+def test_pooled_segment_dispersion_over_every_reports_segments():
+    """The pool's dispersion is stats.segment_dispersion over all reports' segments,
+    printed with the crawl; None (not printed) if a report lists no segments."""
+    from bioavoid.experiments.stats import segment_dispersion
+
+    reports = copy.deepcopy(SEEDS[:2])
+    per_segment = [[0, 3, 0, 5], [1, 1, 1, 1]]
+    for r, counts in zip(reports, per_segment, strict=True):
+        r["crawl"]["lstm"]["collisions"] = sum(counts)
+        r["crawl"]["lstm"]["distance_m"] = 40.0
+        r["crawl"]["lstm"]["segments"] = [{"collisions": k, "distance_m": 10.0} for k in counts]
+    pooled = pool_reports(reports)
+    want = segment_dispersion(per_segment[0] + per_segment[1], [10.0] * 8)
+    assert want > 1 and pooled["crawl"]["lstm"]["segment_dispersion"] == round(want, 2)
+    assert f"segment dispersion {want:.2f} (Poisson: 1)" in format_pooled(pooled)
+    del reports[1]["crawl"]["lstm"]["segments"]
+    pooled = pool_reports(reports)
+    assert pooled["crawl"]["lstm"]["segment_dispersion"] is None
+    assert "segment dispersion" not in format_pooled(pooled)

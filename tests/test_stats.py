@@ -12,7 +12,11 @@ import math
 
 import numpy as np
 import pytest
-from bioavoid.experiments.stats import poisson_rate_interval, wilson_interval
+from bioavoid.experiments.stats import (
+    poisson_rate_interval,
+    segment_dispersion,
+    wilson_interval,
+)
 
 st = pytest.importorskip("scipy.stats")
 
@@ -107,3 +111,54 @@ def test_counts_must_be_ints(bad):
         wilson_interval(bad, 5)
     with pytest.raises(TypeError, match="^count:"):
         poisson_rate_interval(bad, 10.0)
+
+
+def _dispersion_ref(counts, dists):
+    """Pearson χ²/df against one rate, in NumPy (segments without distance dropped)."""
+    c, d = np.asarray(counts, float), np.asarray(dists, float)
+    c, d = c[d > 0], d[d > 0]
+    expected = c.sum() / d.sum() * d
+    return float(((c - expected) ** 2 / expected).sum() / (len(c) - 1))
+
+
+def test_segment_dispersion_matches_numpy_structured():
+    # Equal distances: the counts' variance (ddof 1) over their mean.
+    counts = [0, 3, 1, 0, 6, 2, 0, 0, 1, 4, 0, 1, 2, 0]
+    ref = np.var(counts, ddof=1) / np.mean(counts)
+    assert segment_dispersion(counts, [10.0] * 14) == pytest.approx(ref, rel=1e-12)
+    assert segment_dispersion([2] * 14, [10.0] * 14) == 0.0  # no spread at all
+    # A segment cut short by its time cap counts with its own distance.
+    dists = [10.0] * 13 + [3.5]
+    assert segment_dispersion(counts, dists) == pytest.approx(_dispersion_ref(counts, dists))
+    assert segment_dispersion(counts + [5], dists + [0.0]) == segment_dispersion(counts, dists)
+    for none in (([], []), ([3], [10.0]), ([0, 0, 0], [10.0, 10.0, 10.0])):
+        assert segment_dispersion(*none) is None
+
+
+def test_segment_dispersion_matches_numpy_random():
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        n = int(rng.integers(2, 90))
+        dists = rng.uniform(0.5, 10.0, n).tolist()
+        counts = rng.poisson(rng.uniform(0.1, 2.0), n).tolist()
+        if sum(counts) == 0:
+            continue
+        assert segment_dispersion(counts, dists) == pytest.approx(
+            _dispersion_ref(counts, dists), rel=1e-10
+        )
+    # Independent (Poisson) counts give about 1; counts clustered in a few
+    # segments (a negative binomial with the same mean) give clearly more.
+    poisson = rng.poisson(1.0, 5000).tolist()
+    clustered = rng.negative_binomial(0.5, 0.5 / 1.5, 5000).tolist()  # variance 3
+    assert segment_dispersion(poisson, [10.0] * 5000) == pytest.approx(1.0, abs=0.1)
+    assert segment_dispersion(clustered, [10.0] * 5000) == pytest.approx(3.0, rel=0.15)
+
+
+@pytest.mark.parametrize(
+    ("counts", "dists", "name"),
+    [([1, 2], [10.0], "distances_m"), ([1, 2], [10.0, -1.0], "distances_m"),
+     ([1, 2], [10.0, math.nan], "distances_m"), ([1, -2], [10.0, 10.0], "collisions")],
+)  # fmt: skip
+def test_segment_dispersion_bad_input_names_the_argument(counts, dists, name):
+    with pytest.raises(ValueError, match=rf"^{name}:"):
+        segment_dispersion(counts, dists)

@@ -21,6 +21,7 @@ from typing import Any
 from bioavoid.experiments.stats import (
     collision_rate_fields,
     collision_rate_text,
+    segment_dispersion,
     success_interval_fields,
     success_interval_text,
 )
@@ -180,8 +181,24 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
             else:
                 dist = math.fsum(row["distance_m"] for row in rows)
                 coll = sum(row["collisions"] for row in rows)
-                out["crawl"][c] = {**collision_rate_fields(coll, dist), "per_report": rows}
+                out["crawl"][c] = {**collision_rate_fields(coll, dist),
+                                   "segment_dispersion": _pooled_dispersion(reports, c),
+                                   "per_report": rows}  # fmt: skip
     return out
+
+
+def _pooled_dispersion(reports: list[dict[str, Any]], controller: str) -> float | None:
+    """stats.segment_dispersion over every report's crawl segments (None if a
+    report does not list them, as reports from before 2026-12-12 may not)."""
+    segments = [r["crawl"][controller].get("segments") for r in reports]
+    if any(not isinstance(s, list) for s in segments):
+        return None
+    try:
+        rows = [(int(g["collisions"]), float(g["distance_m"])) for s in segments for g in s]
+        value = segment_dispersion([k for k, _ in rows], [d for _, d in rows])
+    except (KeyError, TypeError, ValueError):
+        return None
+    return None if value is None else round(value, 2)
 
 
 def format_pooled(pooled: dict[str, Any]) -> str:
@@ -201,6 +218,8 @@ def format_pooled(pooled: dict[str, Any]) -> str:
         lines.append(f"crawl {c}: {cr['collisions']} collisions in {cr['distance_m']:.1f} m = "
                      f"{collision_rate_text(cr['collisions'], cr['distance_m'])} per 100 m "
                      f"({per})")  # fmt: skip
+        if cr.get("segment_dispersion") is not None:
+            lines[-1] += f"; segment dispersion {cr['segment_dispersion']:.2f} (Poisson: 1)"
     lines.append(
         f"seed 000 (real robot): trials lstm 17/20 {paper_trials_text()}; "
         f"crawl lstm 8 in ≈140 m = {paper_crawl_text()} per 100 m"

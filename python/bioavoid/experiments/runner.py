@@ -40,6 +40,7 @@ from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception
 from bioavoid.experiments.stats import (
     collision_rate_fields,
     collision_rate_text,
+    segment_dispersion,
     success_interval_fields,
     success_interval_text,
 )
@@ -388,6 +389,11 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
             for r in recs
         ],
         "capped_segments": sum(not r["completed"] for r in recs),
+        # ≈ 1 if collisions are independent; > 1: they cluster by arena, and the
+        # exact Poisson interval above is too narrow (stats.segment_dispersion).
+        "segment_dispersion": _rounded(
+            segment_dispersion([r["collisions"] for r in recs], [r["distance_m"] for r in recs])
+        ),
         "note": (
             f"split into {len(recs)} independent segments of ≤ {CRAWL_SEGMENT_M:g} m on "
             "different evaluation arenas (run in parallel); a segment that reaches its "
@@ -395,6 +401,10 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
             "turn after each collision"
         ),
     }
+
+
+def _rounded(value: float | None) -> float | None:
+    return None if value is None else round(value, 2)
 
 
 def run_experiment(

@@ -7,11 +7,15 @@ module scores each candidate the way ``bioavoid run`` scores the shipped weights
 — the aimed trials of :func:`bioavoid.experiments.trials.run_trial` (start
 1–1.5 m from an obstacle, 4 m without contact) — but on **training-family**
 arenas of a selection seed that the training walks did not use, so the
-evaluation arenas stay unseen until ``bioavoid run``.
+evaluation arenas stay unseen until ``bioavoid run``. :func:`crawl_collisions`
+scores them on the continuous crawl the same way (training-family layouts of
+the selection seed), for what the aimed trials do not test: long walks that
+recover from collisions and go on.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Sequence
 from typing import Any
@@ -20,7 +24,7 @@ from bioavoid.control import check_gain
 from bioavoid.experiments.parallel import imap_unordered
 from bioavoid.experiments.perception import Sensing
 
-__all__ = ["closed_loop_successes", "selection_seed"]
+__all__ = ["closed_loop_successes", "crawl_collisions", "selection_seed"]
 
 _WORKER: dict[str, Any] = {}
 
@@ -39,16 +43,91 @@ def _trial(job: tuple[str, Sensing, int, int, float]) -> tuple[str, int, bool]:
     from bioavoid.experiments.weights import load_lstm_cached
 
     weights, sensing, seed, index, lstm_gain = job
+    lstm = load_lstm_cached(weights, _WORKER)
+    rec = T.run_trial(
+        _worker_env(sensing), "lstm", lstm, seed=seed, index=index, perception=sensing.perception,
+        lstm_gain=lstm_gain,
+    )  # fmt: skip
+    return weights, index, bool(rec["success"])
+
+
+def _worker_env(sensing: Sensing) -> Any:
+    from bioavoid.experiments import trials as T
+
     os.environ.setdefault("MUJOCO_GL", "egl")
     if _WORKER.get("env_key") != sensing.env_key:
         _WORKER["env"] = T.make_env(family="train", **sensing.env_kwargs)
         _WORKER["env_key"] = sensing.env_key
-    lstm = load_lstm_cached(weights, _WORKER)
-    rec = T.run_trial(
-        _WORKER["env"], "lstm", lstm, seed=seed, index=index, perception=sensing.perception,
-        lstm_gain=lstm_gain,
+    return _WORKER["env"]
+
+
+def _crawl(job: tuple[str, Sensing, int, int, float, float]) -> tuple[str, int, int, float]:
+    from bioavoid.experiments import trials as T
+    from bioavoid.experiments.weights import load_lstm_cached
+
+    weights, sensing, seed, segment, distance_m, lstm_gain = job
+    env = _worker_env(sensing)
+    rec = T.run_crawl_segment(
+        env, "lstm", load_lstm_cached(weights, _WORKER), seed=seed, segment=segment,
+        distance_m=distance_m, perception=sensing.perception, lstm_gain=lstm_gain,
     )  # fmt: skip
-    return weights, index, bool(rec["success"])
+    return weights, segment, int(rec["collisions"]), float(rec["distance_m"])
+
+
+def crawl_collisions(
+    weights: Sequence[str | os.PathLike[str]],
+    *,
+    perception: str = "grey",
+    lighting: str = "headlight",
+    crawl_m: float = 140.0,
+    seed: int,
+    camera_rate: float | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    lstm_gain: float = 1.0,
+) -> list[tuple[int, float]]:
+    """(collisions, metres walked) of each LSTM weights file in a continuous crawl
+    of ``crawl_m`` m (:func:`bioavoid.experiments.trials.run_crawl_segment`, in
+    segments of :data:`bioavoid.experiments.runner.CRAWL_SEGMENT_M` as ``bioavoid
+    run`` splits it) on **training-family** layouts of crawl seed ``seed``; the
+    rest as :func:`closed_loop_successes`. A segment that reaches its time cap is
+    not made up (the walked distance says so). Deterministic for a seed."""
+    from tqdm.auto import tqdm
+
+    from bioavoid.experiments import camera_rate_or_default
+    from bioavoid.experiments.runner import CRAWL_SEGMENT_M, MAX_CRAWL_SEGMENTS, crawl_segments
+
+    sensing = Sensing(perception, camera_rate_or_default(camera_rate), lighting)
+    if not (isinstance(crawl_m, int | float) and math.isfinite(crawl_m) and crawl_m > 0):
+        raise ValueError(f"crawl_m: must be a finite distance > 0, got {crawl_m!r}")
+    n = crawl_segments(crawl_m)
+    if n > MAX_CRAWL_SEGMENTS:
+        raise ValueError(
+            f"crawl_m: at most {MAX_CRAWL_SEGMENTS * CRAWL_SEGMENT_M:g} m, got {crawl_m:g}"
+        )
+    paths = [str(w) for w in weights]
+    gain = check_gain(lstm_gain, "lstm_gain")
+    dists = [min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M) for k in range(n)]
+    jobs = [(w, sensing, seed, k, d, gain) for w in paths for k, d in enumerate(dists)]
+    workers = workers or os.cpu_count() or 1
+    got: dict[str, dict[int, tuple[int, float]]] = {w: {} for w in paths}
+    bar = tqdm(total=len(jobs), unit="segment", desc="select crawl", disable=not progress)
+    try:
+        it = (
+            map(_crawl, jobs)
+            if workers == 1
+            else imap_unordered(_crawl, jobs, workers, warn=bar.write)
+        )
+        for w, k, hits, walked in it:
+            got[w][k] = (hits, walked)
+            bar.update()
+    finally:
+        bar.close()
+    # Summed in segment order, so the total does not depend on completion order.
+    return [
+        (sum(got[w][k][0] for k in range(n)), math.fsum(got[w][k][1] for k in range(n)))
+        for w in paths
+    ]
 
 
 def closed_loop_successes(

@@ -14,7 +14,15 @@ uncertainty is as large as many of the differences one wants to read into them.
   found from the Poisson tail sums by bisection, which is exact to the stated
   tolerance and needs no SciPy at run time.
 
-Both use only the standard library, so ``bioavoid run`` gains no dependency.
+The Poisson interval assumes collisions independent of each other. The crawl
+runs as segments on different arenas, and collisions cluster by arena (a robot
+that keeps finding the same corner), so :func:`segment_dispersion` gives the
+check: Pearson's χ²/df of the per-segment counts, ≈ 1 for independent
+collisions and above 1 when they cluster, in which case the exact interval is
+too narrow by about its square root (``sims/README.md``, "How far a crawl's
+count carries").
+
+All use only the standard library, so ``bioavoid run`` gains no dependency.
 """
 
 from __future__ import annotations
@@ -27,6 +35,7 @@ __all__ = [
     "collision_rate_fields",
     "collision_rate_text",
     "poisson_rate_interval",
+    "segment_dispersion",
     "success_interval_fields",
     "success_interval_text",
     "wilson_interval",
@@ -149,6 +158,30 @@ def collision_rate_fields(collisions: int, distance_m: float) -> dict[str, Any]:
         if interval
         else None,
     }
+
+
+def segment_dispersion(collisions: list[int], distances_m: list[float]) -> float | None:
+    """Pearson's χ² / (n − 1) of per-segment collision counts against one rate
+    (the total over the total distance, times each segment's distance): the
+    variance-to-mean ratio of the counts, ≈ 1 if the collisions are independent
+    (Poisson) and > 1 if they cluster by segment. None for fewer than two
+    segments with distance, or no collision at all (nothing to compare)."""
+    if len(collisions) != len(distances_m):
+        raise ValueError(
+            f"distances_m: expected one per segment ({len(collisions)}), got {len(distances_m)}"
+        )
+    for k in collisions:
+        _check_count("collisions", k)
+    for d in distances_m:
+        if not (isinstance(d, int | float) and math.isfinite(d) and d >= 0):
+            raise ValueError(f"distances_m: expected finite distances ≥ 0, got {d!r}")
+    pairs = [(k, d) for k, d in zip(collisions, distances_m, strict=True) if d > 0]
+    total, walked = sum(k for k, _ in pairs), math.fsum(d for _, d in pairs)
+    if len(pairs) < 2 or total == 0:
+        return None
+    rate = total / walked
+    chi2 = math.fsum((k - rate * d) ** 2 / (rate * d) for k, d in pairs)
+    return chi2 / (len(pairs) - 1)
 
 
 # The printed forms are made from the counts, never from a stored rounded rate or
