@@ -1,8 +1,7 @@
 """Probe: where and when the continuous crawl's collisions happen.
 
-Replays crawl segments of ``bioavoid run`` (LSTM controller, 5 Hz) frame by frame,
-as ``trials.run_crawl_segment`` runs them (a copy of its loop that also reads the
-simulation's contacts), and prints one row per collision: the segment, the
+Replays crawl segments of ``bioavoid run`` (LSTM controller, 5 Hz) with
+``trials.run_crawl_segment`` and prints one row per collision: the segment, the
 obstacle geom touched (its kind is the name's prefix), the contact's bearing
 (+ = left, the camera's field is ±39°), the seconds since the segment's start or
 the last recovery (back-off and turn), the share of the last 2 s spent turning
@@ -15,9 +14,10 @@ within the camera's field or beside it::
 
 With ``--family eval`` (the default) these are the evaluation crawl segments of
 ``bioavoid run --seed S``: the probe only explains counts already reported (it
-changes nothing and chooses nothing). ``--check`` runs each segment again with
-``run_crawl_segment`` and asserts the same count. ≈ 15 s per 10 m segment (twice
-that with ``--check``) on one core of an AMD EPYC.
+changes nothing and chooses nothing). The segments run in
+``run_crawl_segment`` itself, whose ``on_collision`` hook reads each contact, so
+the counts are the crawl's own. ≈ 15 s per 10 m segment on one core of an AMD
+EPYC.
 Measured values are in ``sims/README.md`` ("Where the parallax crawl collides").
 """
 
@@ -26,7 +26,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
-from collections import Counter, deque
+from collections import Counter
 
 import mujoco
 import numpy as np
@@ -63,70 +63,32 @@ def kind(name: str) -> str:
 
 
 def replay(env: T.HexapodArenaEnv, lstm: Lstm, seed: int, segment: int, perception: str):
-    """The copy of run_crawl_segment's loop; returns (rows, collisions, walked)."""
-    distance_m = CRAWL_SEGMENT_M
-    cap = distance_m / 0.04
-    rng = np.random.default_rng([int(seed), int(segment), 0xC4A])
-    env.reset(seed=seed, options={"arena_seed": T.crawl_arena_seed(seed, segment)})
-    brain = T._Brain("lstm", lstm, env, perception, (0.0, 0.0), seed, 1.0)
+    """run_crawl_segment with a collision hook; returns (rows, collisions, walked)."""
     dt = env.frame_dt
-    backoff = max(1, round(T.BACKOFF_S / dt))
-    stuck_n = max(1, round(T.STUCK_S / dt))
-    poses: deque = deque(maxlen=backoff)
-    progress: deque = deque(maxlen=stuck_n)
-    steer: deque = deque(maxlen=round(2.0 / dt))
-    obs, _, _, _, info = env.step(T._act(0.0))
-    brain.reset()
-    obs, info, _ = T._warm_up(env, brain, obs, info)
-    walked = t = since = 0.0
-    count, rows = 0, []
-    while walked < distance_m and t < cap:
-        out = brain.step(obs, info)
-        steer.append(out["steering"])
-        before = info["distance_walked"]
-        poses.append(tuple(info["pose"]))
-        obs, _, terminated, _, info = env.step(T._act(out["steering"]))
-        t += dt
-        since += dt
-        walked += info["distance_walked"] - before
-        progress.append(walked)
-        reason = None
-        if info["collision"]:
-            count += 1
-            reason = "collision"
-            bearing = T._contact_bearing(env)
-            s = np.asarray(steer)
-            turning = float(np.mean(np.abs(s) >= TURNING))
-            side = "right" if np.sum(s[np.abs(s) >= TURNING]) > 0 else "left"
-            rows.append(
-                (segment, touched(env), None if bearing is None else math.degrees(bearing),
-                 since, turning, side if turning else "-")
-            )  # fmt: skip
-        elif terminated:
-            reason = "fallen"
-        elif len(progress) == stuck_n and progress[-1] - progress[0] < T.STUCK_M:
-            reason = "stuck"
-        if reason is None:
-            continue
+    window = round(2.0 / dt)
+    steering = T.FRAME_KEYS.index("steering")
+    rows: list[tuple] = []
+
+    def look(env, frames, recoveries, set_down):
+        if set_down:  # counted while being set down after a recovery
+            rows.extend([(segment, touched(env), None, 0.0, 0.0, "set-down")] * set_down)
+            return
+        steps = len(frames) - (recoveries[-1] + 1 if recoveries else 0)
+        s = np.array([f[steering] for f in frames[len(frames) - min(steps, window) :]])
         bearing = T._contact_bearing(env)
-        side = -math.copysign(1.0, bearing) if bearing is not None else float(rng.choice([-1, 1]))
-        bx, by, byaw = poses[0]
-        if reason == "fallen":
-            env.reset(seed=seed, options={"arena_seed": T.crawl_arena_seed(seed, segment)})
-            bx, by, byaw = env.arena.start
-        T.set_pose(env, bx, by, byaw + side * math.radians(float(rng.uniform(100, 160))))
-        poses.clear()
-        progress.clear()
-        steer.clear()
-        obs, _, _, _, info = env.step(T._act(0.0))
-        brain.reset()
-        obs, info, hits = T._warm_up(env, brain, obs, info)
-        t += (1 + T.WARMUP_FRAMES) * dt
-        since = 0.0
-        for _ in range(hits + int(info["collision"])):
-            count += 1
-            rows.append((segment, touched(env), None, 0.0, 0.0, "set-down"))
-    return rows, count, walked
+        turning = float(np.mean(np.abs(s) >= TURNING))
+        side = "right" if np.sum(s[np.abs(s) >= TURNING]) > 0 else "left"
+        rows.append(
+            (segment, touched(env), None if bearing is None else math.degrees(bearing),
+             steps * dt, turning, side if turning else "-")
+        )  # fmt: skip
+
+    rec = T.run_crawl_segment(
+        env, "lstm", lstm, seed=seed, segment=segment, distance_m=CRAWL_SEGMENT_M,
+        perception=perception, on_collision=look,
+    )  # fmt: skip
+    assert len(rows) == rec["collisions"], (segment, len(rows), rec["collisions"])
+    return rows, rec["collisions"], rec["distance_m"]
 
 
 def main() -> None:
@@ -136,19 +98,12 @@ def main() -> None:
     ap.add_argument("--perception", default="parallax", help="the weights' perception")
     ap.add_argument("--family", default="eval", choices=("eval", "train"))
     ap.add_argument("--segments", type=int, default=14, help="10 m segments (14 = 140 m)")
-    ap.add_argument("--check", action="store_true", help="assert run_crawl_segment's counts")
     args = ap.parse_args()
     env = T.make_env(camera_rate=5.0, perception=args.perception, family=args.family)
     lstm = Lstm.load(args.weights)
     rows, total, walked_all = [], 0, 0.0
     for segment in range(args.segments):
         seg_rows, count, walked = replay(env, lstm, args.seed, segment, args.perception)
-        if args.check:
-            ref = T.run_crawl_segment(
-                env, "lstm", lstm, seed=args.seed, segment=segment, distance_m=CRAWL_SEGMENT_M,
-                perception=args.perception,
-            )  # fmt: skip
-            assert ref["collisions"] == count, (segment, ref["collisions"], count)
         rows += seg_rows
         total += count
         walked_all += walked

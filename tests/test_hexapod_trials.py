@@ -144,6 +144,29 @@ def test_sensing_is_checked_normalised_and_carried_to_every_job():
                             path_m=4.0, timeout_s=75.0)[0].sensing == DEFAULT_SENSING  # fmt: skip
 
 
+def test_crawl_collision_hook_sees_each_collision_and_changes_nothing(env):
+    """run_crawl_segment(on_collision=...) is called once per collision while
+    walking (set_down 0), in the contact, with the frames so far; the crawl is the
+    same with and without it."""
+    from bioavoid.experiments.weights import weights_path
+
+    lstm = bioavoid.Lstm.load(str(weights_path()))  # the shipped grey weights collide here
+    calls = []
+
+    def look(env_, frames, recoveries, set_down):
+        calls.append((len(frames), list(recoveries), set_down, env_.data.ncon))
+
+    kwargs = dict(seed=0, segment=0, distance_m=3.0)
+    hooked = T.run_crawl_segment(env, "lstm", lstm, on_collision=look, **kwargs)
+    plain = T.run_crawl_segment(env, "lstm", lstm, **kwargs)
+    assert hooked["collisions"] >= 1
+    assert sum(1 if sd == 0 else sd for _, _, sd, _ in calls) == hooked["collisions"]
+    assert all(ncon > 0 for *_, ncon in calls)
+    assert calls[0][:3] == (hooked["recoveries"][0] + 1, [], 0)
+    assert np.array_equal(hooked["frames"], plain["frames"])
+    assert hooked["collisions_at_m"] == plain["collisions_at_m"]
+
+
 def test_crawl_topup_makes_up_a_capped_segment_within_its_budget():
     nxt, budget = {"lstm": 14, "direct": 14}, {"lstm": 1, "direct": 1}
     walked = {"lstm": 138.66, "direct": 140.11}  # lstm: one segment stopped at 8.5 m

@@ -45,6 +45,7 @@ from __future__ import annotations
 import importlib
 import math
 from collections import deque
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -554,12 +555,20 @@ def run_crawl_segment(
     perception: str | None = None,
     sensor_errors: tuple[float, float] = (0.0, 0.0),
     lstm_gain: float = 1.0,
+    on_collision: Callable[[HexapodArenaEnv, list[list[float]], list[int], int], None]
+    | None = None,
 ) -> dict[str, Any]:
     """One segment of the continuous crawl (module docstring): walk ``distance_m``
     of controlled path on evaluation arena :func:`crawl_arena_seed`, recovering
     from each collision. ``max_sim_s`` (default distance / 0.04 m/s, a third of
     the tripod's speed) caps the simulated time; ``perception``, ``sensor_errors`` and
-    ``lstm_gain`` as for :func:`run_trial`. Returns distance, collisions,
+    ``lstm_gain`` as for :func:`run_trial`. ``on_collision(env, frames,
+    recoveries, set_down)``, if given, is called at each collision with the env
+    in its contact state, the frames and recovery indices so far, and
+    ``set_down`` = 0 for a collision while walking, else the number of
+    collisions counted while the robot was set down after a recovery; probes
+    use it to look at the contact (``experiments/crawl_anatomy_probe.py``).
+    Returns distance, collisions,
     stuck and fallen counts, ``sim_time_s``, the frames (FRAME_KEYS) with a
     ``recovery`` marker list and the arena map."""
     if not distance_m > 0:
@@ -595,6 +604,8 @@ def run_crawl_segment(
         if info["collision"]:
             collisions_at.append(walked)
             reason = "collision"
+            if on_collision is not None:
+                on_collision(env, frames, recoveries, 0)
         elif terminated:
             fallen += 1
             reason = "fallen"
@@ -619,7 +630,10 @@ def run_crawl_segment(
         obs, info, hits = _warm_up(env, brain, obs, info)
         t += (1 + WARMUP_FRAMES) * dt
         # Contacts while being set down count too (honest, they rarely happen).
-        collisions_at.extend([walked] * (hits + int(info["collision"])))
+        set_down = hits + int(info["collision"])
+        collisions_at.extend([walked] * set_down)
+        if set_down and on_collision is not None:
+            on_collision(env, frames, recoveries, set_down)
     arr = np.asarray(frames, dtype=np.float64).reshape(-1, len(FRAME_KEYS))
     return {
         "controller": controller,
