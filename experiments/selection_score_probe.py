@@ -38,28 +38,19 @@ if __name__ == "__main__":
     ap.add_argument("--lighting", default="headlight", help="headlight | room (headlight)")
     ap.add_argument("--crawl-m", type=float, default=0.0, help="crawl per file, m (0: none)")
     args = ap.parse_args()
+    common = {
+        "perception": args.perception,
+        "lighting": args.lighting,
+        "seed": selection_seed(0),
+        "camera_rate": 5.0,
+        "progress": False,
+    }
     if args.crawl_m > 0:
-        crawls = crawl_collisions(
-            args.weights,
-            perception=args.perception,
-            lighting=args.lighting,
-            crawl_m=args.crawl_m,
-            seed=selection_seed(0),
-            camera_rate=5.0,
-            progress=False,
-        )
+        crawls = crawl_collisions(args.weights, crawl_m=args.crawl_m, **common)
         for path, (hits, walked) in zip(args.weights, crawls, strict=True):
             print(f"{path}: crawl {hits} collisions in {walked:.1f} m", flush=True)
     if args.trials == 0:
         raise SystemExit(0)
-    wins = closed_loop_successes(
-        args.weights,
-        perception=args.perception,
-        lighting=args.lighting,
-        trials=args.trials,
-        seed=selection_seed(0),
-        camera_rate=5.0,
-        progress=False,
-    )
+    wins = closed_loop_successes(args.weights, trials=args.trials, **common)
     for path, won in zip(args.weights, wins, strict=True):
         print(f"{path}: {won}/{args.trials}")

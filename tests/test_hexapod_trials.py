@@ -470,6 +470,23 @@ def test_run_rejects_an_unknown_perception(capsys):
     assert "--perception" in capsys.readouterr().err
 
 
+def _record_env_families(monkeypatch):
+    """The family of every env trials.make_env makes from now on (selection's
+    worker cache emptied first, so it makes its own)."""
+    from bioavoid.experiments import selection
+
+    families = []
+    make_env = T.make_env
+
+    def recording_make_env(*a, **kw):
+        families.append(kw.get("family", "eval"))
+        return make_env(*a, **kw)
+
+    monkeypatch.setattr(T, "make_env", recording_make_env)
+    monkeypatch.setattr(selection, "_WORKER", {})  # no env cached by an earlier test
+    return families
+
+
 def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights, monkeypatch):
     """--select closed-loop scores fits on training-family trial arenas of a seed
     whose arenas hold no training walk; the same inputs give the same count."""
@@ -485,17 +502,7 @@ def test_closed_loop_selection_runs_trials_on_unused_training_arenas(weights, mo
     assert env.family == "train"
     with pytest.raises(ValueError, match="family"):
         T.make_env(family="test")
-    families = []
-    make_env = T.make_env
-
-    def recording_make_env(*a, **kw):
-        families.append(kw.get("family", "eval"))
-        return make_env(*a, **kw)
-
-    from bioavoid.experiments import selection
-
-    monkeypatch.setattr(T, "make_env", recording_make_env)
-    monkeypatch.setattr(selection, "_WORKER", {})  # no env cached by an earlier test
+    families = _record_env_families(monkeypatch)
     args = {"trials": 1, "seed": selection_seed(0), "workers": 1, "progress": False}
     first = closed_loop_successes([weights], **args)
     assert first == closed_loop_successes([weights], **args)
@@ -510,15 +517,8 @@ def test_selection_crawl_runs_crawl_segments_on_training_arenas(weights, monkeyp
     arena), gives run_crawl_segment's counts on them, and checks crawl_m."""
     from bioavoid.experiments import selection
 
-    families = []
     make_env = T.make_env
-
-    def recording_make_env(*a, **kw):
-        families.append(kw.get("family", "eval"))
-        return make_env(*a, **kw)
-
-    monkeypatch.setattr(T, "make_env", recording_make_env)
-    monkeypatch.setattr(selection, "_WORKER", {})
+    families = _record_env_families(monkeypatch)
     args = {"crawl_m": 0.3, "seed": selection.selection_seed(0), "workers": 1, "progress": False}
     [(hits, walked)] = selection.crawl_collisions([weights], **args)
     assert families == ["train"]

@@ -17,8 +17,8 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
-from typing import Any
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any, TypeVar
 
 from bioavoid.control import check_gain
 from bioavoid.experiments.parallel import imap_unordered
@@ -27,6 +27,8 @@ from bioavoid.experiments.perception import Sensing
 __all__ = ["closed_loop_successes", "crawl_collisions", "selection_seed"]
 
 _WORKER: dict[str, Any] = {}
+J = TypeVar("J")
+R = TypeVar("R")
 
 
 def selection_seed(train_seed: int) -> int:
@@ -49,6 +51,15 @@ def _trial(job: tuple[str, Sensing, int, int, float]) -> tuple[str, int, bool]:
         lstm_gain=lstm_gain,
     )  # fmt: skip
     return weights, index, bool(rec["success"])
+
+
+def _each(fn: Callable[[J], R], jobs: list[J], workers: int, bar: Any) -> Iterator[R]:
+    """fn(job) for every job, in this process (``workers`` 1) or over worker
+    processes, in completion order; ``bar`` (tqdm) counts them."""
+    results = map(fn, jobs) if workers == 1 else imap_unordered(fn, jobs, workers, warn=bar.write)
+    for result in results:
+        yield result
+        bar.update()
 
 
 def _worker_env(sensing: Sensing) -> Any:
@@ -113,14 +124,8 @@ def crawl_collisions(
     got: dict[str, dict[int, tuple[int, float]]] = {w: {} for w in paths}
     bar = tqdm(total=len(jobs), unit="segment", desc="select crawl", disable=not progress)
     try:
-        it = (
-            map(_crawl, jobs)
-            if workers == 1
-            else imap_unordered(_crawl, jobs, workers, warn=bar.write)
-        )
-        for w, k, hits, walked in it:
+        for w, k, hits, walked in _each(_crawl, jobs, workers, bar):
             got[w][k] = (hits, walked)
-            bar.update()
     finally:
         bar.close()
     # Summed in segment order, so the total does not depend on completion order.
@@ -162,15 +167,8 @@ def closed_loop_successes(
     wins = dict.fromkeys(paths, 0)
     bar = tqdm(total=len(jobs), unit="trial", desc="select", disable=not progress)
     try:
-        if workers == 1:
-            results = map(_trial, jobs)
-            for w, _, ok in results:
-                wins[w] += ok
-                bar.update()
-        else:
-            for w, _, ok in imap_unordered(_trial, jobs, workers, warn=bar.write):
-                wins[w] += ok
-                bar.update()
+        for w, _, ok in _each(_trial, jobs, workers, bar):
+            wins[w] += ok
     finally:
         bar.close()
     return [wins[w] for w in paths]
