@@ -110,6 +110,14 @@ def crawl_segments(crawl_m: float) -> int:
     return max(1, math.ceil(crawl_m / CRAWL_SEGMENT_M - 1e-9))
 
 
+def segment_distances(crawl_m: float) -> list[float]:
+    """The distance of each of a crawl's :func:`crawl_segments` segments:
+    CRAWL_SEGMENT_M each, the last one what is left."""
+    return [
+        min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M) for k in range(crawl_segments(crawl_m))
+    ]
+
+
 def plan_jobs(
     controllers: Sequence[str],
     crawl_controllers: Sequence[str],
@@ -131,10 +139,8 @@ def plan_jobs(
         raise ValueError(f"crawl_m: must be ≥ 0, got {crawl_m}")
     jobs: list[Job] = []
     if crawl_m > 0:
-        n = crawl_segments(crawl_m)
         for c in crawl_controllers:
-            for k in range(n):
-                dist = min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M)
+            for k, dist in enumerate(segment_distances(crawl_m)):
                 jobs.append(
                     Job("crawl", c, k, seed, weights, distance_m=dist, sensing=sensing,
                         lstm_gain=lstm_gain)

@@ -106,7 +106,12 @@ def crawl_collisions(
     from tqdm.auto import tqdm
 
     from bioavoid.experiments import camera_rate_or_default
-    from bioavoid.experiments.runner import CRAWL_SEGMENT_M, MAX_CRAWL_SEGMENTS, crawl_segments
+    from bioavoid.experiments.runner import (
+        CRAWL_SEGMENT_M,
+        MAX_CRAWL_SEGMENTS,
+        crawl_segments,
+        segment_distances,
+    )
 
     sensing = Sensing(perception, camera_rate_or_default(camera_rate), lighting)
     if not (isinstance(crawl_m, int | float) and math.isfinite(crawl_m) and crawl_m > 0):
@@ -118,7 +123,7 @@ def crawl_collisions(
         )
     paths = [str(w) for w in weights]
     gain = check_gain(lstm_gain, "lstm_gain")
-    dists = [min(CRAWL_SEGMENT_M, crawl_m - k * CRAWL_SEGMENT_M) for k in range(n)]
+    dists = segment_distances(crawl_m)
     jobs = [(w, sensing, seed, k, d, gain) for w in paths for k, d in enumerate(dists)]
     workers = workers or os.cpu_count() or 1
     got: dict[str, dict[int, tuple[int, float]]] = {w: {} for w in paths}
