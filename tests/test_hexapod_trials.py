@@ -14,7 +14,11 @@ import pytest
 from bioavoid.cli import main
 from bioavoid.experiments import MUJOCO_MEASURED, runner
 from bioavoid.experiments import trials as T
-from bioavoid.experiments.stats import segment_dispersion
+from bioavoid.experiments.stats import (
+    dispersed_rate_interval,
+    dispersed_rate_text,
+    segment_dispersion,
+)
 
 
 @pytest.fixture(scope="module")
@@ -235,8 +239,19 @@ def test_results_schema_and_determinism(tmp_path, weights):
             segment_dispersion([g["collisions"] for g in segs],
                                [g["distance_m"] for g in segs]), abs=0.01)
     )  # fmt: skip
+    # The interval widened by that dispersion follows from the stored numbers (up
+    # to the stored distance's rounding to 1 cm, ≤ 0.9 % of this crawl's ≥ 0.6 m).
+    widened = cr["collisions_per_100m_ci95_dispersed"]
+    if cr["distance_m"] > 0:
+        want = dispersed_rate_interval(cr["collisions"], cr["distance_m"],
+                                       cr["segment_dispersion"])  # fmt: skip
+        assert widened == pytest.approx(list(want), rel=0.009, abs=0.011)
+        assert widened[0] <= lo and widened[1] >= hi
     table = runner.format_table(data)
     assert "17/20 [64-95 %]" in table and "5.7 [2.5-11.3]" in table
+    assert (f"crawl lstm: {dispersed_rate_text(cr)}" in table) == (
+        cr["segment_dispersion"] is not None
+    )
     # The table says so when the MuJoCo is not the one the docs' numbers come from.
     assert data["config"]["versions"]["mujoco"] == mujoco.__version__
     assert ("note: MuJoCo" in table) == (mujoco.__version__ != MUJOCO_MEASURED)

@@ -191,7 +191,7 @@ def test_reports_from_before_lstm_gain_count_as_gain_one():
 def test_pooled_segment_dispersion_over_every_reports_segments():
     """The pool's dispersion is stats.segment_dispersion over all reports' segments,
     printed with the crawl; None (not printed) if a report lists no segments."""
-    from bioavoid.experiments.stats import segment_dispersion
+    from bioavoid.experiments.stats import dispersed_rate_interval, segment_dispersion
 
     reports = copy.deepcopy(SEEDS[:2])
     per_segment = [[0, 3, 0, 5], [1, 1, 1, 1]]
@@ -203,7 +203,15 @@ def test_pooled_segment_dispersion_over_every_reports_segments():
     want = segment_dispersion(per_segment[0] + per_segment[1], [10.0] * 8)
     assert want > 1 and pooled["crawl"]["lstm"]["segment_dispersion"] == round(want, 2)
     assert f"segment dispersion {want:.2f} (Poisson: 1)" in format_pooled(pooled)
+    # The pooled interval is widened by that dispersion, and only then.
+    widened = dispersed_rate_interval(12, 80.0, round(want, 2))
+    assert pooled["crawl"]["lstm"]["collisions_per_100m_ci95_dispersed"] == [
+        round(widened[0], 2), round(widened[1], 2)]  # fmt: skip
+    exact = pooled["crawl"]["lstm"]["collisions_per_100m_ci95"]
+    assert widened[0] < exact[0] and widened[1] > exact[1]
+    assert f"allowing for it, {widened[0]:.1f}-{widened[1]:.1f} per 100 m" in format_pooled(pooled)
     del reports[1]["crawl"]["lstm"]["segments"]
     pooled = pool_reports(reports)
     assert pooled["crawl"]["lstm"]["segment_dispersion"] is None
+    assert pooled["crawl"]["lstm"]["collisions_per_100m_ci95_dispersed"] == exact
     assert "segment dispersion" not in format_pooled(pooled)

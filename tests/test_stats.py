@@ -2,8 +2,9 @@
 
 Reference: scipy.stats.binomtest(...).proportion_ci(method="wilson") for the
 Wilson interval, and the chi-square form of the exact Poisson interval
-(Garwood 1936: chi2.ppf(a/2, 2k)/2, chi2.ppf(1-a/2, 2k+2)/2). Tolerance 1e-9
-relative: the bisection stops at 1e-12.
+(Garwood 1936: chi2.ppf(a/2, 2k)/2, chi2.ppf(1-a/2, 2k+2)/2), also with a
+fractional k = count/φ times φ for the interval widened by a dispersion φ.
+Tolerance 1e-9 relative: the bisection stops at 1e-12.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ import math
 import numpy as np
 import pytest
 from bioavoid.experiments.stats import (
+    dispersed_rate_interval,
+    dispersed_rate_text,
     poisson_rate_interval,
     segment_dispersion,
     wilson_interval,
@@ -162,3 +165,87 @@ def test_segment_dispersion_matches_numpy_random():
 def test_segment_dispersion_bad_input_names_the_argument(counts, dists, name):
     with pytest.raises(ValueError, match=rf"^{name}:"):
         segment_dispersion(counts, dists)
+
+
+def _dispersed_ref(k, exposure, phi, conf):
+    """The Garwood bounds of k/φ in exposure/φ (chi-square form, fractional df)."""
+    a, phi = 1.0 - conf, max(1.0, phi)
+    low = 0.0 if k == 0 else st.chi2.ppf(a / 2, 2 * k / phi) / 2
+    high = st.chi2.ppf(1 - a / 2, 2 * k / phi + 2) / 2
+    return float(low * phi * 100.0 / exposure), float(high * phi * 100.0 / exposure)
+
+
+@pytest.mark.parametrize(("k", "phi"), [(0, 1.0), (0, 3.0), (1, 2.5), (8, 1.0), (8, 1.4),
+                                        (91, 1.72), (500, 9.0), (3, 0.4)])  # fmt: skip
+def test_dispersed_interval_matches_scipy_structured(k, phi):
+    got = dispersed_rate_interval(k, 140.0, phi)
+    assert got == pytest.approx(_dispersed_ref(k, 140.0, phi, 0.95), rel=1e-9, abs=1e-12)
+
+
+def test_dispersed_interval_matches_scipy_random():
+    rng = np.random.default_rng(13)
+    for _ in range(200):
+        k = int(rng.integers(0, 300))
+        exposure = float(rng.uniform(1.0, 900.0))
+        phi = float(rng.uniform(0.0, 6.0))
+        conf = float(rng.uniform(0.5, 0.999))
+        got = dispersed_rate_interval(k, exposure, phi, confidence=conf)
+        ref = _dispersed_ref(k, exposure, phi, conf)
+        assert got == pytest.approx(ref, rel=1e-9, abs=1e-12)
+        assert got[0] <= 100.0 * k / exposure <= got[1]
+
+
+def test_dispersed_interval_is_the_exact_one_without_clustering():
+    for k in (0, 1, 8, 91):
+        exact = poisson_rate_interval(k, 140.1)
+        for phi in (None, 0.0, 0.6, 1.0):  # φ < 1 never narrows it
+            assert dispersed_rate_interval(k, 140.1, phi) == pytest.approx(exact, rel=1e-9)
+    # Wider by about √φ for a large count.
+    exact = poisson_rate_interval(400, 140.0)
+    wide = dispersed_rate_interval(400, 140.0, 4.0)
+    assert (wide[1] - wide[0]) / (exact[1] - exact[0]) == pytest.approx(2.0, rel=0.02)
+
+
+def test_dispersed_interval_covers_clustered_crawls():
+    """Simulated 14-segment crawls whose counts cluster (negative binomial, variance
+    three times the mean): the exact Poisson interval misses the true rate clearly
+    more often than 5 %, the interval widened by each crawl's own dispersion
+    much less often."""
+    rng = np.random.default_rng(3)
+    true_per_segment, n_crawls = 4.0, 1000  # 40 per 100 m over 10 m segments
+    shape = true_per_segment / 2.0  # variance = mean · (1 + mean / shape) = 3 · mean
+    miss_exact = miss_dispersed = 0
+    for _ in range(n_crawls):
+        counts = rng.negative_binomial(shape, shape / (shape + true_per_segment), 14).tolist()
+        k = int(sum(counts))
+        phi = segment_dispersion(counts, [10.0] * 14)
+        lo, hi = poisson_rate_interval(k, 140.0)
+        miss_exact += not lo <= 40.0 <= hi
+        lo, hi = dispersed_rate_interval(k, 140.0, phi)
+        miss_dispersed += not lo <= 40.0 <= hi
+    assert miss_exact / n_crawls > 0.15
+    assert miss_dispersed / n_crawls < 0.10
+    assert miss_dispersed < miss_exact / 2
+
+
+def test_dispersed_text_from_the_counts():
+    crawl = {"collisions": 91, "distance_m": 140.1, "segment_dispersion": 1.72}
+    low, high = dispersed_rate_interval(91, 140.1, 1.72)
+    assert dispersed_rate_text(crawl) == (
+        f"segment dispersion 1.72 (Poisson: 1); allowing for it, {low:.1f}-{high:.1f} per 100 m"
+    )
+    assert dispersed_rate_text({**crawl, "segment_dispersion": None}) == ""
+    assert dispersed_rate_text({**crawl, "distance_m": 0.0}) == ""
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [({"count": -1}, "count"), ({"exposure": 0.0}, "exposure"),
+     ({"dispersion": -0.5}, "dispersion"), ({"dispersion": math.nan}, "dispersion"),
+     ({"dispersion": math.inf}, "dispersion"), ({"dispersion": True}, "dispersion"),
+     ({"per": 0.0}, "per"), ({"confidence": 1.5}, "confidence")],
+)  # fmt: skip
+def test_dispersed_interval_bad_input_names_the_argument(kwargs, name):
+    args = {"count": 5, "exposure": 140.0, "dispersion": 1.5, **kwargs}
+    with pytest.raises(ValueError, match=rf"^{name}:"):
+        dispersed_rate_interval(**args)

@@ -21,6 +21,8 @@ from typing import Any
 from bioavoid.experiments.stats import (
     collision_rate_fields,
     collision_rate_text,
+    dispersed_interval_fields,
+    dispersed_rate_text,
     segment_dispersion,
     success_interval_fields,
     success_interval_text,
@@ -181,8 +183,11 @@ def pool_reports(reports: list[dict[str, Any]], names: list[str] | None = None) 
             else:
                 dist = math.fsum(row["distance_m"] for row in rows)
                 coll = sum(row["collisions"] for row in rows)
+                dispersion = _pooled_dispersion(reports, c)
                 out["crawl"][c] = {**collision_rate_fields(coll, dist),
-                                   "segment_dispersion": _pooled_dispersion(reports, c),
+                                   "segment_dispersion": dispersion,
+                                   "collisions_per_100m_ci95_dispersed":
+                                       dispersed_interval_fields(coll, dist, dispersion),
                                    "per_report": rows}  # fmt: skip
     return out
 
@@ -219,7 +224,7 @@ def format_pooled(pooled: dict[str, Any]) -> str:
                      f"{collision_rate_text(cr['collisions'], cr['distance_m'])} per 100 m "
                      f"({per})")  # fmt: skip
         if cr.get("segment_dispersion") is not None:
-            lines[-1] += f"; segment dispersion {cr['segment_dispersion']:.2f} (Poisson: 1)"
+            lines[-1] += f"; {dispersed_rate_text(cr)}"
     lines.append(
         f"seed 000 (real robot): trials lstm 17/20 {paper_trials_text()}; "
         f"crawl lstm 8 in ≈140 m = {paper_crawl_text()} per 100 m"

@@ -40,6 +40,8 @@ from bioavoid.experiments.perception import DEFAULT_SENSING, Sensing, perception
 from bioavoid.experiments.stats import (
     collision_rate_fields,
     collision_rate_text,
+    dispersed_interval_fields,
+    dispersed_rate_text,
     segment_dispersion,
     success_interval_fields,
     success_interval_text,
@@ -378,6 +380,10 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
     recs = sorted(recs, key=lambda r: r["segment"])
     dist = float(sum(r["distance_m"] for r in recs))
     coll = int(sum(r["collisions"] for r in recs))
+    # Rounded as stored, so that the widened interval follows from results.json's numbers.
+    dispersion = _rounded(
+        segment_dispersion([r["collisions"] for r in recs], [r["distance_m"] for r in recs])
+    )
     return {
         **collision_rate_fields(coll, dist),
         "stuck_recoveries": int(sum(r["stuck"] for r in recs)),
@@ -396,10 +402,10 @@ def _summarise_crawl(recs: list[dict[str, Any]]) -> dict[str, Any]:
         ],
         "capped_segments": sum(not r["completed"] for r in recs),
         # ≈ 1 if collisions are independent; > 1: they cluster by arena, and the
-        # exact Poisson interval above is too narrow (stats.segment_dispersion).
-        "segment_dispersion": _rounded(
-            segment_dispersion([r["collisions"] for r in recs], [r["distance_m"] for r in recs])
-        ),
+        # exact Poisson interval above is too narrow (stats.segment_dispersion), so
+        # the interval is also given widened by it (stats.dispersed_rate_interval).
+        "segment_dispersion": dispersion,
+        "collisions_per_100m_ci95_dispersed": dispersed_interval_fields(coll, dist, dispersion),
         "note": (
             f"split into {len(recs)} independent segments of ≤ {CRAWL_SEGMENT_M:g} m on "
             "different evaluation arenas (run in parallel); a segment that reaches its "
@@ -680,6 +686,9 @@ def format_table(results: dict[str, Any]) -> str:
         kinds = ", ".join(f"{k} {v['successes']}/{v['n']}" for k, v in per_kind)
         if kinds:
             lines.append(f"  {c} by aimed obstacle: {kinds}")
+    for c, cr in results["crawl"].items():
+        if cr.get("segment_dispersion") is not None:
+            lines.append(f"  crawl {c}: {dispersed_rate_text(cr)}")
     tm = results["timing"]
     lines.append(
         f"(trial path {cfg['trial_path_m']:g} m, timeout {cfg['trial_timeout_s']:g} s, start "

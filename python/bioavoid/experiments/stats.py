@@ -20,7 +20,9 @@ that keeps finding the same corner), so :func:`segment_dispersion` gives the
 check: Pearson's χ²/df of the per-segment counts, ≈ 1 for independent
 collisions and above 1 when they cluster, in which case the exact interval is
 too narrow by about its square root (``sims/README.md``, "How far a crawl's
-count carries").
+count carries"). :func:`dispersed_rate_interval` widens it by that dispersion
+(the quasi-Poisson scale of McCullagh & Nelder's quasi-likelihood): the exact
+interval of k/φ collisions in d/φ metres.
 
 All use only the standard library, so ``bioavoid run`` gains no dependency.
 """
@@ -34,6 +36,9 @@ from typing import Any
 __all__ = [
     "collision_rate_fields",
     "collision_rate_text",
+    "dispersed_interval_fields",
+    "dispersed_rate_interval",
+    "dispersed_rate_text",
     "poisson_rate_interval",
     "segment_dispersion",
     "success_interval_fields",
@@ -134,6 +139,99 @@ def poisson_rate_interval(
     return low_count * scale, high_count * scale
 
 
+def _gamma_p(a: float, x: float) -> float:
+    """The regularised lower incomplete gamma function P(a, x), a > 0, x ≥ 0: its
+    series below x = a + 1 and its continued fraction (modified Lentz) above, as
+    in Numerical Recipes §6.2. For a whole a = k it is P(X ≥ k), X ~ Poisson(x)."""
+    if x <= 0.0:
+        return 0.0
+    log_prefactor = a * math.log(x) - x - math.lgamma(a)
+    if x < a + 1.0:
+        term = total = 1.0 / a
+        denom = a
+        for _ in range(10_000):
+            denom += 1.0
+            term *= x / denom
+            total += term
+            if abs(term) < abs(total) * 1e-16:
+                break
+        return min(1.0, total * math.exp(log_prefactor))
+    tiny = 1e-300
+    b = x + 1.0 - a
+    c, d = 1.0 / tiny, 1.0 / b
+    h = d
+    for i in range(1, 10_000):
+        an = -i * (i - a)
+        b += 2.0
+        d = an * d + b
+        d = tiny if abs(d) < tiny else d
+        c = b + an / c
+        c = tiny if abs(c) < tiny else c
+        d = 1.0 / d
+        delta = d * c
+        h *= delta
+        if abs(delta - 1.0) < 1e-16:
+            break
+    return max(0.0, 1.0 - math.exp(log_prefactor) * h)
+
+
+def _gamma_quantile(a: float, target: float) -> float:
+    """The x at which P(a, x) = target, by bisection (P rises with x)."""
+    lo, hi = 0.0, a + 10.0 * math.sqrt(a + 1.0) + 10.0
+    while _gamma_p(a, hi) < target:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if _gamma_p(a, mid) < target:
+            lo = mid
+        else:
+            hi = mid
+        # Relative: a small count/φ has a quantile far below 1.
+        if hi - lo <= 1e-13 * hi:
+            break
+    return 0.5 * (lo + hi)
+
+
+def dispersed_rate_interval(
+    count: int,
+    exposure: float,
+    dispersion: float | None,
+    per: float = 100.0,
+    confidence: float = 0.95,
+) -> tuple[float, float]:
+    """The exact rate interval widened for events that cluster by segment.
+
+    With φ = max(1, ``dispersion``) (:func:`segment_dispersion`; None counts as 1)
+    it is the exact (Garwood) interval of ``count``/φ events in ``exposure``/φ,
+    the count's bounds being the gamma quantiles that give the Garwood bounds at
+    a whole count (χ²(α/2; 2k)/2 and χ²(1 − α/2; 2k + 2)/2, here with k = count/φ).
+    So the rate stays count/exposure and the interval's width grows about as √φ,
+    the quasi-Poisson scale. φ below 1 is not used to narrow the exact interval: a
+    crawl's 14 segments cannot show that collisions are more regular than
+    independent ones. For 91 collisions in 140.1 m with a dispersion of 1.72 it
+    is (48.6, 85.0) per 100 m, against the exact (52.3, 79.7).
+    """
+    count = _check_count("count", count)
+    if not isinstance(exposure, (int, float)) or not math.isfinite(exposure) or exposure <= 0:
+        raise ValueError(f"exposure: must be a finite number > 0, got {exposure!r}")
+    if not isinstance(per, (int, float)) or not math.isfinite(per) or per <= 0:
+        raise ValueError(f"per: must be a finite number > 0, got {per!r}")
+    if dispersion is not None and (
+        isinstance(dispersion, bool)
+        or not isinstance(dispersion, (int, float))
+        or not math.isfinite(dispersion)
+        or dispersion < 0
+    ):
+        raise ValueError(f"dispersion: must be None or a finite number ≥ 0, got {dispersion!r}")
+    alpha = 1.0 - _check_confidence(confidence)
+    phi = 1.0 if dispersion is None else max(1.0, float(dispersion))
+    effective = count / phi
+    low_count = 0.0 if count == 0 else _gamma_quantile(effective, alpha / 2.0)
+    high_count = _gamma_quantile(effective + 1.0, 1.0 - alpha / 2.0)
+    scale = phi * per / float(exposure)
+    return low_count * scale, high_count * scale
+
+
 # The stored forms (results.json, pooled JSON): rounded once, from the counts.
 def success_interval_fields(successes: int, n: int) -> list[float] | None:
     """The 95 % Wilson interval of ``successes / n`` as stored, to 3 decimals;
@@ -158,6 +256,17 @@ def collision_rate_fields(collisions: int, distance_m: float) -> dict[str, Any]:
         if interval
         else None,
     }
+
+
+def dispersed_interval_fields(
+    collisions: int, distance_m: float, dispersion: float | None
+) -> list[float] | None:
+    """:func:`dispersed_rate_interval` per 100 m as stored (2 decimals); None for
+    no distance."""
+    if not distance_m > 0:
+        return None
+    low, high = dispersed_rate_interval(collisions, distance_m, dispersion)
+    return [round(low, 2), round(high, 2)]
 
 
 def segment_dispersion(collisions: list[int], distances_m: list[float]) -> float | None:
@@ -203,3 +312,18 @@ def collision_rate_text(collisions: int, distance_m: float) -> str:
         return "n/a"
     low, high = poisson_rate_interval(collisions, distance_m)
     return f"{100.0 * collisions / distance_m:.1f} [{low:.1f}-{high:.1f}]"
+
+
+def dispersed_rate_text(crawl: dict[str, Any]) -> str:
+    """``"segment dispersion 1.72 (Poisson: 1); allowing for it, 48.6-85.0 per 100 m"``
+    for a stored crawl summary (``collisions``, ``distance_m``, ``segment_dispersion``),
+    from its counts as :func:`collision_rate_text` is; ``""`` without a dispersion or
+    distance."""
+    dispersion = crawl.get("segment_dispersion")
+    if dispersion is None or not crawl["distance_m"] > 0:
+        return ""
+    low, high = dispersed_rate_interval(crawl["collisions"], crawl["distance_m"], dispersion)
+    return (
+        f"segment dispersion {dispersion:.2f} (Poisson: 1); allowing for it, "
+        f"{low:.1f}-{high:.1f} per 100 m"
+    )
