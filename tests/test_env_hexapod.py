@@ -79,6 +79,10 @@ def test_reset_is_deterministic_and_options_work() -> None:
         env.reset(options={"speed": 2})
     with pytest.raises(ValueError, match="action"):
         env.step(np.array([np.nan], np.float32))
+    for out_of_space in (1.5, -1.01):  # raised, not clipped to the tightest turn
+        with pytest.raises(ValueError, match=r"action: steering must be in \[-1, 1\]"):
+            env.step(np.array([out_of_space], np.float32))
+    env.step(np.array([-1.0], np.float32))  # the bounds themselves are valid
     env.close()
 
 

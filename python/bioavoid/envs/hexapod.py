@@ -13,7 +13,8 @@ Action: normalised steering a ∈ [−1, 1], one-to-one with the trajectory
 generator's turn: turn = R_min/a mm with R_min = 100 mm (the tightest turn of
 seed 000 eq. (9), Φ(±0.5) = ±100 mm), and |turn| ≥ 10000 mm (|a| ≤ 0.01) straight.
 So a = 2e reproduces the direct mapping Φ(e) = 100/(2e), and positive a turns
-right (the package's turn convention).
+right (the package's turn convention). An action outside [−1, 1] raises
+``ValueError`` instead of being clipped.
 
 Each step advances one camera frame (``camera_rate`` Hz, rounded to whole gait
 ticks; ``frame_dt`` is the result). The gait runs ``substeps`` ticks per CPG step
@@ -283,7 +284,10 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != (1,) or not np.isfinite(a[0]):
             raise ValueError(f"action: expected one finite steering value, got {action!r}")
-        turn = steering_to_turn(float(np.clip(a[0], -1.0, 1.0)))
+        if abs(a[0]) > 1.0:
+            # Outside the action space; clipping it would hide a policy's scale error.
+            raise ValueError(f"action: steering must be in [-1, 1] (action_space), got {a[0]}")
+        turn = steering_to_turn(float(a[0]))
         m, d = self.model, self.data
         before = d.qpos[0:2].copy()
         collided = False
