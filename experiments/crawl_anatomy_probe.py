@@ -5,9 +5,11 @@ Replays crawl segments of ``bioavoid run`` (LSTM controller, 5 Hz) with
 obstacle geom touched (its kind is the name's prefix), the contact's bearing
 (+ = left, the camera's field is ±39°), the seconds since the segment's start or
 the last recovery (back-off and turn), the share of the last 2 s spent turning
-(|steering| ≥ 0.4) and the side of that turning. A summary follows: collisions
-by obstacle kind, by time since the last recovery (< 2 s, 2–6 s, ≥ 6 s), and
-within the camera's field or beside it::
+(|steering| ≥ 0.4) and the side of that turning, and for the last turn since
+the last recovery when it began, the nearest obstacle then (trunk centre to
+surface, as ``info["nearest_obstacle"]``) and its mean |steering|. A summary
+follows: collisions by obstacle kind, by time since the last recovery (< 2 s,
+2–6 s, ≥ 6 s), and within the camera's field or beside it::
 
     MUJOCO_GL=egl python experiments/crawl_anatomy_probe.py [--seed S] \\
         [--perception P] [--family eval|train] [--segments N] WEIGHTS
@@ -18,7 +20,8 @@ changes nothing and chooses nothing). The segments run in
 ``run_crawl_segment`` itself, whose ``on_collision`` hook reads each contact, so
 the counts are the crawl's own. ≈ 15 s per 10 m segment on one core of an AMD
 EPYC.
-Measured values are in ``sims/README.md`` ("Where the parallax crawl collides").
+Measured values are in ``sims/README.md`` ("Where the parallax crawl collides",
+"Which way the parallax crawl was turning").
 """
 
 from __future__ import annotations
@@ -67,11 +70,12 @@ def replay(env: T.HexapodArenaEnv, lstm: Lstm, seed: int, segment: int, percepti
     dt = env.frame_dt
     window = round(2.0 / dt)
     steering = T.FRAME_KEYS.index("steering")
+    nearest = T.FRAME_KEYS.index("nearest_obstacle")
     rows: list[tuple] = []
 
     def look(env, frames, recoveries, set_down):
         if set_down:  # counted while being set down after a recovery
-            rows.extend([(segment, touched(env), None, 0.0, 0.0, "set-down")] * set_down)
+            rows.extend([(segment, touched(env), None, 0.0, 0.0, "set-down", None)] * set_down)
             return
         steps = len(frames) - (recoveries[-1] + 1 if recoveries else 0)
         s = np.array([f[steering] for f in frames[len(frames) - min(steps, window) :]])
@@ -80,8 +84,26 @@ def replay(env: T.HexapodArenaEnv, lstm: Lstm, seed: int, segment: int, percepti
         side = "right" if np.sum(s[np.abs(s) >= TURNING]) > 0 else "left"
         rows.append(
             (segment, touched(env), None if bearing is None else math.degrees(bearing),
-             steps * dt, turning, side if turning else "-")
+             steps * dt, turning, side if turning else "-",
+             last_turn(frames[len(frames) - steps :], dt))
         )  # fmt: skip
+
+    def last_turn(since: list[list[float]], dt: float) -> tuple[float, float, float] | None:
+        """The last run of turning frames since the last recovery: how long before
+        the contact it began, the nearest obstacle then (m) and its mean |steering|."""
+        s = np.array([f[steering] for f in since])
+        idx = np.flatnonzero(np.abs(s) >= TURNING)
+        if idx.size == 0:
+            return None
+        end = idx[-1]
+        start = end
+        while start > 0 and abs(s[start - 1]) >= TURNING:
+            start -= 1
+        return (
+            (len(s) - start) * dt,
+            since[start][nearest],
+            float(np.mean(np.abs(s[start : end + 1]))),
+        )
 
     rec = T.run_crawl_segment(
         env, "lstm", lstm, seed=seed, segment=segment, distance_m=CRAWL_SEGMENT_M,
@@ -109,8 +131,12 @@ def main() -> None:
         walked_all += walked
         for r in seg_rows:
             b = "set-down" if r[5] == "set-down" else "?" if r[2] is None else f"{r[2]:+.0f} deg"
+            turn = "" if r[6] is None else (
+                f"; last turn began {r[6][0]:.1f} s before, {r[6][1]:.2f} m from the nearest "
+                f"obstacle, mean |steering| {r[6][2]:.2f}"
+            )  # fmt: skip
             print(f"segment {r[0]:2d}: {r[1]} at {b}, {r[3]:.1f} s after the last recovery, "
-                  f"turning {r[4]:.0%} of the last 2 s ({r[5]})", flush=True)  # fmt: skip
+                  f"turning {r[4]:.0%} of the last 2 s ({r[5]}){turn}", flush=True)  # fmt: skip
     print(f"{total} collisions in {walked_all:.1f} m")
     print("by kind:", dict(Counter(kind(r[1]) for r in rows).most_common()))
     bins = Counter("< 2 s" if r[3] < 2 else "2-6 s" if r[3] < 6 else ">= 6 s" for r in rows)
