@@ -102,4 +102,7 @@ def test_help_everywhere(argv: list[str], capsys) -> None:
     with pytest.raises(SystemExit) as exc:
         main(argv)
     assert exc.value.code == 0
-    assert "usage: bioavoid" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "usage: bioavoid" in out
+    # the internal name behind `lgmd stimuli` is not listed, nor argparse's marker
+    assert "SUPPRESS" not in out and "lgmd-stimuli" not in out

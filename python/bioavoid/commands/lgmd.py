@@ -102,10 +102,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     lgmd.set_defaults(func=_video)
 
     # `bioavoid lgmd stimuli` is dispatched by bioavoid.cli before argparse sees it,
-    # since VIDEO is a free positional; this parser gives it its own --help.
+    # since VIDEO is a free positional; this parser gives it its own --help. No
+    # help= here: argparse lists a sub-parser given help=SUPPRESS as "==SUPPRESS==".
     stim = sub.add_parser(
         "lgmd-stimuli",
-        help=argparse.SUPPRESS,
         prog="bioavoid lgmd stimuli",
         description="Run every preset on the synthetic looming suite (approach at "
         "l/|v| = 10, 30, 50 ms, recession, translation, textured approach, drifting "
