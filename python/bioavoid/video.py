@@ -42,10 +42,10 @@ def open_source(source: str) -> cv2.VideoCapture:
         cap = cv2.VideoCapture(int(source))
     else:
         if not Path(source).is_file():
-            raise VideoError(f"video file not found: {source}")
+            raise VideoError(f"source: video file not found: {source}")
         cap = cv2.VideoCapture(source)
     if not cap.isOpened():
-        raise VideoError(f"cannot open video source {source!r} (not a format OpenCV reads?)")
+        raise VideoError(f"source: cannot open video {source!r} (not a format OpenCV reads?)")
     return cap
 
 
@@ -62,7 +62,7 @@ def run_video(
     """Grey-convert and resize each frame to the preset's resolution (or the one
     given) and step the detector; u is the mean of the halves when binocular."""
     if preset not in PRESETS:
-        raise VideoError(f"unknown preset {preset!r}; expected one of {sorted(PRESETS)}")
+        raise VideoError(f"preset: unknown preset {preset!r}; expected one of {sorted(PRESETS)}")
     detector = make_detector(preset, binocular=binocular, height=height, width=width)
     cap = open_source(source)
     fps = cap.get(cv2.CAP_PROP_FPS) or 0.0
