@@ -34,18 +34,11 @@ import sys
 import numpy as np
 from bioavoid.experiments.collect import load_trajectories, run_expert, save_trajectories
 from bioavoid.experiments.selection import closed_loop_successes, selection_seed
-from bioavoid.train import fit_candidates
+from bioavoid.train import HEXAPOD_RECIPE, fit_candidates
 
 BETA = 0.5
 ARENAS = range(100, 110)
-OPTIONS = {
-    "hidden": 16,
-    "iterations": 1000,
-    "lr": 0.03,
-    "head_activation": "sigmoid",
-    "clip_norm": 0.05,
-    "progress": False,
-}
+OPTIONS = {**HEXAPOD_RECIPE, "progress": False}  # bioavoid train hexapod's defaults
 
 
 def _walk(args: tuple[int, str]):

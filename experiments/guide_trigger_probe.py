@@ -27,10 +27,9 @@ import sys
 
 from bioavoid.experiments.collect import collect, save_trajectories
 from bioavoid.experiments.selection import closed_loop_successes, selection_seed
-from bioavoid.train import fit_candidates
+from bioavoid.train import HEXAPOD_RECIPE, fit_candidates
 
-OPTIONS = {"hidden": 16, "iterations": 1000, "lr": 0.03, "head_activation": "sigmoid",
-           "clip_norm": 0.05, "progress": False}  # fmt: skip
+OPTIONS = {**HEXAPOD_RECIPE, "progress": False}  # bioavoid train hexapod's defaults
 
 
 def guide_options(trigger: float, release: float) -> dict:

@@ -26,16 +26,9 @@ from pathlib import Path
 import numpy as np
 from bioavoid import Lstm
 from bioavoid.experiments.collect import load_trajectories
-from bioavoid.train import fit_candidates
+from bioavoid.train import HEXAPOD_RECIPE, fit_candidates
 
-RECIPE = {  # bioavoid train hexapod's defaults
-    "hidden": 16,
-    "iterations": 1000,
-    "lr": 0.03,
-    "head_activation": "sigmoid",
-    "clip_norm": 0.05,
-    "progress": False,
-}
+RECIPE = {**HEXAPOD_RECIPE, "progress": False}  # bioavoid train hexapod's defaults
 
 
 def fold(raw_path: Path, out_path: Path, mu: np.ndarray, sd: np.ndarray) -> Lstm:

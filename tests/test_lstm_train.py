@@ -336,3 +336,19 @@ def test_clipped_fit_does_not_depend_on_the_blas_kernel() -> None:
         )
         digests.add(out.stdout.strip())
     assert len(digests) == 1
+
+
+def test_hexapod_recipe_is_the_train_command_default():
+    """Probes refit the command's walks with HEXAPOD_RECIPE; it must stay the command's."""
+    from bioavoid.cli import build_parser
+    from bioavoid.train import HEXAPOD_RECIPE
+
+    args = build_parser().parse_args(["train", "hexapod", "--out", "unused"])
+    got = {
+        "hidden": args.hidden,
+        "iterations": args.iterations,
+        "lr": args.lr,
+        "clip_norm": args.clip_norm,
+    }
+    assert got == {k: HEXAPOD_RECIPE[k] for k in got}
+    assert HEXAPOD_RECIPE["head_activation"] == "sigmoid"  # eq. (10)

@@ -20,6 +20,7 @@ from tqdm.auto import tqdm
 from bioavoid._core import Lstm
 
 __all__ = [
+    "HEXAPOD_RECIPE",
     "TrainingHistory",
     "adam_step",
     "fit_candidates",
@@ -29,6 +30,18 @@ __all__ = [
 ]
 
 FloatArray = npt.NDArray[np.float64]
+
+#: The :func:`fit_lstm` options of ``bioavoid train hexapod``'s defaults (its
+#: ``--hidden``, ``--iterations``, ``--lr``, ``--clip-norm``; a test keeps the two
+#: equal), for probes that refit its walks. The lr and clip are measured choices
+#: (``bioavoid.commands.train``), not seed 000's, which gives none.
+HEXAPOD_RECIPE: dict[str, Any] = {
+    "hidden": 16,
+    "iterations": 1000,
+    "lr": 0.03,
+    "head_activation": "sigmoid",
+    "clip_norm": 0.05,
+}
 
 
 @dataclass
