@@ -76,7 +76,7 @@ def test_missing_or_corrupt_video_is_one_line(tmp_path: Path, content: bytes | N
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr
     assert len(proc.stderr.strip().splitlines()) == 1 and "bioavoid: error" in proc.stderr
-    assert "source:" in proc.stderr and str(path) in proc.stderr  # names the argument
+    assert "VIDEO:" in proc.stderr and str(path) in proc.stderr  # names the argument
 
 
 def test_stimuli_command_writes_plots(tmp_path: Path) -> None:

@@ -737,3 +737,32 @@ def test_selection_runs_the_lstm_at_the_given_gain(weights, monkeypatch):
     assert seen == [2.0]
     with pytest.raises(ValueError, match="lstm_gain"):
         selection.closed_loop_successes([weights], lstm_gain=0.0, **args)
+
+
+def _segment_records(counts: list[int]) -> list[dict]:
+    return [
+        {"segment": k, "arena_seed": 100 + k, "distance_m": 10.0 + 0.01 * k, "collisions": c,
+         "stuck": 0, "fallen": 0, "sim_time_s": 90.0, "completed": True}
+        for k, c in enumerate(counts)
+    ]  # fmt: skip
+
+
+def test_crawl_summary_widens_by_a_real_dispersion():
+    """The runner's crawl summary on clustered segment counts (the real crawls' are
+    too short in the tests to have a dispersion): the stored widened interval is
+    the one of the stored dispersion, and wider than the exact one."""
+    counts = [15, 2, 9, 0, 12, 3, 8, 11, 1, 6, 5, 10, 4, 5]
+    cr = runner._summarise_crawl(_segment_records(counts))
+    dists = [10.0 + 0.01 * k for k in range(len(counts))]
+    assert cr["collisions"] == sum(counts)
+    assert cr["segment_dispersion"] == round(segment_dispersion(counts, dists), 2)
+    assert cr["segment_dispersion"] > 2.0
+    want = dispersed_rate_interval(sum(counts), sum(dists), cr["segment_dispersion"])
+    assert cr["collisions_per_100m_ci95_dispersed"] == [round(want[0], 2), round(want[1], 2)]
+    lo, hi = cr["collisions_per_100m_ci95"]
+    widened = cr["collisions_per_100m_ci95_dispersed"]
+    assert widened[0] < lo - 1.0 and widened[1] > hi + 1.0
+    # Collisions spread evenly: dispersion below 1, so not widened.
+    even = runner._summarise_crawl(_segment_records([3] * 14))
+    assert even["segment_dispersion"] < 1.0
+    assert even["collisions_per_100m_ci95_dispersed"] == even["collisions_per_100m_ci95"]

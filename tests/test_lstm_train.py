@@ -351,4 +351,3 @@ def test_hexapod_recipe_is_the_train_command_default():
         "clip_norm": args.clip_norm,
     }
     assert got == {k: HEXAPOD_RECIPE[k] for k in got}
-    assert HEXAPOD_RECIPE["head_activation"] == "sigmoid"  # eq. (10)

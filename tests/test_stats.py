@@ -230,9 +230,9 @@ def test_dispersed_interval_covers_clustered_crawls():
 
 def test_dispersed_text_from_the_counts():
     crawl = {"collisions": 91, "distance_m": 140.1, "segment_dispersion": 1.72}
-    low, high = dispersed_rate_interval(91, 140.1, 1.72)
+    # 48.6-85.0: SciPy's chi2.ppf(0.025, 2 * 91 / 1.72) / 2 etc., scaled by 1.72 / 1.401
     assert dispersed_rate_text(crawl) == (
-        f"segment dispersion 1.72 (Poisson: 1); allowing for it, {low:.1f}-{high:.1f} per 100 m"
+        "segment dispersion 1.72 (Poisson: 1); allowing for it, 48.6-85.0 per 100 m"
     )
     assert dispersed_rate_text({**crawl, "segment_dispersion": None}) == ""
     assert dispersed_rate_text({**crawl, "distance_m": 0.0}) == ""

@@ -30,7 +30,12 @@ def _video(args: argparse.Namespace) -> int:
             progress=not args.no_progress,
         )
     except VideoError as exc:
-        raise CliError(str(exc)) from None
+        # The API names its parameters; here they are the command's VIDEO and --preset.
+        message = str(exc)
+        for api_name, cli_name in (("source:", "VIDEO:"), ("preset:", "--preset:")):
+            if message.startswith(api_name):
+                message = cli_name + message[len(api_name) :]
+        raise CliError(message) from None
     if args.csv:
         write_csv(result, Path(args.csv))
     if args.plot:

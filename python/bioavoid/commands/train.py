@@ -366,7 +366,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
     import time
 
     from bioavoid.experiments.collect import arena_seeds, collect, save_trajectories
-    from bioavoid.train import fit_candidates
+    from bioavoid.train import HEXAPOD_RECIPE, fit_candidates
 
     for name, val, low in (
         ("--trajectories", args.trajectories, 1),
@@ -478,7 +478,7 @@ def _train_hexapod(args: argparse.Namespace) -> int:
         "hidden": args.hidden,
         "iterations": args.iterations,
         "lr": args.lr,
-        "head_activation": "sigmoid",
+        "head_activation": HEXAPOD_RECIPE["head_activation"],
         "clip_norm": args.clip_norm if args.clip_norm and args.clip_norm > 0 else None,
         "progress": not args.no_progress,
     }

@@ -209,7 +209,9 @@ def dispersed_rate_interval(
     the quasi-Poisson scale. φ below 1 is not used to narrow the exact interval: a
     crawl's 14 segments cannot show that collisions are more regular than
     independent ones. For 91 collisions in 140.1 m with a dispersion of 1.72 it
-    is (48.6, 85.0) per 100 m, against the exact (52.3, 79.7).
+    is (48.6, 85.0) per 100 m, against the exact (52.3, 79.7). Accurate to about
+    1e-9 relative for counts up to 10⁷ (the gamma series is capped at 10 000
+    terms), far beyond a crawl's hundreds.
     """
     count = _check_count("count", count)
     if not isinstance(exposure, (int, float)) or not math.isfinite(exposure) or exposure <= 0:
@@ -262,7 +264,8 @@ def dispersed_interval_fields(
     collisions: int, distance_m: float, dispersion: float | None
 ) -> list[float] | None:
     """:func:`dispersed_rate_interval` per 100 m as stored (2 decimals); None for
-    no distance."""
+    no distance. Without a dispersion (fewer than 2 segments, or no collision) φ
+    is 1 and this is the exact interval; the table then prints no widened line."""
     if not distance_m > 0:
         return None
     low, high = dispersed_rate_interval(collisions, distance_m, dispersion)
