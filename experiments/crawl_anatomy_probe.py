@@ -147,6 +147,21 @@ def main() -> None:
         for r in rows
     )  # fmt: skip
     print("contact bearing:", dict(seen))
+    # Within the field and turning in the 2 s before: toward the contact's side
+    # (bearing + = left with a left turn) or away from it.
+    turning_in_field = [
+        r for r in rows if r[2] is not None and abs(r[2]) <= FIELD_DEG and r[5] in ("left", "right")
+    ]
+    toward = sum((r[2] > 0) == (r[5] == "left") for r in turning_in_field)
+    print(f"within the field after turning: {len(turning_in_field) - toward} turning away from "
+          f"the contact's side, {toward} toward it")  # fmt: skip
+    last = [r[6] for r in rows if r[6] is not None]
+    if len(last) >= 2:
+        for i, what in enumerate(("began before the contact (s)", "nearest obstacle then (m)",
+                                  "mean |steering|")):  # fmt: skip
+            q1, med, q3 = np.percentile([v[i] for v in last], [25, 50, 75])
+            print(f"last turn, {what}: median {med:.2f} (quartiles {q1:.2f}-{q3:.2f}), "
+                  f"{len(last)} collisions")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -7,7 +7,9 @@ nearest obstacle surface) and the crawl's collision count from
 ``results.json``. A close approach is an entry of ``nearest_obstacle`` below
 ``--within`` metres from at or above it. Per report and pooled over all
 reports given: approaches per 100 m, collisions per approach and the share of
-the time spent that close::
+the time spent that close. A recovery sets the robot back only 2 s, so it may
+stay close; a collision after it then counts to the same approach, and
+collisions per approach include such repeats::
 
     python experiments/crawl_approach_probe.py [--within 0.35] [--controller lstm] DIR ...
 
@@ -26,9 +28,13 @@ import numpy as np
 
 def approaches(report: Path, controller: str, within_m: float) -> dict[str, float]:
     """Collisions, distance, close approaches and time close for one report."""
-    frames = np.load(report / "frames.npz")
-    nearest_col = list(frames["columns"]).index("nearest_obstacle")
-    crawl = json.loads((report / "results.json").read_text())["crawl"][controller]
+    try:
+        frames = np.load(report / "frames.npz")
+        nearest_col = list(frames["columns"]).index("nearest_obstacle")
+        crawl = json.loads((report / "results.json").read_text())["crawl"][controller]
+    except (OSError, ValueError, KeyError) as exc:
+        message = f"{report}: not a bioavoid run report with a {controller} crawl ({exc})"
+        raise SystemExit(message) from None
     entries, close_s, total_s = 0, 0.0, 0.0
     for key in frames.files:
         if not key.startswith(f"{controller}_crawl"):
@@ -39,6 +45,8 @@ def approaches(report: Path, controller: str, within_m: float) -> dict[str, floa
         entries += int(np.sum((nearest[1:] < within_m) & (nearest[:-1] >= within_m)))
         close_s += float(np.sum(nearest < within_m)) * dt
         total_s += len(nearest) * dt
+    if total_s == 0:
+        raise SystemExit(f"{report}: no {controller} crawl frames in frames.npz")
     return {
         "collisions": float(crawl["collisions"]),
         "distance_m": float(crawl["distance_m"]),

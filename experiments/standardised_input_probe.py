@@ -60,6 +60,8 @@ def main() -> None:
           f"{plain[1].val_loss.min():.4f} at {plain[1].best_iteration}")  # fmt: skip
     scaled = [(a - mu) / sd for a in inputs]
     fits = fit_candidates(scaled, targets, fits=args.fits, seed=0, validation=0.2, **RECIPE)
+    if sorted(fits[0][1].val_indices) != held:  # μ, σ must come from these fits' training walks
+        raise RuntimeError(f"the held-out split moved: {fits[0][1].val_indices} against {held}")
     rows = []
     for k, (net, hist) in enumerate(fits):
         raw = args.out / f"std_fit{k}_scaled.npz"
@@ -67,7 +69,8 @@ def main() -> None:
         folded = fold(raw, args.out / f"std_fit{k}.npz", mu, sd)
         held_raw = folded.loss([inputs[i] for i in held], [targets[i] for i in held])
         held_scaled = net.loss([scaled[i] for i in held], [targets[i] for i in held])
-        assert abs(held_raw - held_scaled) <= 1e-9 * max(1.0, held_scaled), (held_raw, held_scaled)
+        if abs(held_raw - held_scaled) > 1e-9 * max(1.0, held_scaled):
+            raise RuntimeError(f"folding changed the held-out loss: {held_raw} != {held_scaled}")
         rows.append({
             "fit": k,
             "best_validation_loss": float(hist.val_loss.min()),
