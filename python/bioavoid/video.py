@@ -20,7 +20,13 @@ __all__ = ["VideoError", "VideoResponse", "open_source", "run_video", "write_csv
 
 
 class VideoError(Exception):
-    """The source cannot be opened or read."""
+    """The source cannot be opened or read. ``argument`` names the parameter at
+    fault (``"source"``, ``"preset"``) or is None; the message starts with it."""
+
+    def __init__(self, detail: str, argument: str | None = None) -> None:
+        super().__init__(detail if argument is None else f"{argument}: {detail}")
+        self.detail = detail
+        self.argument = argument
 
 
 @dataclass
@@ -42,10 +48,10 @@ def open_source(source: str) -> cv2.VideoCapture:
         cap = cv2.VideoCapture(int(source))
     else:
         if not Path(source).is_file():
-            raise VideoError(f"source: video file not found: {source}")
+            raise VideoError(f"video file not found: {source}", "source")
         cap = cv2.VideoCapture(source)
     if not cap.isOpened():
-        raise VideoError(f"source: cannot open video {source!r} (not a format OpenCV reads?)")
+        raise VideoError(f"cannot open video {source!r} (not a format OpenCV reads?)", "source")
     return cap
 
 
@@ -62,7 +68,7 @@ def run_video(
     """Grey-convert and resize each frame to the preset's resolution (or the one
     given) and step the detector; u is the mean of the halves when binocular."""
     if preset not in PRESETS:
-        raise VideoError(f"preset: unknown preset {preset!r}; expected one of {sorted(PRESETS)}")
+        raise VideoError(f"unknown preset {preset!r}; expected one of {sorted(PRESETS)}", "preset")
     detector = make_detector(preset, binocular=binocular, height=height, width=width)
     cap = open_source(source)
     fps = cap.get(cv2.CAP_PROP_FPS) or 0.0

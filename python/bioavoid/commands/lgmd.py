@@ -31,11 +31,8 @@ def _video(args: argparse.Namespace) -> int:
         )
     except VideoError as exc:
         # The API names its parameters; here they are the command's VIDEO and --preset.
-        message = str(exc)
-        for api_name, cli_name in (("source:", "VIDEO:"), ("preset:", "--preset:")):
-            if message.startswith(api_name):
-                message = cli_name + message[len(api_name) :]
-        raise CliError(message) from None
+        cli_name = {"source": "VIDEO", "preset": "--preset"}.get(exc.argument or "")
+        raise CliError(f"{cli_name}: {exc.detail}" if cli_name else str(exc)) from None
     if args.csv:
         write_csv(result, Path(args.csv))
     if args.plot:
