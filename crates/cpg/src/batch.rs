@@ -12,6 +12,25 @@ use crate::hopf::HopfNetwork;
 /// Smallest batch stepped in parallel.
 pub const PARALLEL_MIN: usize = 64;
 
+/// `n` clones of `template`, or an error naming `n` when they cannot be allocated
+/// (`vec![template; n]` would abort the process instead). The size checked is the
+/// members' own; what they hold on the heap is small beside it.
+fn members<T: Clone>(template: T, n: usize) -> Result<Vec<T>, CpgError> {
+    let too_many = || {
+        CpgError::param(
+            "n",
+            format!(
+                "{n} members of {} bytes each are more than can be allocated",
+                std::mem::size_of::<T>()
+            ),
+        )
+    };
+    let mut out = Vec::new();
+    out.try_reserve_exact(n).map_err(|_| too_many())?;
+    out.resize(n, template);
+    Ok(out)
+}
+
 /// N hexapod gaits.
 #[derive(Debug, Clone)]
 pub struct GaitBatch {
@@ -25,7 +44,7 @@ impl GaitBatch {
             return Err(CpgError::param("n", "must be ≥ 1"));
         }
         Ok(Self {
-            gaits: vec![template; n],
+            gaits: members(template, n)?,
         })
     }
 
@@ -84,7 +103,7 @@ impl HopfBatch {
             return Err(CpgError::param("n", "must be ≥ 1"));
         }
         Ok(Self {
-            nets: vec![template; n],
+            nets: members(template, n)?,
         })
     }
 

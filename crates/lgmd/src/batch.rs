@@ -27,8 +27,30 @@ impl LgmdBatch {
             return Err(LgmdError::param("n", "must be ≥ 1".into()));
         }
         let one = Lgmd::new(height, width, params)?;
+        // Fail with an error instead of aborting the process when N detectors cannot
+        // be allocated (`vec![one; count]` aborts): the total is checked for overflow
+        // and allocated once as a probe, then the members are reserved fallibly.
+        let too_many = |bytes: String| {
+            LgmdError::param(
+                "n",
+                format!("{count} detectors of {height}×{width} need {bytes} bytes, more than can be allocated"),
+            )
+        };
+        let total = one
+            .memory_bytes()
+            .checked_mul(count)
+            .filter(|&b| b <= isize::MAX as usize)
+            .ok_or_else(|| too_many(format!("more than {}", isize::MAX)))?;
+        Vec::<u8>::new()
+            .try_reserve_exact(total)
+            .map_err(|_| too_many(total.to_string()))?;
+        let mut detectors = Vec::new();
+        detectors
+            .try_reserve_exact(count)
+            .map_err(|_| too_many(total.to_string()))?;
+        detectors.resize(count, one);
         Ok(Self {
-            detectors: vec![one; count],
+            detectors,
             height,
             width,
         })

@@ -208,6 +208,15 @@ impl LgmdParams {
         for p in &self.persistence {
             non_negative("persistence", *p)?;
         }
+        // P_f = ΔL + Σ p_i·P_{f−i} with p_i ≥ 0 is stable only for Σ p_i < 1; at or
+        // above it P grows without bound (to inf) on any moving scene.
+        let total: f32 = self.persistence.iter().sum();
+        if total >= 1.0 {
+            return Err(LgmdError::param(
+                "persistence",
+                format!("the coefficients must sum to less than 1 (a stable P), got {total}"),
+            ));
+        }
         positive("delta_c", self.delta_c)?;
         positive("c_w", self.c_w)?;
         non_negative("c_de", self.c_de)?;

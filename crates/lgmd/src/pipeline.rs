@@ -89,6 +89,16 @@ pub struct Lgmd {
 }
 
 impl Lgmd {
+    /// Bytes this detector holds: the struct and its buffers (what a clone copies).
+    pub fn memory_bytes(&self) -> usize {
+        let floats = self.prev_frame.capacity()
+            + self.history.iter().map(Vec::capacity).sum::<usize>()
+            + self.s_buf.capacity()
+            + self.ce_buf.capacity()
+            + self.vsum.capacity();
+        std::mem::size_of::<Self>() + floats * std::mem::size_of::<f32>()
+    }
+
     /// A detector for frames of `height` × `width` pixels.
     pub fn new(height: usize, width: usize, params: LgmdParams) -> Result<Self, LgmdError> {
         params.validate()?;

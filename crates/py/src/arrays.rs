@@ -3,7 +3,7 @@
 use numpy::{
     PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
 };
-use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::exceptions::{PyMemoryError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use std::borrow::Cow;
 
@@ -17,10 +17,41 @@ pub fn positive_size(name: &str, value: i64) -> PyResult<usize> {
     Ok(value as usize)
 }
 
+/// Check that `n` steps of `bytes_per_step` output bytes can be allocated, so that a
+/// huge `run(n)` raises (ValueError on overflow, MemoryError when the allocation
+/// is refused) naming `name` instead of panicking or aborting in the core.
+pub fn check_output(name: &str, n: usize, bytes_per_step: usize) -> PyResult<()> {
+    let total = n
+        .checked_mul(bytes_per_step)
+        .filter(|&b| b <= isize::MAX as usize)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "{name}: {n} steps of {bytes_per_step} output bytes overflow the address space"
+            ))
+        })?;
+    Vec::<u8>::new().try_reserve_exact(total).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "{name}: {n} steps need {total} bytes of output, more than can be allocated"
+        ))
+    })
+}
+
 /// Pixels of a frame or stack, contiguous (a non-contiguous array is copied once).
 pub enum Pixels<'a> {
     U8(Cow<'a, [u8]>),
     F32(Cow<'a, [f32]>),
+}
+
+/// The array's values in row-major (C) order: borrowed when the array is
+/// C-contiguous, else copied in logical order. `as_slice` alone is not enough: it
+/// also accepts a Fortran-ordered array, whose memory order is column-major.
+fn row_major<'a, T: numpy::Element + Copy>(a: &'a PyReadonlyArrayDyn<'_, T>) -> Cow<'a, [T]> {
+    if a.is_c_contiguous() {
+        if let Ok(s) = a.as_slice() {
+            return Cow::Borrowed(s);
+        }
+    }
+    Cow::Owned(a.as_array().iter().copied().collect())
 }
 
 /// A uint8 or float32 numpy array borrowed read-only for the duration of a call.
@@ -39,14 +70,8 @@ impl FrameArg<'_> {
 
     pub fn pixels(&self) -> Pixels<'_> {
         match self {
-            Self::U8(a) => Pixels::U8(match a.as_slice() {
-                Ok(s) => Cow::Borrowed(s),
-                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
-            }),
-            Self::F32(a) => Pixels::F32(match a.as_slice() {
-                Ok(s) => Cow::Borrowed(s),
-                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
-            }),
+            Self::U8(a) => Pixels::U8(row_major(a)),
+            Self::F32(a) => Pixels::F32(row_major(a)),
         }
     }
 }
@@ -110,10 +135,7 @@ impl FloatArg<'_> {
 
     pub fn values(&self) -> Cow<'_, [f64]> {
         match self {
-            Self::F64(a) => match a.as_slice() {
-                Ok(s) => Cow::Borrowed(s),
-                Err(_) => Cow::Owned(a.as_array().iter().copied().collect()),
-            },
+            Self::F64(a) => row_major(a),
             Self::Owned(v, _) => Cow::Borrowed(v),
         }
     }

@@ -8,7 +8,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict};
 
-use crate::arrays::{f64_array, positive_size};
+use crate::arrays::{check_output, f64_array, positive_size};
 
 fn value_error(e: core::CpgError) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -112,6 +112,7 @@ impl PyChaoticCpg {
     /// Advance n steps; returns the (n, 2) outputs.
     fn run<'py>(&mut self, py: Python<'py>, n: i64) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = positive_size("n", n)?;
+        check_output("n", n, 2 * 8)?;
         let cpg = &mut self.inner;
         let out: Vec<f64> = py.detach(|| (0..n).flat_map(|_| cpg.step()).collect());
         out.into_pyarray(py).reshape([n, 2])
@@ -358,6 +359,8 @@ impl PyHexapodGait {
     fn run<'py>(&mut self, py: Python<'py>, n: i64, turn: f64) -> PyResult<Bound<'py, PyDict>> {
         let n = positive_size("n", n)?;
         finite_arg("turn", turn)?;
+        // phase, cpg, feet and angles as f64, swing as bool.
+        check_output("n", n, (LEGS + 2 + 2 * LEGS * 3) * 8 + LEGS)?;
         let g = &mut self.inner;
         let (phase, swing, cpg, feet, angles) = py
             .detach(|| {
@@ -673,6 +676,7 @@ impl PyHopfNetwork {
         let n = positive_size("n", n)?;
         let dt = dt_arg(dt)?;
         let m = self.inner.len();
+        check_output("n", n, m * 8)?;
         let net = &mut self.inner;
         let out = py.detach(|| {
             let mut out = vec![0.0; n * m];

@@ -74,6 +74,7 @@ import mujoco
 import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
+from gymnasium.error import ResetNeeded
 
 from bioavoid._core import HexapodGait
 from bioavoid.control import STRAIGHT_MM
@@ -147,6 +148,14 @@ def _check_pose(pose: Any) -> tuple[float, float, float]:
     return out[0], out[1], out[2]
 
 
+def _integer(name: str, value: Any) -> int:
+    """``value`` as an int: Python and NumPy integers pass, anything else (a float
+    such as 4.5, a bool, a string) raises naming ``name``; nothing is truncated."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
+
+
 class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
@@ -173,6 +182,10 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             raise ValueError(f"camera_rate: must be > 0 Hz, got {camera_rate}")
         if not (math.isfinite(cpg_step) and cpg_step > 0):
             raise ValueError(f"cpg_step: must be > 0 s, got {cpg_step}")
+        gait_period = _integer("gait_period", gait_period)
+        substeps = _integer("substeps", substeps)
+        max_episode_steps = _integer("max_episode_steps", max_episode_steps)
+        arena_seed = _integer("arena_seed", arena_seed)
         if substeps < 1:
             raise ValueError(f"substeps: must be ≥ 1, got {substeps}")
         if max_episode_steps < 1:
@@ -189,8 +202,12 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         self.observation_space = spaces.Box(0, 255, (HEIGHT, WIDTH), np.uint8)
         self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self._arena_seed = int(arena_seed)
+        try:
+            self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
+        except ValueError as err:
+            raise ValueError(f"gait_period: {err}") from None
         self._build(self._arena_seed)
-        self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
+        self._reset_done = False
         #: Called with no arguments after every gait tick inside step() (or None).
         self.tick_hook: Callable[[], None] | None = None
 
@@ -241,16 +258,22 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
     ) -> tuple[npt.NDArray[np.uint8], dict[str, Any]]:
         super().reset(seed=seed)
         options = dict(options or {})
-        arena_seed = int(options.pop("arena_seed", self._arena_seed))
-        period = int(options.pop("gait_period", self.gait_period))
+        arena_seed = _integer("options['arena_seed']", options.pop("arena_seed", self._arena_seed))
+        period = _integer("options['gait_period']", options.pop("gait_period", self.gait_period))
         pose = options.pop("start_pose", None)
         if options:
             raise ValueError(f"options: unknown keys {sorted(options)}")
         if pose is not None:
             pose = _check_pose(pose)
+        # Everything that can reject an option runs before the env changes, so a
+        # rejected reset leaves it as it was (usable, with its last settings).
+        try:
+            gait = HexapodGait(period=period, substeps=self.substeps)
+        except ValueError as err:
+            raise ValueError(f"options['gait_period']: {err}") from None
         if arena_seed != self._arena_seed:
+            self._build(arena_seed)  # build_arena raises before anything is replaced
             self._arena_seed = arena_seed
-            self._build(arena_seed)
         if pose is not None:
             ix, iy = self._inner
             if not (abs(pose[0]) < ix and abs(pose[1]) < iy):
@@ -258,9 +281,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
                     f"options['start_pose']: (x, y) must be inside the walls, |x| < {ix:.3f}"
                     f" and |y| < {iy:.3f} m, got ({pose[0]}, {pose[1]})"
                 )
-        if period != self.gait_period:
-            self.gait_period = period
-        self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
+        self.gait_period = period
+        self._gait = gait
         # Lock the CPG before walking (kinematic ticks only, no physics).
         while not self._gait.locked:
             self._gait.run(self.substeps * 50)
@@ -273,6 +295,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         mujoco.mj_forward(m, d)
         self._steps = 0
         self._distance = 0.0
+        self._reset_done = True
         self._last_distance = 0.0
         self._collisions = 0
         self._since_contact = math.inf
@@ -281,6 +304,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
     def step(
         self, action: npt.NDArray[np.float32]
     ) -> tuple[npt.NDArray[np.uint8], float, bool, bool, dict[str, Any]]:
+        if not self._reset_done:
+            raise ResetNeeded("step: call reset() before the first step")
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != (1,) or not np.isfinite(a[0]):
             raise ValueError(f"action: expected one finite steering value, got {action!r}")
