@@ -488,9 +488,12 @@ class HopfNetwork:
     def proximity(rho: float, rho_max: float = 1.0) -> float:
         """f(ρ) = min((ρ_max − ρ)/ρ_max, 1), clamped at 0 for ρ > ρ_max."""
     def step(self, dt: float) -> None:
-        """Advance by ``dt`` seconds (finite, > 0)."""
+        """Advance by ``dt`` seconds (finite, > 0). A ``dt`` too large for the
+        integrator (a radius would more than double past max(r, √μ), which the exact
+        flow never does) raises ValueError naming dt; the network stays where it was."""
     def run(self, n: int, dt: float) -> _F64:
-        """``n`` steps of ``dt``; the (n, N) joint angles after each step."""
+        """``n`` steps of ``dt``; the (n, N) joint angles after each step. Raises
+        like :meth:`step` if the integrator diverges (the network stops there)."""
     def joint_angles(self) -> _F64: ...
     def stance(self) -> _Bools:
         """(4,) stance flags of LF, RF, LH, RH (sign of ỹ of the knee)."""
@@ -555,7 +558,9 @@ class HopfNetworkBatch:
     def __new__(
         cls, n: int, *, integrator: str = "rk4", seed: int | None = None
     ) -> HopfNetworkBatch: ...
-    def step(self, dt: float) -> None: ...
+    def step(self, dt: float) -> None:
+        """Advance every member by ``dt``; if any member's step diverges, none moves
+        and the ValueError names dt and the member."""
     def joint_angles(self) -> _F64: ...
     def stance(self) -> _Bools: ...
     def set_frequency(self, hz: float | npt.ArrayLike) -> None: ...

@@ -85,10 +85,14 @@ def turn_radius_from_error(
     e = 0 map to straight ahead instead of 0 mm, which would mean spinning in place.
 
     ``numerator`` (100), ``threshold`` (0.2) and ``straight`` (10000) are the
-    constants of eq. (9). Non-finite e raises ``ValueError``.
+    constants of eq. (9), each a positive finite number. Non-finite e raises
+    ``ValueError``.
     """
-    if not threshold > 0 or not np.isfinite(threshold):
-        raise ValueError(f"threshold: must be a positive finite number, got {threshold}")
+    # A zero or negative numerator / straight would flip or zero the turn's sign
+    # convention; NaN fails every comparison below.
+    for name, value in (("threshold", threshold), ("numerator", numerator), ("straight", straight)):
+        if not (value > 0 and np.isfinite(value)):
+            raise ValueError(f"{name}: must be a positive finite number, got {value}")
     arr = np.asarray(e, dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         raise ValueError("e: must be finite")

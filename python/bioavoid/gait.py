@@ -33,9 +33,19 @@ def measured_period(trace: npt.ArrayLike, max_q: int = 64, tol: float = 1e-6) ->
 
 
 def lock_step(trace: npt.ArrayLike, q: int, tol: float = 1e-6) -> int:
-    """First index s0 such that x(s + q) ≈ x(s) for every s ≥ s0 (to ``tol``)."""
+    """First index s0 such that x(s + q) ≈ x(s) for every s ≥ s0 (to ``tol``);
+    ``q`` an integer with 1 ≤ q < len(trace), ``tol`` > 0."""
     x = np.asarray(trace, dtype=np.float64)
+    if x.ndim == 0 or not np.all(np.isfinite(x)):
+        raise ValueError("trace: must be a finite sequence of samples")
     x = x.reshape(len(x), -1)
+    if isinstance(q, bool) or not isinstance(q, (int, np.integer)):
+        raise TypeError(f"q: must be an integer period, got {type(q).__name__}")
+    if not 1 <= q < len(x):
+        # q = 0 would compare x with an empty slice; q ≥ len leaves nothing to compare.
+        raise ValueError(f"q: must be in [1, {len(x) - 1}] for {len(x)} samples, got {q}")
+    if not (np.isfinite(tol) and tol > 0):
+        raise ValueError(f"tol: must be a positive finite number, got {tol}")
     bad = np.any(np.abs(x[q:] - x[:-q]) >= tol, axis=1)
     idx = np.flatnonzero(bad)
     return int(idx[-1] + 1) if len(idx) else 0

@@ -73,6 +73,15 @@ def gabbiani_fit(l_over_v: Sequence[float], peak_times: Sequence[float]) -> dict
     """Least-squares t_peak = a·(l/|v|) + δ; θ_thr = 2·atan(−1/a) (when a < 0)."""
     x = np.asarray(l_over_v, dtype=np.float64)
     y = np.asarray(peak_times, dtype=np.float64)
+    if x.ndim != 1 or y.shape != x.shape:
+        raise ValueError(
+            f"peak_times: expected one peak time per l_over_v value ({x.shape}), got {y.shape}"
+        )
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ValueError("l_over_v, peak_times: must be finite (a stimulus without a peak?)")
+    if len(np.unique(x)) < 2:
+        # A line through one l/|v| is undetermined (polyfit would warn and guess).
+        raise ValueError(f"l_over_v: need at least 2 distinct values for a fit, got {x.tolist()}")
     slope, intercept = np.polyfit(x, y, 1)
     residual = y - (slope * x + intercept)
     total = np.sum((y - y.mean()) ** 2)
@@ -120,6 +129,10 @@ def run_suite(
     margins (ratio of peak U at the middle l/|v|), FFI suppression of a full-field
     pan (mean U with FFI over mean U without, after the first moving frame) and the
     Gabbiani fit of peak time against l/|v|."""
+    if len(set(l_over_v)) < 2:
+        # Checked before rendering the stimuli rather than after, by gabbiani_fit.
+        raise ValueError(f"l_over_v: need at least 2 distinct values for the Gabbiani fit, "
+                         f"got {list(l_over_v)}")  # fmt: skip
     size = {"fps": fps, "height": height, "width": width}
     approaches = [st.looming(lv, **size) for lv in l_over_v]
     mid = l_over_v[len(l_over_v) // 2]

@@ -68,6 +68,16 @@ def _check_common(fps: float, duration: float, height: int, width: int) -> None:
         raise ValueError(f"height, width: must be ≥ 1, got {height}, {width}")
 
 
+def _check_finite(
+    name: str, value: float, *, low: float | None = None, strict: bool = True
+) -> None:
+    """ValueError naming ``name`` unless ``value`` is finite (and above ``low``)."""
+    if not math.isfinite(value):
+        raise ValueError(f"{name}: must be finite, got {value}")
+    if low is not None and (value <= low if strict else value < low):
+        raise ValueError(f"{name}: must be {'>' if strict else '>='} {low}, got {value}")
+
+
 def _coverage_1d(centre: float, half: float, n: int) -> npt.NDArray[np.float64]:
     """Fraction of each pixel [i, i+1) covered by the interval centre ± half."""
     edges = np.arange(n, dtype=np.float64)
@@ -204,6 +214,9 @@ def translating(
 ) -> Stimulus:
     """An object of constant angular size crossing the view horizontally."""
     _check_common(fps, duration, height, width)
+    if not 0.0 < size_deg < 180.0:
+        raise ValueError(f"size_deg: must be in (0, 180), got {size_deg}")
+    _check_finite("speed_deg_s", speed_deg_s)
     f = focal_length(width, fov_deg)
     half = f * math.tan(math.radians(size_deg) / 2.0)
     count = int(math.floor(duration * fps))
@@ -230,8 +243,13 @@ def drifting_grating(
     height: int = DEFAULT_HEIGHT,
     width: int = DEFAULT_WIDTH,
 ) -> Stimulus:
-    """A full-field sinusoidal grating drifting horizontally."""
+    """A full-field sinusoidal grating drifting horizontally (``contrast`` in [0, 1]:
+    above 1 the sine would be clipped at black and white)."""
     _check_common(fps, duration, height, width)
+    _check_finite("period_px", period_px, low=0.0)
+    _check_finite("speed_px_s", speed_px_s)
+    if not 0.0 <= contrast <= 1.0:
+        raise ValueError(f"contrast: must be in [0, 1], got {contrast}")
     count = int(math.floor(duration * fps))
     times = np.arange(count) / fps
     x = np.arange(width, dtype=np.float64) + 0.5
@@ -253,8 +271,10 @@ def pan(
     width: int = DEFAULT_WIDTH,
     seed: int = 0,
 ) -> Stimulus:
-    """A full-field pan: the camera turns across a 1/f textured scene (whole-field motion)."""
+    """A full-field pan: the camera turns across a 1/f textured scene (whole-field motion;
+    ``speed_px_s`` ≥ 0, the scene moving leftwards)."""
     _check_common(fps, duration, height, width)
+    _check_finite("speed_px_s", speed_px_s, low=0.0, strict=False)
     count = int(math.floor(duration * fps))
     times = np.arange(count) / fps
     travel = int(math.ceil(speed_px_s * duration)) + 2

@@ -99,7 +99,10 @@ def adam_step(
     eps: float = 1e-8,
 ) -> None:
     """One Adam update in place (Kingma & Ba 2015, with bias correction; k ≥ 1)."""
-    b1, b2 = betas
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
+        # k = 0 would divide by 1 − β⁰ = 0 in the bias correction.
+        raise ValueError(f"k: must be an integer step count >= 1, got {k!r}")
+    b1, b2 = _check_adam(betas, eps)
     m *= b1
     m += (1.0 - b1) * grad
     v *= b2
@@ -107,6 +110,19 @@ def adam_step(
     m_hat = m / (1.0 - b1**k)
     v_hat = v / (1.0 - b2**k)
     theta -= lr * m_hat / (np.sqrt(v_hat) + eps)
+
+
+def _check_adam(betas: object, eps: object) -> tuple[float, float]:
+    """Adam's (β1, β2), each in [0, 1), and ε > 0 finite; else ValueError naming them."""
+    try:
+        b1, b2 = (float(b) for b in betas)  # type: ignore[attr-defined]
+    except (TypeError, ValueError):
+        raise ValueError(f"betas: expected two numbers (beta1, beta2), got {betas!r}") from None
+    if not (0.0 <= b1 < 1.0 and 0.0 <= b2 < 1.0):
+        raise ValueError(f"betas: each must be in [0, 1), got {betas!r}")
+    if not (isinstance(eps, (int, float)) and math.isfinite(eps) and eps > 0):
+        raise ValueError(f"eps: must be a positive finite number, got {eps!r}")
+    return b1, b2
 
 
 def _as_sequences(name: str, seqs: object) -> list[FloatArray]:
@@ -188,6 +204,7 @@ def fit_lstm(
         raise ValueError("validation: give either a fraction or validation_data, not both")
     if clip_norm is not None and not (np.isfinite(clip_norm) and clip_norm > 0):
         raise ValueError(f"clip_norm: must be a positive finite number or None, got {clip_norm}")
+    _check_adam(betas, eps)
     if seed < 0:
         raise ValueError(f"seed: must be ≥ 0, got {seed}")
 
@@ -279,8 +296,17 @@ def leaky_integral_task(
     per sequence (an int gives one sequence). Deterministic for ``seed``.
     """
     lens = [lengths] if isinstance(lengths, int) else list(lengths)
-    if not lens or any(int(n) < 1 for n in lens):
+    if any(isinstance(n, bool) or not isinstance(n, (int, np.integer)) for n in lens):
+        raise TypeError(f"lengths: must be integers, got {lengths!r}")
+    if not lens or any(n < 1 for n in lens):
         raise ValueError(f"lengths: need positive lengths, got {lengths}")
+    if not (isinstance(leak, (int, float)) and 0.0 <= leak < 1.0):
+        # leak ≥ 1 never forgets (the integral grows without bound); NaN fails here too.
+        raise ValueError(f"leak: must be in [0, 1), got {leak!r}")
+    if not (isinstance(gain, (int, float)) and math.isfinite(gain) and gain > 0):
+        raise ValueError(f"gain: must be a positive finite number, got {gain!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed: must be a non-negative integer, got {seed!r}")
     rng = np.random.default_rng(seed)
     inputs, targets = [], []
     for n in lens:

@@ -42,8 +42,14 @@ class VideoResponse:
     u_right: list[float] = field(default_factory=list)
 
 
-def open_source(source: str) -> cv2.VideoCapture:
-    """A file path, or a camera index given as digits."""
+def open_source(source: str | os.PathLike[str]) -> cv2.VideoCapture:
+    """A file path (str or path-like), or a camera index given as digits."""
+    if isinstance(source, os.PathLike):
+        source = os.fspath(source)
+    if not isinstance(source, str):
+        raise TypeError(
+            f"source: expected a file path or camera index string, got {type(source).__name__}"
+        )
     if source.isdigit():
         cap = cv2.VideoCapture(int(source))
     else:
@@ -56,7 +62,7 @@ def open_source(source: str) -> cv2.VideoCapture:
 
 
 def run_video(
-    source: str,
+    source: str | os.PathLike[str],
     preset: str = "cizek2017",
     *,
     binocular: bool = False,
@@ -69,6 +75,10 @@ def run_video(
     given) and step the detector; u is the mean of the halves when binocular."""
     if preset not in PRESETS:
         raise VideoError(f"unknown preset {preset!r}; expected one of {sorted(PRESETS)}", "preset")
+    if max_frames is not None and (
+        isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 0
+    ):
+        raise ValueError(f"max_frames: must be a non-negative integer or None, got {max_frames!r}")
     detector = make_detector(preset, binocular=binocular, height=height, width=width)
     cap = open_source(source)
     fps = cap.get(cv2.CAP_PROP_FPS) or 0.0

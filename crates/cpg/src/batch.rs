@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use crate::error::CpgError;
 use crate::gait::HexapodGait;
-use crate::hopf::HopfNetwork;
+use crate::hopf::{check_dt, HopfNetwork};
 
 /// Smallest batch stepped in parallel.
 pub const PARALLEL_MIN: usize = 64;
@@ -107,18 +107,32 @@ impl HopfBatch {
         })
     }
 
-    /// Advance every network by dt (s).
+    /// Advance every network by dt (s). If any member's step is unstable (dt too
+    /// large for the integrator, see [`HopfNetwork::step`]), no member moves and
+    /// the error names dt and the first such member.
     pub fn step(&mut self, dt: f64) -> Result<(), CpgError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(CpgError::param(
-                "dt",
-                format!("must be a finite number of seconds > 0, got {dt}"),
-            ));
+        check_dt(dt)?;
+        if self.nets.len() >= PARALLEL_MIN {
+            self.nets.par_iter_mut().for_each(|n| n.propose(dt));
+        } else {
+            self.nets.iter_mut().for_each(|n| n.propose(dt));
+        }
+        if let Some((k, net)) = self
+            .nets
+            .iter()
+            .enumerate()
+            .find(|(_, n)| !n.proposal_is_stable())
+        {
+            let CpgError::Param { name, reason } = net.diverged(dt);
+            return Err(CpgError::Param {
+                name,
+                reason: format!("member {k}: {reason}"),
+            });
         }
         if self.nets.len() >= PARALLEL_MIN {
-            self.nets.par_iter_mut().for_each(|n| n.step_unchecked(dt));
+            self.nets.par_iter_mut().for_each(|n| n.commit(dt));
         } else {
-            self.nets.iter_mut().for_each(|n| n.step_unchecked(dt));
+            self.nets.iter_mut().for_each(|n| n.commit(dt));
         }
         Ok(())
     }

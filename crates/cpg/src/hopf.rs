@@ -509,6 +509,17 @@ pub struct HopfNetwork {
     time: f64,
 }
 
+pub(crate) fn check_dt(dt: f64) -> Result<(), CpgError> {
+    if dt.is_finite() && dt > 0.0 {
+        Ok(())
+    } else {
+        Err(CpgError::param(
+            "dt",
+            format!("must be a finite number of seconds > 0, got {dt}"),
+        ))
+    }
+}
+
 impl HopfNetwork {
     /// A network from a spec, started on its limit cycle at the desired phases.
     pub fn new(spec: NetworkSpec, integrator: Integrator) -> Result<Self, CpgError> {
@@ -602,21 +613,71 @@ impl HopfNetwork {
     }
 
     /// Advance by dt seconds (dt > 0 and finite).
+    ///
+    /// Explicit integrators diverge when dt is too large for the oscillators'
+    /// convergence rate and frequency; the state then runs off to infinity or NaN
+    /// within a few steps. A step the exact flow could not take (the radius more
+    /// than doubling past max(r, √μ), or a non-finite state) is not taken: the
+    /// network stays where it was and the error names dt.
     pub fn step(&mut self, dt: f64) -> Result<(), CpgError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(CpgError::param(
-                "dt",
-                format!("must be a finite number of seconds > 0, got {dt}"),
-            ));
+        check_dt(dt)?;
+        self.propose(dt);
+        if !self.proposal_is_stable() {
+            return Err(self.diverged(dt));
         }
-        self.step_unchecked(dt);
+        self.commit(dt);
         Ok(())
     }
 
-    /// Advance by dt (caller guarantees dt > 0 and finite).
+    /// Advance by dt (caller guarantees dt > 0 and finite). No divergence check:
+    /// a caller that needs one uses [`HopfNetwork::step`] or [`HopfNetwork::is_finite`].
     #[inline]
     pub fn step_unchecked(&mut self, dt: f64) {
-        let n = self.n;
+        self.propose(dt);
+        self.commit(dt);
+    }
+
+    /// Every oscillator state is finite.
+    pub fn is_finite(&self) -> bool {
+        self.state
+            .iter()
+            .all(|s| s[0].is_finite() && s[1].is_finite())
+    }
+
+    /// The proposed step is one the exact flow could take. The coupling only
+    /// changes each oscillator's rotation rate (eq. 6), so the exact radius obeys
+    /// ṙ = α(μ − r²)r and never exceeds max(r, √μ); a step that more than doubles
+    /// that bound (or is not finite) is the integrator going unstable, caught here
+    /// while the state is still sane rather than when it overflows.
+    pub(crate) fn proposal_is_stable(&self) -> bool {
+        self.tmp
+            .iter()
+            .zip(&self.state)
+            .zip(&self.field.mu)
+            .all(|((next, now), &mu)| {
+                let r2_next = next[0] * next[0] + next[1] * next[1];
+                let r2_now = now[0] * now[0] + now[1] * now[1];
+                // Written so that NaN fails.
+                r2_next <= 4.0 * r2_now.max(mu)
+            })
+    }
+
+    pub(crate) fn diverged(&self, dt: f64) -> CpgError {
+        CpgError::param(
+            "dt",
+            format!(
+                "the {:?} integrator diverged at t = {} s (an oscillator radius would more \
+                 than double past max(r, √μ), which the exact flow never does); dt = {dt} s \
+                 is too large for this network, use a smaller dt (the network is left where \
+                 it was)",
+                self.integrator, self.time
+            ),
+        )
+    }
+
+    /// The oscillators' next state into `tmp` (the state itself is not touched).
+    #[inline]
+    pub(crate) fn propose(&mut self, dt: f64) {
         let (f, sc) = (&self.field, &mut self.scratch);
         let axpy = |dst: &mut [[f64; 2]], x: &[[f64; 2]], a: f64, k: &[[f64; 2]]| {
             for ((d, x), k) in dst.iter_mut().zip(x).zip(k) {
@@ -626,9 +687,7 @@ impl HopfNetwork {
         match self.integrator {
             Integrator::Euler => {
                 derivative(f, &self.state, &mut self.k1, sc);
-                for (s, k) in self.state.iter_mut().zip(&self.k1) {
-                    *s = [s[0] + dt * k[0], s[1] + dt * k[1]];
-                }
+                axpy(&mut self.tmp, &self.state, dt, &self.k1);
             }
             Integrator::Rk4 => {
                 derivative(f, &self.state, &mut self.k1, sc);
@@ -639,19 +698,27 @@ impl HopfNetwork {
                 axpy(&mut self.tmp, &self.state, dt, &self.k3);
                 derivative(f, &self.tmp, &mut self.k4, sc);
                 let h = dt / 6.0;
-                for (((s, a), (b, c)), d) in self
-                    .state
+                for ((((t, s), a), (b, c)), d) in self
+                    .tmp
                     .iter_mut()
+                    .zip(&self.state)
                     .zip(&self.k1)
                     .zip(self.k2.iter().zip(&self.k3))
                     .zip(&self.k4)
                 {
                     for q in 0..2 {
-                        s[q] += h * (a[q] + 2.0 * b[q] + 2.0 * c[q] + d[q]);
+                        t[q] = s[q] + h * (a[q] + 2.0 * b[q] + 2.0 * c[q] + d[q]);
                     }
                 }
             }
         }
+    }
+
+    /// Take the proposed state and advance the amplitude / bias filters and time.
+    #[inline]
+    pub(crate) fn commit(&mut self, dt: f64) {
+        std::mem::swap(&mut self.state, &mut self.tmp);
+        let n = self.n;
         // Critically damped filter of amplitudes and biases, integrated exactly.
         let l = self.spec.amplitude_rate;
         let decay = (-l * dt).exp();

@@ -115,7 +115,16 @@ impl HexapodGeometry {
             return ([0.0; 3], true);
         }
         let m = self.mounts[leg];
-        let (vx, vy, vz) = (target[0] - m[0], target[1] - m[1], target[2] - m[2]);
+        let (mut vx, mut vy, mut vz) = (target[0] - m[0], target[1] - m[1], target[2] - m[2]);
+        // A target so far away that squaring overflows is clamped along its
+        // direction like any other out-of-reach one; shrinking it to 1e100 m first
+        // keeps the squares finite and changes nothing representable (the coxa
+        // offset is ~1e-102 of it, below f64 precision).
+        let far = vx.abs().max(vy.abs()).max(vz.abs());
+        if far > 1e100 {
+            let shrink = 1e100 / far;
+            (vx, vy, vz) = (vx * shrink, vy * shrink, vz * shrink);
+        }
         let horiz = (vx * vx + vy * vy).sqrt();
         let yaw = if horiz > 1e-12 {
             vy.atan2(vx)

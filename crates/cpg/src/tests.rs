@@ -1,5 +1,6 @@
 //! Unit tests of the core crate (the Python tests add NumPy/SciPy references).
 
+use crate::batch::HopfBatch;
 use crate::chaotic::{lock_index, measured_period, ChaoticCpg, MAX_PERIOD};
 use crate::gait::{leg_delays, GaitOptions, HexapodGait};
 use crate::hopf::{check_offsets, HopfNetwork, Integrator, NetworkSpec};
@@ -194,6 +195,20 @@ fn ik_inverts_fk_and_clamps_without_nan() {
             let (q, clamped) = g.inverse(leg, target);
             assert!(clamped && q.iter().all(|v| v.is_finite()), "{target:?}");
         }
+        // Targets far enough that squaring overflows clamp along their direction,
+        // like a merely far one (1e50 m, where the coxa offset is already invisible).
+        let dir = [0.3, -0.7, -0.2];
+        let (q_far, _) = g.inverse(leg, dir.map(|d| d * 1e50));
+        for scale in [1e160, 1e300, f64::MAX] {
+            let (q, clamped) = g.inverse(leg, dir.map(|d| d * scale));
+            assert!(clamped, "{scale}");
+            for k in 0..3 {
+                assert!(
+                    (q[k] - q_far[k]).abs() < 1e-12,
+                    "{scale}: {q:?} vs {q_far:?}"
+                );
+            }
+        }
     }
 }
 
@@ -323,5 +338,50 @@ fn gait_switch_keeps_waves_continuous() {
         }
         assert_eq!(g.delays(), g.target_delays());
         assert!(g.cpg().locked());
+    }
+}
+
+#[test]
+fn hopf_step_refuses_a_dt_that_diverges_and_stays_where_it_was() {
+    for integ in [Integrator::Euler, Integrator::Rk4] {
+        let mut net = HopfNetwork::new(NetworkSpec::gecko(), integ).unwrap();
+        net.randomize(3);
+        let dt = 0.5;
+        let mut err = None;
+        for _ in 0..200 {
+            let before = net.state().to_vec();
+            let t = net.time();
+            if let Err(e) = net.step(dt) {
+                assert_eq!(net.state(), &before[..], "{integ:?}: state moved on error");
+                assert_eq!(net.time(), t);
+                err = Some(e.to_string());
+                break;
+            }
+        }
+        let msg = err.unwrap_or_else(|| panic!("{integ:?}: dt = 0.5 s never diverged"));
+        assert!(msg.starts_with("dt: ") && msg.contains("diverged"), "{msg}");
+        assert!(net.is_finite());
+        // A small dt still works from where it stopped.
+        net.step(1e-3).unwrap();
+    }
+}
+
+#[test]
+fn hopf_batch_step_moves_no_member_when_one_diverges() {
+    let mut batch = HopfBatch::new(HopfNetwork::gecko(), 3).unwrap();
+    batch.randomize(1);
+    // Member 1 alone gets an enormous state, so only its step overflows.
+    batch.networks_mut()[1]
+        .set_state(&[[1e120, 0.0]; 11])
+        .unwrap();
+    let before: Vec<Vec<[f64; 2]>> = batch
+        .networks()
+        .iter()
+        .map(|n| n.state().to_vec())
+        .collect();
+    let msg = batch.step(1e-3).unwrap_err().to_string();
+    assert!(msg.starts_with("dt: member 1: "), "{msg}");
+    for (net, b) in batch.networks().iter().zip(&before) {
+        assert_eq!(net.state(), &b[..]);
     }
 }

@@ -678,15 +678,17 @@ impl PyHopfNetwork {
         let m = self.inner.len();
         check_output("n", n, m * 8)?;
         let net = &mut self.inner;
+        // Checked steps: a dt the integrator cannot take raises instead of
+        // returning rows of inf / NaN (the network stops where it was).
         let out = py.detach(|| {
             let mut out = vec![0.0; n * m];
             for row in out.chunks_exact_mut(m) {
-                net.step_unchecked(dt);
+                net.step(dt)?;
                 net.joint_angles_into(row);
             }
-            out
+            Ok::<_, core::CpgError>(out)
         });
-        out.into_pyarray(py).reshape([n, m])
+        out.map_err(value_error)?.into_pyarray(py).reshape([n, m])
     }
 
     /// Joint angles θ_i (rad).

@@ -248,6 +248,11 @@ def collision_rate_fields(collisions: int, distance_m: float) -> dict[str, Any]:
     """A crawl's ``distance_m``, ``collisions``, ``collisions_per_100m`` and its
     exact 95 % interval ``collisions_per_100m_ci95`` as stored (2 decimals; the
     rate and interval None for no distance)."""
+    collisions = _check_count("collisions", collisions)
+    if not (isinstance(distance_m, (int, float)) and math.isfinite(distance_m)):
+        raise ValueError(f"distance_m: must be a finite number, got {distance_m!r}")
+    if distance_m < 0:
+        raise ValueError(f"distance_m: must be >= 0, got {distance_m}")
     walked = distance_m > 0
     interval = poisson_rate_interval(collisions, distance_m) if walked else None
     return {
