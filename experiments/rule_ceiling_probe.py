@@ -14,7 +14,7 @@ can pass 4 m of path near its start. Not the seed's method, not shipped::
     MUJOCO_GL=egl python experiments/rule_ceiling_probe.py grid
     MUJOCO_GL=egl python experiments/rule_ceiling_probe.py eval THETA HOLD_S
 
-(``grid``: ≈ 15–25 min on 2 cores.) Measured values are in ``sims/README.md``
+(``grid``: ≈ 100 s per setting, 33 min in all on 2 cores.) Measured values are in ``sims/README.md``
 ("The sum-rise rule tuned").
 """
 

@@ -150,26 +150,40 @@ def test_a_rejected_reset_leaves_the_env_usable() -> None:
         env.reset(options={"gait_period": 4.5})
     with pytest.raises(TypeError, match=r"options\['arena_seed'\]"):
         env.reset(options={"arena_seed": 2.7})
+    # A start pose outside a new arena's walls is known only after building it:
+    # the env then refuses to step until a reset succeeds, instead of walking an
+    # un-reset model.
+    with pytest.raises(ValueError, match=r"options\['start_pose'\]"):
+        env.reset(options={"arena_seed": 1, "start_pose": (50.0, 0.0, 0.0)})
+    with pytest.raises(ResetNeeded):
+        env.step(np.array([0.0], np.float32))
+    env.reset(seed=0)
+    env.step(np.array([0.0], np.float32))
     env.close()
     for name, value in [("gait_period", 4.9), ("substeps", 2.5), ("max_episode_steps", 2.5)]:
         with pytest.raises(TypeError, match=name):
             HexapodArenaEnv(**{name: value})
-    with pytest.raises(ValueError, match="gait_period"):
+    # The gait's own message, naming the env's argument once (not "gait_period:
+    # period: ..."), and a bad substeps is not blamed on gait_period.
+    with pytest.raises(ValueError, match="^gait_period: a gait needs period"):
         HexapodArenaEnv(gait_period=3)
+    with pytest.raises(ValueError, match="^substeps: "):
+        HexapodArenaEnv(substeps=100)
 
 
 @pytest.mark.parametrize(
-    ("kwargs", "match"),
+    ("kwargs", "error", "match"),
     [
-        ({"fovy_deg": float("nan")}, "fovy_deg"),
-        ({"fovy_deg": 0.0}, "fovy_deg"),
-        ({"fovy_deg": 200.0}, "fovy_deg"),
-        ({"seed": 2.7}, "seed"),
-        ({"seed": -1}, "seed"),
+        ({"fovy_deg": float("nan")}, ValueError, "fovy_deg"),
+        ({"fovy_deg": 0.0}, ValueError, "fovy_deg"),
+        ({"fovy_deg": 200.0}, ValueError, "fovy_deg"),
+        ({"fovy_deg": True}, TypeError, "fovy_deg"),
+        ({"seed": 2.7}, TypeError, "seed"),
+        ({"seed": -1}, ValueError, "seed"),
     ],
 )
-def test_binocular_eye_rejects_bad_field_and_seed(kwargs, match) -> None:
+def test_binocular_eye_rejects_bad_field_and_seed(kwargs, error, match) -> None:
     from bioavoid.experiments.perception import BinocularEye
 
-    with pytest.raises(ValueError, match=match):
+    with pytest.raises(error, match=match):
         BinocularEye("grey", **kwargs)

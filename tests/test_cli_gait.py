@@ -48,6 +48,16 @@ def test_bad_arguments_exit_2(
     assert err.startswith("bioavoid: error:") and message in err and "\n" not in err
 
 
+def test_a_dt_the_integrator_cannot_take_exits_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # Too large for RK4 on the gecko network: used to end in a ValueError traceback.
+    assert main(["gait", "gecko", "--dt", "0.3", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("bioavoid: error: --dt: the Rk4 integrator diverged"), err
+    assert "\n" not in err
+
+
 @pytest.mark.parametrize("sub", ["hexapod", "gecko"])
 def test_help(sub: str, capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as exc:

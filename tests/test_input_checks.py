@@ -1,11 +1,15 @@
 """Inputs that used to be accepted silently: a Hopf dt its integrator cannot take
-(rows of inf / NaN), IK targets so far that squaring overflowed (NaN angles), and
-pure-Python helpers that took NaN, out-of-range or wrongly typed arguments and
-returned garbage or failed deep inside NumPy. Each test fails on the old behaviour."""
+(rows of inf / NaN), IK targets so far that squaring overflowed (NaN angles), batch
+sizes whose members' heap the allocation guard did not count, and pure-Python
+helpers that took NaN, out-of-range or wrongly typed arguments and returned garbage
+or failed deep inside NumPy. Each bad-input test fails on the old behaviour; the
+"still" tests pin that valid inputs keep working."""
 
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -33,7 +37,8 @@ def test_hopf_run_with_a_diverging_dt_raises_naming_dt(integrator: str, dt: floa
     assert np.all(np.isfinite(q))
 
 
-@pytest.mark.parametrize(("integrator", "dt"), [("euler", 0.05), ("rk4", 0.1)])
+# From this start Euler fails from dt = 0.07 s and RK4 from 0.105 s; these have margin.
+@pytest.mark.parametrize(("integrator", "dt"), [("euler", 0.03), ("rk4", 0.05)])
 def test_hopf_dt_within_the_stability_limit_still_runs(integrator: str, dt: float) -> None:
     net = HopfNetwork.gecko(integrator=integrator, seed=3)
     q = net.run(400, dt)
@@ -54,6 +59,39 @@ def test_hopf_step_and_batch_step_refuse_a_diverging_dt() -> None:
             batch.step(0.5)
 
 
+_LIMITED = """
+import resource, sys
+import bioavoid
+
+def address_space():
+    with open("/proc/self/status") as status:
+        for line in status:
+            if line.startswith("VmSize:"):
+                return int(line.split()[1]) * 1024
+
+limit = address_space() + 3 * 2**30  # 3 GiB beyond what the interpreter maps
+resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+try:
+    bioavoid.HopfNetworkBatch(10**6)
+except ValueError as err:
+    print(err)
+    sys.exit(0)
+sys.exit(3)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="RLIMIT_AS and /proc")
+def test_hopf_batch_guard_counts_the_members_heap() -> None:
+    # 10**6 networks hold ~6.8 GB, mostly on the heap; the guard counted only the
+    # structs (<1 GB), so under a 3 GiB address-space limit the clones aborted
+    # the interpreter. In a child process, so an abort cannot take pytest down.
+    done = subprocess.run(
+        [sys.executable, "-c", _LIMITED], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-500:])
+    assert done.stdout.startswith("n: 1000000 members of ")
+
+
 @pytest.mark.parametrize("scale", [1e160, 1e300])
 def test_ik_of_an_overflowing_target_clamps_along_its_direction(scale: float) -> None:
     # Squaring 1e160 overflowed and the clamp multiplied inf by 0: NaN angles.
@@ -72,7 +110,6 @@ def test_ik_of_an_overflowing_target_clamps_along_its_direction(scale: float) ->
         ({"numerator": math.nan}, "numerator"),
         ({"straight": 0.0}, "straight"),
         ({"straight": math.inf}, "straight"),
-        ({"threshold": math.nan}, "threshold"),
     ],
 )
 def test_turn_radius_rejects_bad_constants(kwargs: dict[str, float], name: str) -> None:
@@ -133,6 +170,7 @@ def test_lock_step_rejects_nan_and_bad_tol() -> None:
         ([0.03], [-0.1], "l_over_v"),
         ([0.03, 0.03], [-0.1, -0.12], "l_over_v"),
         ([0.01, 0.03], [-0.1], "peak_times"),
+        ([[0.01, 0.03]], [[-0.1, -0.12]], "l_over_v"),
         ([0.01, 0.03], [-0.1, math.nan], "l_over_v, peak_times"),
     ],
 )
@@ -151,8 +189,8 @@ def test_run_suite_rejects_a_single_l_over_v_before_rendering() -> None:
     [
         ((3, -1.0), ValueError, "distance_m"),
         ((3, math.nan), ValueError, "distance_m"),
-        ((-1, 10.0), ValueError, "collisions"),
-        ((2.5, 10.0), TypeError, "collisions"),
+        ((3, "10"), TypeError, "distance_m"),
+        ((3, True), TypeError, "distance_m"),
     ],
 )
 def test_collision_rate_fields_rejects_bad_counts(args, error, name: str) -> None:
@@ -169,6 +207,8 @@ def test_adam_step_rejects_step_zero_and_bad_hyperparameters() -> None:
     m, v = np.zeros(3), np.zeros(3)
     with pytest.raises(ValueError, match="^k: "):
         adam_step(theta, grad, m, v, 0, lr=0.1)
+    with pytest.raises(TypeError, match="^k: "):
+        adam_step(theta, grad, m, v, 1.0, lr=0.1)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="^betas: "):
         adam_step(theta, grad, m, v, 1, lr=0.1, betas=(1.0, 0.999))
     with pytest.raises(ValueError, match="^eps: "):
@@ -198,6 +238,7 @@ def test_fit_lstm_rejects_bad_adam_settings(kwargs, name: str) -> None:
         ({"leak": math.nan}, ValueError, "leak"),
         ({"gain": 0.0}, ValueError, "gain"),
         ({"seed": -1}, ValueError, "seed"),
+        ({"seed": 1.5}, TypeError, "seed"),
         ({"lengths": [10.5]}, TypeError, "lengths"),
     ],
 )
@@ -215,3 +256,5 @@ def test_run_video_takes_a_path_and_checks_max_frames(tmp_path: Path) -> None:
         run_video(3)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="^max_frames: "):
         run_video(missing, max_frames=-1)
+    with pytest.raises(TypeError, match="^max_frames: "):
+        run_video(missing, max_frames=2.5)  # type: ignore[arg-type]

@@ -73,7 +73,9 @@ def gabbiani_fit(l_over_v: Sequence[float], peak_times: Sequence[float]) -> dict
     """Least-squares t_peak = a·(l/|v|) + δ; θ_thr = 2·atan(−1/a) (when a < 0)."""
     x = np.asarray(l_over_v, dtype=np.float64)
     y = np.asarray(peak_times, dtype=np.float64)
-    if x.ndim != 1 or y.shape != x.shape:
+    if x.ndim != 1:
+        raise ValueError(f"l_over_v: expected a 1-D sequence, got shape {x.shape}")
+    if y.shape != x.shape:
         raise ValueError(
             f"peak_times: expected one peak time per l_over_v value ({x.shape}), got {y.shape}"
         )

@@ -75,10 +75,11 @@ def run_video(
     given) and step the detector; u is the mean of the halves when binocular."""
     if preset not in PRESETS:
         raise VideoError(f"unknown preset {preset!r}; expected one of {sorted(PRESETS)}", "preset")
-    if max_frames is not None and (
-        isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 0
-    ):
-        raise ValueError(f"max_frames: must be a non-negative integer or None, got {max_frames!r}")
+    if max_frames is not None:
+        if isinstance(max_frames, bool) or not isinstance(max_frames, int):
+            raise TypeError(f"max_frames: must be an integer or None, got {max_frames!r}")
+        if max_frames < 0:
+            raise ValueError(f"max_frames: must be >= 0, got {max_frames}")
     detector = make_detector(preset, binocular=binocular, height=height, width=width)
     cap = open_source(source)
     fps = cap.get(cv2.CAP_PROP_FPS) or 0.0

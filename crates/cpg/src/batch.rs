@@ -12,21 +12,30 @@ use crate::hopf::{check_dt, HopfNetwork};
 /// Smallest batch stepped in parallel.
 pub const PARALLEL_MIN: usize = 64;
 
-/// `n` clones of `template`, or an error naming `n` when they cannot be allocated
-/// (`vec![template; n]` would abort the process instead). The size checked is the
-/// members' own; what they hold on the heap is small beside it.
-fn members<T: Clone>(template: T, n: usize) -> Result<Vec<T>, CpgError> {
-    let too_many = || {
+/// `n` clones of `template`, each holding `member_bytes` (struct and heap), or an
+/// error naming `n` when they cannot be allocated (`vec![template; n]` would abort
+/// the process instead). The total is checked for overflow and allocated once as a
+/// probe, as `LgmdBatch` does, then the members are reserved fallibly.
+fn members<T: Clone>(template: T, n: usize, member_bytes: usize) -> Result<Vec<T>, CpgError> {
+    let too_many = |total: String| {
         CpgError::param(
             "n",
             format!(
-                "{n} members of {} bytes each are more than can be allocated",
-                std::mem::size_of::<T>()
+                "{n} members of {member_bytes} bytes each need {total} bytes, more than can \
+                 be allocated"
             ),
         )
     };
+    let total = member_bytes
+        .checked_mul(n)
+        .filter(|&b| b <= isize::MAX as usize)
+        .ok_or_else(|| too_many(format!("more than {}", isize::MAX)))?;
+    Vec::<u8>::new()
+        .try_reserve_exact(total)
+        .map_err(|_| too_many(total.to_string()))?;
     let mut out = Vec::new();
-    out.try_reserve_exact(n).map_err(|_| too_many())?;
+    out.try_reserve_exact(n)
+        .map_err(|_| too_many(total.to_string()))?;
     out.resize(n, template);
     Ok(out)
 }
@@ -43,8 +52,9 @@ impl GaitBatch {
         if n == 0 {
             return Err(CpgError::param("n", "must be ≥ 1"));
         }
+        let bytes = template.memory_bytes();
         Ok(Self {
-            gaits: members(template, n)?,
+            gaits: members(template, n, bytes)?,
         })
     }
 
@@ -102,8 +112,9 @@ impl HopfBatch {
         if n == 0 {
             return Err(CpgError::param("n", "must be ≥ 1"));
         }
+        let bytes = template.memory_bytes();
         Ok(Self {
-            nets: members(template, n)?,
+            nets: members(template, n, bytes)?,
         })
     }
 

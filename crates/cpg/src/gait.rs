@@ -186,6 +186,11 @@ pub struct HexapodGait {
 }
 
 impl HexapodGait {
+    /// Bytes this gait holds: the struct and its delay line (what a clone allocates).
+    pub fn memory_bytes(&self) -> usize {
+        std::mem::size_of::<Self>() + std::mem::size_of_val(self.line.as_slice())
+    }
+
     /// A gait at period p (4..=32) with default options.
     pub fn new(period: u32) -> Result<Self, CpgError> {
         Self::with_options(period, GaitOptions::default())

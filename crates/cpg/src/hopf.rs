@@ -520,7 +520,66 @@ pub(crate) fn check_dt(dt: f64) -> Result<(), CpgError> {
     }
 }
 
+/// Bytes a vector's buffer holds.
+fn buffer_bytes<T>(v: &[T]) -> usize {
+    std::mem::size_of_val(v)
+}
+
 impl HopfNetwork {
+    /// Bytes this network holds: the struct, its spec and its buffers (what a
+    /// clone allocates; capacities equal lengths here, none grows after `new`).
+    pub fn memory_bytes(&self) -> usize {
+        let spec = &self.spec;
+        let spec_bytes = buffer_bytes(&spec.oscillators)
+            + spec.oscillators.iter().map(|o| o.name.len()).sum::<usize>()
+            + buffer_bytes(&spec.coupling)
+            + buffer_bytes(&spec.stance_of)
+            + buffer_bytes(&spec.left)
+            + buffer_bytes(&spec.right);
+        let floats = [
+            &self.field.mu,
+            &self.duty,
+            &self.inv_sqrt_mu,
+            &self.phases,
+            &self.base_amp,
+            &self.base_phases,
+            &self.target_amp,
+            &self.amp,
+            &self.amp_v,
+            &self.target_bias,
+            &self.bias,
+            &self.bias_v,
+            &self.stance_gain,
+            &self.target_stance_bias,
+            &self.stance_bias,
+            &self.stance_bias_v,
+            &self.scratch.inv_r,
+            &self.scratch.r2,
+        ]
+        .iter()
+        .map(|v| buffer_bytes(v))
+        .sum::<usize>();
+        let pairs = [
+            &self.state,
+            &self.k1,
+            &self.k2,
+            &self.k3,
+            &self.k4,
+            &self.tmp,
+            &self.scratch.unit,
+        ]
+        .iter()
+        .map(|v| buffer_bytes(v))
+        .sum::<usize>();
+        std::mem::size_of::<Self>()
+            + spec_bytes
+            + floats
+            + pairs
+            + buffer_bytes(&self.field.rows)
+            + buffer_bytes(&self.field.edges)
+            + buffer_bytes(&self.leader)
+    }
+
     /// A network from a spec, started on its limit cycle at the desired phases.
     pub fn new(spec: NetworkSpec, integrator: Integrator) -> Result<Self, CpgError> {
         spec.validate()?;

@@ -385,3 +385,13 @@ fn hopf_batch_step_moves_no_member_when_one_diverges() {
         assert_eq!(net.state(), &b[..]);
     }
 }
+
+#[test]
+fn memory_bytes_counts_what_a_clone_allocates_on_the_heap() {
+    // The batch guard multiplies these by n; counting only the struct
+    // undercounted a Hopf network several times over.
+    let net = HopfNetwork::gecko();
+    assert!(net.memory_bytes() > 3 * std::mem::size_of::<HopfNetwork>());
+    let gait = HexapodGait::new(12).unwrap();
+    assert!(gait.memory_bytes() > std::mem::size_of::<HexapodGait>());
+}

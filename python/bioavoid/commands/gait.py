@@ -48,9 +48,21 @@ def _gecko(args: argparse.Namespace) -> int:
         raise _error(f"--dt ({args.dt}) must not exceed --seconds ({args.seconds})")
     from bioavoid.plots_gait import plot_gecko
 
-    for path in plot_gecko(
-        Path(args.out), seconds=args.seconds, dt=args.dt, frequency=args.frequency, seed=args.seed
-    ):
+    try:
+        paths = plot_gecko(
+            Path(args.out),
+            seconds=args.seconds,
+            dt=args.dt,
+            frequency=args.frequency,
+            seed=args.seed,
+        )
+    except ValueError as err:
+        # A dt the integrator cannot take ("dt: ... diverged") is the user's --dt.
+        message = str(err)
+        if message.startswith("dt: "):
+            raise _error("--dt: " + message[len("dt: ") :]) from None
+        raise
+    for path in paths:
         print(path)
     return 0
 

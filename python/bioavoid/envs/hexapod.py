@@ -148,6 +148,18 @@ def _check_pose(pose: Any) -> tuple[float, float, float]:
     return out[0], out[1], out[2]
 
 
+def _gait(period: int, substeps: int, period_name: str) -> HexapodGait:
+    """The CPG gait, its errors naming the env's argument: HexapodGait's "period"
+    is the env's ``period_name``; its other messages (substeps) pass unchanged."""
+    try:
+        return HexapodGait(period=period, substeps=substeps)
+    except ValueError as err:
+        message = str(err)
+        if message.startswith("period: "):
+            raise ValueError(period_name + message[len("period") :]) from None
+        raise
+
+
 def _integer(name: str, value: Any) -> int:
     """``value`` as an int: Python and NumPy integers pass, anything else (a float
     such as 4.5, a bool, a string) raises naming ``name``; nothing is truncated."""
@@ -202,10 +214,7 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
         self.observation_space = spaces.Box(0, 255, (HEIGHT, WIDTH), np.uint8)
         self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self._arena_seed = int(arena_seed)
-        try:
-            self._gait = HexapodGait(period=self.gait_period, substeps=self.substeps)
-        except ValueError as err:
-            raise ValueError(f"gait_period: {err}") from None
+        self._gait = _gait(self.gait_period, self.substeps, "gait_period")
         self._build(self._arena_seed)
         self._reset_done = False
         #: Called with no arguments after every gait tick inside step() (or None).
@@ -265,15 +274,15 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             raise ValueError(f"options: unknown keys {sorted(options)}")
         if pose is not None:
             pose = _check_pose(pose)
-        # Everything that can reject an option runs before the env changes, so a
-        # rejected reset leaves it as it was (usable, with its last settings).
-        try:
-            gait = HexapodGait(period=period, substeps=self.substeps)
-        except ValueError as err:
-            raise ValueError(f"options['gait_period']: {err}") from None
+        # What can reject an option runs before the env changes, so a rejected
+        # reset leaves it as it was (usable, with its last settings). The one
+        # exception is a start pose outside a *new* arena's walls, known only once
+        # that arena is built: the env then needs a successful reset before step().
+        gait = _gait(period, self.substeps, "options['gait_period']")
         if arena_seed != self._arena_seed:
             self._build(arena_seed)  # build_arena raises before anything is replaced
             self._arena_seed = arena_seed
+            self._reset_done = False
         if pose is not None:
             ix, iy = self._inner
             if not (abs(pose[0]) < ix and abs(pose[1]) < iy):

@@ -306,15 +306,17 @@ class BinocularEye:
         seed: int = 0,
     ) -> None:
         self.perception = check_perception(perception)
-        if not (isinstance(fovy_deg, (int, float, np.floating, np.integer)) and 0 < fovy_deg < 180):
+        if isinstance(fovy_deg, (bool, np.bool_)) or not isinstance(
+            fovy_deg, (int, float, np.floating, np.integer)
+        ):
+            raise TypeError(f"fovy_deg: expected a number of degrees, got {fovy_deg!r}")
+        if not 0 < fovy_deg < 180:
             raise ValueError(
                 f"fovy_deg: the camera's vertical field, 0 < fovy_deg < 180, got {fovy_deg!r}"
             )
-        if (
-            isinstance(seed, (bool, np.bool_))
-            or not isinstance(seed, (int, np.integer))
-            or seed < 0
-        ):
+        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+            raise TypeError(f"seed: expected a non-negative integer, got {seed!r}")
+        if seed < 0:
             raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
         self.fovy_deg = float(fovy_deg)
         gyro_deg, odometry = check_sensor_errors(sensor_errors, perception)

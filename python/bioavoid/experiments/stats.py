@@ -249,8 +249,10 @@ def collision_rate_fields(collisions: int, distance_m: float) -> dict[str, Any]:
     exact 95 % interval ``collisions_per_100m_ci95`` as stored (2 decimals; the
     rate and interval None for no distance)."""
     collisions = _check_count("collisions", collisions)
-    if not (isinstance(distance_m, (int, float)) and math.isfinite(distance_m)):
-        raise ValueError(f"distance_m: must be a finite number, got {distance_m!r}")
+    if isinstance(distance_m, bool) or not isinstance(distance_m, (int, float)):
+        raise TypeError(f"distance_m: must be a number of metres, got {distance_m!r}")
+    if not math.isfinite(distance_m):
+        raise ValueError(f"distance_m: must be finite, got {distance_m}")
     if distance_m < 0:
         raise ValueError(f"distance_m: must be >= 0, got {distance_m}")
     walked = distance_m > 0
