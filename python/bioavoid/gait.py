@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from bioavoid._checks import integer
 from bioavoid._core import HexapodGait
 
 F64 = npt.NDArray[np.float64]
@@ -39,8 +40,7 @@ def lock_step(trace: npt.ArrayLike, q: int, tol: float = 1e-6) -> int:
     if x.ndim == 0 or not np.all(np.isfinite(x)):
         raise ValueError("trace: must be a finite sequence of samples")
     x = x.reshape(len(x), -1)
-    if isinstance(q, bool) or not isinstance(q, (int, np.integer)):
-        raise TypeError(f"q: must be an integer period, got {type(q).__name__}")
+    integer("q", q)
     if not 1 <= q < len(x):
         # q = 0 would compare x with an empty slice; q ≥ len leaves nothing to compare.
         raise ValueError(f"q: must be in [1, {len(x) - 1}] for {len(x)} samples, got {q}")

@@ -17,6 +17,7 @@ import numpy as np
 import numpy.typing as npt
 from tqdm.auto import tqdm
 
+from bioavoid._checks import integer
 from bioavoid._core import Lstm
 
 __all__ = [
@@ -99,11 +100,7 @@ def adam_step(
     eps: float = 1e-8,
 ) -> None:
     """One Adam update in place (Kingma & Ba 2015, with bias correction; k ≥ 1)."""
-    if isinstance(k, bool) or not isinstance(k, (int, np.integer)):
-        raise TypeError(f"k: must be an integer step count, got {k!r}")
-    if k < 1:
-        # k = 0 would divide by 1 − β⁰ = 0 in the bias correction.
-        raise ValueError(f"k: must be >= 1, got {k}")
+    integer("k", k, minimum=1)  # k = 0 would divide by 1 − β⁰ = 0 in the bias correction
     b1, b2 = _check_adam(betas, eps)
     m *= b1
     m += (1.0 - b1) * grad
@@ -307,10 +304,7 @@ def leaky_integral_task(
         raise ValueError(f"leak: must be in [0, 1), got {leak!r}")
     if not (isinstance(gain, (int, float)) and math.isfinite(gain) and gain > 0):
         raise ValueError(f"gain: must be a positive finite number, got {gain!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise TypeError(f"seed: must be a non-negative integer, got {seed!r}")
-    if seed < 0:
-        raise ValueError(f"seed: must be >= 0, got {seed}")
+    integer("seed", seed, minimum=0)
     rng = np.random.default_rng(seed)
     inputs, targets = [], []
     for n in lens:

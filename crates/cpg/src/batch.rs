@@ -134,11 +134,8 @@ impl HopfBatch {
             .enumerate()
             .find(|(_, n)| !n.proposal_is_stable())
         {
-            let CpgError::Param { name, reason } = net.diverged(dt);
-            return Err(CpgError::Param {
-                name,
-                reason: format!("member {k}: {reason}"),
-            });
+            let reason = net.divergence_reason(dt);
+            return Err(CpgError::param("dt", format!("member {k}: {reason}")));
         }
         if self.nets.len() >= PARALLEL_MIN {
             self.nets.par_iter_mut().for_each(|n| n.commit(dt));

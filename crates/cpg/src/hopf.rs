@@ -682,25 +682,10 @@ impl HopfNetwork {
         check_dt(dt)?;
         self.propose(dt);
         if !self.proposal_is_stable() {
-            return Err(self.diverged(dt));
+            return Err(CpgError::param("dt", self.divergence_reason(dt)));
         }
         self.commit(dt);
         Ok(())
-    }
-
-    /// Advance by dt (caller guarantees dt > 0 and finite). No divergence check:
-    /// a caller that needs one uses [`HopfNetwork::step`] or [`HopfNetwork::is_finite`].
-    #[inline]
-    pub fn step_unchecked(&mut self, dt: f64) {
-        self.propose(dt);
-        self.commit(dt);
-    }
-
-    /// Every oscillator state is finite.
-    pub fn is_finite(&self) -> bool {
-        self.state
-            .iter()
-            .all(|s| s[0].is_finite() && s[1].is_finite())
     }
 
     /// The proposed step is one the exact flow could take. The coupling only
@@ -721,16 +706,14 @@ impl HopfNetwork {
             })
     }
 
-    pub(crate) fn diverged(&self, dt: f64) -> CpgError {
-        CpgError::param(
-            "dt",
-            format!(
-                "the {:?} integrator diverged at t = {} s (an oscillator radius would more \
-                 than double past max(r, √μ), which the exact flow never does); dt = {dt} s \
-                 is too large for this network, use a smaller dt (the network is left where \
-                 it was)",
-                self.integrator, self.time
-            ),
+    /// Why a step of dt was refused (the message of the `dt` error).
+    pub(crate) fn divergence_reason(&self, dt: f64) -> String {
+        format!(
+            "the {:?} integrator diverged at t = {} s (an oscillator radius would more \
+             than double past max(r, √μ), which the exact flow never does); dt = {dt} s \
+             is too large for this network, use a smaller dt (the network is left where \
+             it was)",
+            self.integrator, self.time
         )
     }
 

@@ -360,7 +360,7 @@ fn hopf_step_refuses_a_dt_that_diverges_and_stays_where_it_was() {
         }
         let msg = err.unwrap_or_else(|| panic!("{integ:?}: dt = 0.5 s never diverged"));
         assert!(msg.starts_with("dt: ") && msg.contains("diverged"), "{msg}");
-        assert!(net.is_finite());
+        assert!(net.state().iter().flatten().all(|v| v.is_finite()));
         // A small dt still works from where it stopped.
         net.step(1e-3).unwrap();
     }

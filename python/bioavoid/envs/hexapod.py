@@ -76,6 +76,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
+from bioavoid._checks import integer
 from bioavoid._core import HexapodGait
 from bioavoid.control import STRAIGHT_MM
 from bioavoid.envs.arena import OVERVIEW_HIDDEN_GROUP, Arena, build_arena, check_lighting
@@ -160,14 +161,6 @@ def _gait(period: int, substeps: int, period_name: str) -> HexapodGait:
         raise
 
 
-def _integer(name: str, value: Any) -> int:
-    """``value`` as an int: Python and NumPy integers pass, anything else (a float
-    such as 4.5, a bool, a string) raises naming ``name``; nothing is truncated."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name}: expected an integer, got {value!r}")
-    return int(value)
-
-
 class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
@@ -194,10 +187,10 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
             raise ValueError(f"camera_rate: must be > 0 Hz, got {camera_rate}")
         if not (math.isfinite(cpg_step) and cpg_step > 0):
             raise ValueError(f"cpg_step: must be > 0 s, got {cpg_step}")
-        gait_period = _integer("gait_period", gait_period)
-        substeps = _integer("substeps", substeps)
-        max_episode_steps = _integer("max_episode_steps", max_episode_steps)
-        arena_seed = _integer("arena_seed", arena_seed)
+        gait_period = integer("gait_period", gait_period)
+        substeps = integer("substeps", substeps)
+        max_episode_steps = integer("max_episode_steps", max_episode_steps)
+        arena_seed = integer("arena_seed", arena_seed)
         if substeps < 1:
             raise ValueError(f"substeps: must be ≥ 1, got {substeps}")
         if max_episode_steps < 1:
@@ -267,8 +260,8 @@ class HexapodArenaEnv(gym.Env[npt.NDArray[np.uint8], npt.NDArray[np.float32]]):
     ) -> tuple[npt.NDArray[np.uint8], dict[str, Any]]:
         super().reset(seed=seed)
         options = dict(options or {})
-        arena_seed = _integer("options['arena_seed']", options.pop("arena_seed", self._arena_seed))
-        period = _integer("options['gait_period']", options.pop("gait_period", self.gait_period))
+        arena_seed = integer("options['arena_seed']", options.pop("arena_seed", self._arena_seed))
+        period = integer("options['gait_period']", options.pop("gait_period", self.gait_period))
         pose = options.pop("start_pose", None)
         if options:
             raise ValueError(f"options: unknown keys {sorted(options)}")

@@ -87,6 +87,7 @@ from typing import Any
 import cv2
 import numpy as np
 
+from bioavoid._checks import integer
 from bioavoid._core import BinocularLgmd, DerotatedBinocularLgmd, LgmdParams
 from bioavoid.experiments import CAMERA_HZ, camera_rate_or_default
 from bioavoid.lgmd import rotation_homography
@@ -314,10 +315,7 @@ class BinocularEye:
             raise ValueError(
                 f"fovy_deg: the camera's vertical field, 0 < fovy_deg < 180, got {fovy_deg!r}"
             )
-        if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-            raise TypeError(f"seed: expected a non-negative integer, got {seed!r}")
-        if seed < 0:
-            raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
+        integer("seed", seed, minimum=0)
         self.fovy_deg = float(fovy_deg)
         gyro_deg, odometry = check_sensor_errors(sensor_errors, perception)
         params = LgmdParams.cizek2017()

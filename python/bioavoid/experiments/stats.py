@@ -63,6 +63,11 @@ def _check_count(name: str, value: object) -> int:
     return value
 
 
+def _check_positive(name: str, value: object) -> None:
+    if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{name}: must be a finite number > 0, got {value!r}")
+
+
 def wilson_interval(successes: int, n: int, confidence: float = 0.95) -> tuple[float, float]:
     """Wilson score interval for a success proportion ``successes / n``.
 
@@ -128,10 +133,8 @@ def poisson_rate_interval(
     (2.47, 11.26) per 100 m.
     """
     count = _check_count("count", count)
-    if not isinstance(exposure, (int, float)) or not math.isfinite(exposure) or exposure <= 0:
-        raise ValueError(f"exposure: must be a finite number > 0, got {exposure!r}")
-    if not isinstance(per, (int, float)) or not math.isfinite(per) or per <= 0:
-        raise ValueError(f"per: must be a finite number > 0, got {per!r}")
+    _check_positive("exposure", exposure)
+    _check_positive("per", per)
     alpha = 1.0 - _check_confidence(confidence)
     low_count = 0.0 if count == 0 else _bisect_mean(alpha / 2.0, count, upper=False)
     high_count = _bisect_mean(alpha / 2.0, count, upper=True)
@@ -214,10 +217,8 @@ def dispersed_rate_interval(
     terms), far beyond a crawl's hundreds.
     """
     count = _check_count("count", count)
-    if not isinstance(exposure, (int, float)) or not math.isfinite(exposure) or exposure <= 0:
-        raise ValueError(f"exposure: must be a finite number > 0, got {exposure!r}")
-    if not isinstance(per, (int, float)) or not math.isfinite(per) or per <= 0:
-        raise ValueError(f"per: must be a finite number > 0, got {per!r}")
+    _check_positive("exposure", exposure)
+    _check_positive("per", per)
     if dispersion is not None and (
         isinstance(dispersion, bool)
         or not isinstance(dispersion, (int, float))
