@@ -158,7 +158,9 @@ fn each_variant_runs_its_own_kernels() {
 
 #[test]
 fn step_matches_reference_for_every_size_activation_and_isa() {
-    for &(ni, n, no) in &[(2, 16, 1), (3, 5, 2), (1, 1, 1), (4, 33, 3)] {
+    // 4·h gate rows: 64 (whole blocks of 32), 20 and 4 (tail only), 40 (one block and
+    // a tail shorter than a block), 132 (blocks and a tail).
+    for &(ni, n, no) in &[(2, 16, 1), (3, 5, 2), (1, 1, 1), (2, 10, 2), (4, 33, 3)] {
         for act in [
             HeadActivation::Sigmoid,
             HeadActivation::Identity,
