@@ -10,8 +10,11 @@
 #                                        (default main), committed or not
 #   scripts/mutants.sh ... -- ARGS       ARGS go to cargo-mutants (e.g. -- --jobs 2)
 #
-# One cargo-mutants job by default (MUTANTS_JOBS to change it), built in
-# target/mutants-build, kept between runs so that the dependencies build once.
+# One cargo-mutants job by default (MUTANTS_JOBS to change it). One job builds in
+# target/mutants-build, kept between runs so that the dependencies build once;
+# several jobs build each in its own copy's target: a target directory shared by
+# parallel builds of different mutants mixes their artifacts, so that a test run
+# may test another mutant's build (or the unmutated one) and report a miss.
 # Results go to mutants.out/<crate>/mutants.out/: missed.txt lists the mutants no
 # test caught; each must be caught by a new test or be shown equivalent (no
 # observable behaviour changes). `-- --shard K/N --sharding round-robin`
@@ -75,6 +78,10 @@ for crate in "${crates[@]}"; do
     mkdir -p "mutants.out/$crate"
     echo "== bioavoid-$crate: cargo mutants ${args[*]} ${extra[*]}"
     # cargo-mutants exits non-zero when a mutant is missed; carry on with the others.
-    CARGO_TARGET_DIR="$PWD/target/mutants-build" cargo mutants "${args[@]}" "${extra[@]}" || status=$?
+    if [[ "${MUTANTS_JOBS:-1}" == 1 ]]; then
+        CARGO_TARGET_DIR="$PWD/target/mutants-build" cargo mutants "${args[@]}" "${extra[@]}" || status=$?
+    else
+        env -u CARGO_TARGET_DIR cargo mutants "${args[@]}" "${extra[@]}" || status=$?
+    fi
 done
 exit "$status"

@@ -33,6 +33,30 @@ def test_a_robot_driving_straight_collides_and_one_spinning_does_not():
     assert passes({**spin, "action_share": {"forward": 0.6}}, 0.5)
 
 
+def test_a_check_gives_up_as_soon_as_it_cannot_pass():
+    straight = evaluate(_constant(0), "A", steps=600, give_up=("forward", 0.5))
+    full = evaluate(_constant(0), "A", steps=600)
+    assert straight["gave_up"] and straight["collisions"] == 1
+    # It stops right after the first collision, which the whole run also meets.
+    assert straight["steps"] < 600 and not full["gave_up"] and full["collisions"] > 1
+    # Spinning: after 301 of 600 steps not even forward on all the rest reaches 300.
+    spin = evaluate(_constant(3), "A", steps=600, give_up=("forward", 0.5))
+    assert spin["gave_up"] and spin["steps"] == 301 and spin["collisions"] == 0
+    assert not passes(spin, 0.0)
+    band = evaluate(_constant(3), "B", steps=100, give_up=("band", 0.6))
+    assert band["gave_up"] and band["steps"] == 41 and band["band_fraction"] == 0.0
+    with pytest.raises(ValueError, match="give_up"):
+        evaluate(_constant(3), "A", steps=10, give_up=("cells", 0.5))
+
+
+def test_wall_following_passes_on_the_band_not_on_forward():
+    run = {"collisions": 0, "gave_up": False, "band_fraction": 0.65,
+           "action_share": {"forward": 0.1}}  # fmt: skip
+    assert passes(run, 0.5, 0.6) and not passes(run, 0.5)
+    assert not passes({**run, "band_fraction": 0.55}, 0.5, 0.6)
+    assert not passes({**run, "collisions": 1}, 0.5, 0.6)
+
+
 def test_learning_is_seeded_and_reports_each_check():
     cfg = LearnConfig(steps=1200, check_every=600, check_steps=200, seed=3)
     a, b = learn(cfg), learn(cfg)

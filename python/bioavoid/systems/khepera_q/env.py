@@ -168,7 +168,8 @@ class KheperaQEnv(ArenaEnv[npt.NDArray[np.float32], np.int64]):
     ``collision`` (the step's IR collision: a reading of ``collision_sensors`` above
     600), ``collisions`` (their count since reset), ``contacts`` (new physical
     contacts of the robot with a wall or pillar), ``nearest_obstacle`` (m, from the
-    robot's centre), ``distance`` (path, m), ``time`` (s), ``maze_seed``.
+    robot's centre), ``nearest_patch`` (m, to the nearest black patch; inf in a maze
+    without), ``distance`` (path, m), ``time`` (s), ``maze_seed``.
 
     ## Rewards
     Seed 002's table ``reward`` (``REWARDS``): A (IR avoidance: +0.30, +0.15, +0.15,
@@ -289,6 +290,43 @@ class KheperaQEnv(ArenaEnv[npt.NDArray[np.float32], np.int64]):
         self._chunks = round(CONTROL_PERIOD_S / (CHUNK_STEPS * m.opt.timestep))
         self._grey = np.empty((LINE_ROWS, 64), np.uint8)
         self._camera_option = _camera_option()
+        self._patch_rects = self._rects(self.maze.dark)
+
+    def _rects(self, names: tuple[str, ...]) -> npt.NDArray[np.float64]:
+        """(n, 4) world footprints (x0, y0, x1, y1) of the boxes ``names`` (world
+        geoms, turned by multiples of 90°, so their footprints are their bounds)."""
+        m = self.model
+        scratch = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, scratch)
+        out = np.zeros((len(names), 4))
+        for k, name in enumerate(names):
+            g = m.geom(name).id
+            rot = scratch.geom_xmat[g].reshape(3, 3)[:2, :2]
+            half = np.abs(rot) @ m.geom_size[g, :2]
+            c = scratch.geom_xpos[g, :2]
+            out[k] = (*(c - half), *(c + half))
+        return out
+
+    def maze_drawing(self) -> dict[str, Any]:
+        """The maze as the trajectory plots draw it: the arena's half side, and the
+        footprints (x0, y0, x1, y1) of its walls and pillars and of its black patches."""
+        walls = tuple(n for o in self.maze.obstacles for n in o.geoms)
+        return {
+            "half": float(self.maze.half_size[0]),
+            "walls": self._rects(walls).round(4).tolist(),
+            "patches": self._patch_rects.round(4).tolist(),
+        }
+
+    def _nearest_patch(self) -> float:
+        """Horizontal distance (m) from the robot's centre to the nearest black patch
+        (inf without patches)."""
+        if self._patch_rects.size == 0:
+            return math.inf
+        x, y = self._root_xy()
+        r = self._patch_rects
+        dx = np.maximum(np.maximum(r[:, 0] - x, x - r[:, 2]), 0.0)
+        dy = np.maximum(np.maximum(r[:, 1] - y, y - r[:, 3]), 0.0)
+        return float(np.hypot(dx, dy).min())
 
     # -- gym API ---------------------------------------------------------------
     def reset(
@@ -394,6 +432,7 @@ class KheperaQEnv(ArenaEnv[npt.NDArray[np.float32], np.int64]):
             "collisions": self._ir_collisions,
             "contacts": self._collisions,
             "nearest_obstacle": self._nearest_obstacle(),
+            "nearest_patch": self._nearest_patch(),
             "distance": self._distance,
             "time": float(self.data.time),
             "maze_seed": self._maze_seed,

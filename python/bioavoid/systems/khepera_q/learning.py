@@ -18,6 +18,7 @@ learn".
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -31,6 +32,7 @@ from bioavoid.systems.khepera_q.env import BAND, KheperaQEnv
 
 __all__ = [
     "CONTROLLERS",
+    "NEAR_M",
     "Controller",
     "LearnConfig",
     "LearnResult",
@@ -38,6 +40,11 @@ __all__ = [
     "learn",
     "passes",
 ]
+
+
+#: Distance (m) from the robot's centre to a wall within which a step counts as
+#: passing it, for the patch and plain-wall distances of :func:`evaluate`.
+NEAR_M = 0.12
 
 
 @dataclass(frozen=True)
@@ -66,22 +73,24 @@ CONTROLLERS: dict[str, Controller] = {
 @dataclass(frozen=True)
 class LearnConfig:
     """The learning settings. The seed states none of the constants ("found by
-    experience", §V.E); these defaults are choices."""
+    experience", §V.E); these defaults are choices, those of
+    :class:`~bioavoid.systems.khepera_q.train.TrainConfig` and the shipped recipe."""
 
     controller: str = "A"
-    steps: int = 60_000
-    t0: float = 1.0
-    t_min: float = 0.02
-    beta: float = 0.9998
+    steps: int = 150_000
+    t0: float = 2.0
+    t_min: float = 0.3
+    beta: float = 0.9999
     gamma0: float = 0.1
-    gamma_max: float = 0.9
+    gamma_max: float = 0.95
     tau: float = 10_000.0
     lr: float = 0.02
     momentum: float = 0.0
     adaptive_lr: bool = False
-    check_every: int = 5_000
+    check_every: int = 2_500
     check_steps: int = 3_000
     min_forward_share: float = 0.5
+    min_band_fraction: float = 0.6
     maze_seed: int = 0
     seed: int = 0
     env_kwargs: dict[str, Any] = field(default_factory=dict)
@@ -94,28 +103,31 @@ class LearnConfig:
         for name in ("steps", "check_every", "check_steps"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name}: must be >= 1, got {getattr(self, name)}")
-        if not 0.0 <= self.min_forward_share <= 1.0:
-            raise ValueError(f"min_forward_share: must be in [0, 1], got {self.min_forward_share}")
+        for name in ("min_forward_share", "min_band_fraction"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"{name}: must be in [0, 1], got {getattr(self, name)}")
 
 
 @dataclass
 class LearnResult:
-    """The network, the step at which it first passed a check (None: never), every
-    check's evaluation, and the collisions per ``check_every`` learning steps."""
+    """The network, the step at which it first passed a check (None: never), the
+    learning steps run, every check's evaluation, and the collisions per
+    ``check_every`` learning steps."""
 
     network: QNetwork
     steps_to_learn: int | None
+    steps_run: int
     checks: list[dict[str, Any]]
     collisions: list[int]
 
 
 def _env(controller: Controller, maze_seed: int, extra: dict[str, Any]) -> KheperaQEnv:
+    kwargs = {"look": controller.look, **extra}
     return KheperaQEnv(
         maze_seed=maze_seed,
-        look=controller.look,
         observation=controller.observation,
         reward=controller.reward,
-        **extra,
+        **kwargs,
     )
 
 
@@ -126,55 +138,124 @@ def evaluate(
     maze_seed: int = 0,
     steps: int = 3000,
     seed: int = 0,
+    look: str | None = None,
+    record: bool = False,
+    give_up: tuple[str, float] | None = None,
     env_kwargs: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """``steps`` greedy control steps from the start (a collision resets the robot
     there), and what they did: collisions, the share of each action, path length,
     the 10 cm cells of the arena visited, the share of steps with a front reading in
     B's 250–600 band, and of the collisions the share first seen on a lateral sensor
-    (ds0 or ds5) rather than a front one."""
+    (ds0 or ds5) rather than a front one.
+
+    Near walls (the robot's centre within :data:`NEAR_M` of a wall or pillar), the
+    mean distance at steps where the nearest wall point is on a black patch and at
+    steps where it is not (``look="patches"`` only; None where there were none).
+    ``look`` paints the maze otherwise than the controller's own look (the IR
+    controllers cannot see it). With ``record``, also the path (x, y a step), its
+    pieces between resets and the collisions' positions.
+
+    ``give_up = (criterion, share)`` (a learning check, :func:`passes`) ends the run
+    as soon as it cannot pass: at the first collision, or once the steps left could
+    no longer bring the forward share (``"forward"``) or the band fraction
+    (``"band"``) to ``share``; ``steps`` is then the steps run and ``gave_up`` true.
+    The shares are of the steps run."""
     c = CONTROLLERS[controller]
-    env = _env(c, maze_seed, env_kwargs or {})
+    extra = dict(env_kwargs or {})
+    if look is not None:
+        extra["look"] = look
+    env = _env(c, maze_seed, extra)
     obs, info = env.reset(seed=seed)
     counts = np.zeros(len(ACTIONS), np.int64)
     collisions = side = band = 0
     distance = 0.0
     cells: set[tuple[int, int]] = set()
     sensors = list(COLLISION_SENSORS)
-    for _ in range(steps):
+    near: dict[str, list[float]] = {"patch": [], "plain": []}
+    path: list[tuple[float, float]] = [tuple(info["pose"][:2])]
+    pieces: list[tuple[int, int]] = []
+    piece_start = 0
+    hits: list[tuple[float, float]] = []
+    if give_up is not None and give_up[0] not in ("forward", "band"):
+        raise ValueError(f"give_up: expected ('forward' or 'band', share), got {give_up!r}")
+    need = 0 if give_up is None else math.ceil(give_up[1] * steps - 1e-9)
+    gave_up = False
+    run = 0
+    for k in range(steps):
+        if give_up is not None:
+            have = counts[0] if give_up[0] == "forward" else band
+            if collisions or have + (steps - k) < need:
+                gave_up = True
+                break
+        run += 1
         a = network.greedy(obs / c.scale)
         counts[a] += 1
         obs, _, terminated, _, info = env.step(a)
         ir = info["ir"]
         band += bool(np.any((ir[sensors] >= BAND[0]) & (ir[sensors] <= BAND[1])))
         x, y, _ = info["pose"]
+        path.append((float(x), float(y)))
         cells.add((int(np.floor(x * 10)), int(np.floor(y * 10))))
+        wall = info["nearest_obstacle"]
+        if wall < NEAR_M:
+            # A patch lies 4 mm proud of its wall: the nearest wall point is on it
+            # when the patch is (nearly) as near as the wall.
+            near["patch" if info["nearest_patch"] <= wall + 0.005 else "plain"].append(wall)
         if terminated:
             collisions += 1
             hot = [k for k in sensors if ir[k] > 600]
             side += all(k in (0, 5) for k in hot)
             distance += info["distance"]
+            hits.append((float(x), float(y)))
             obs, info = env.reset()
+            pieces.append((piece_start, len(path)))
+            path.append(tuple(info["pose"][:2]))
+            piece_start = len(path) - 1
+    pieces.append((piece_start, len(path)))
     distance += info["distance"]
+    patches = env.look == "patches"
     env.close()
-    return {
-        "steps": steps,
+    run = max(run, 1)
+    out: dict[str, Any] = {
+        "steps": run,
+        "gave_up": gave_up,
         "collisions": collisions,
         "side_collision_share": side / collisions if collisions else None,
-        "action_share": dict(zip(ACTIONS, (counts / steps).round(4).tolist(), strict=True)),
+        "action_share": dict(zip(ACTIONS, (counts / run).round(4).tolist(), strict=True)),
         "distance_m": round(distance, 3),
         "cells_visited": len(cells),
-        "band_fraction": round(band / steps, 4),
+        "band_fraction": round(band / run, 4),
+        "near_patch_m": _mean(near["patch"]) if patches else None,
+        "near_plain_m": _mean(near["plain"]) if patches else None,
+        "near_patch_steps": len(near["patch"]),
+        "near_plain_steps": len(near["plain"]),
     }
+    if record:
+        out["path"] = np.round(path, 4).tolist()
+        out["segments"] = pieces
+        out["collision_xy"] = hits
+    return out
 
 
-def passes(evaluation: dict[str, Any], min_forward_share: float) -> bool:
-    """The expected behaviour (step (x)): no collision, and moving: forward the
-    greedy policy's choice on at least ``min_forward_share`` of the steps (a robot
-    that spins on the spot avoids everything)."""
-    return evaluation["collisions"] == 0 and (
-        evaluation["action_share"]["forward"] >= min_forward_share
-    )
+def _mean(values: list[float]) -> float | None:
+    return round(float(np.mean(values)), 4) if values else None
+
+
+def passes(
+    evaluation: dict[str, Any], min_forward_share: float, min_band_fraction: float | None = None
+) -> bool:
+    """The expected behaviour (step (x)): a whole run with no collision, and
+
+    - moving: forward the greedy policy's choice on at least ``min_forward_share``
+      of the steps (a robot that spins on the spot avoids everything); or, with
+      ``min_band_fraction`` (wall following, controller B),
+    - a front reading in B's 250–600 band on at least that share of the steps."""
+    if evaluation.get("gave_up") or evaluation["collisions"]:
+        return False
+    if min_band_fraction is not None:
+        return bool(evaluation["band_fraction"] >= min_band_fraction)
+    return bool(evaluation["action_share"]["forward"] >= min_forward_share)
 
 
 def learn(config: LearnConfig, *, progress: Callable[[int], None] | None = None) -> LearnResult:
@@ -188,6 +269,8 @@ def learn(config: LearnConfig, *, progress: Callable[[int], None] | None = None)
                    adaptive_lr=config.adaptive_lr, seed=config.seed)  # fmt: skip
     temperature = BoltzmannTemperature(config.t0, config.t_min, config.beta)
     gamma = RisingDiscount(config.gamma0, config.gamma_max, config.tau)
+    band = config.min_band_fraction if config.controller == "B" else None
+    criterion = ("forward", config.min_forward_share) if band is None else ("band", band)
     obs, _ = env.reset(seed=config.seed)
     state = obs / c.scale
     action = net.select(state, temperature(0))
@@ -195,6 +278,7 @@ def learn(config: LearnConfig, *, progress: Callable[[int], None] | None = None)
     collisions: list[int] = []
     count = 0
     learned: int | None = None
+    t = -1
     for t in range(config.steps):
         obs, r, terminated, _, _ = env.step(action)
         nxt = np.asarray(obs, dtype=np.float64) / c.scale
@@ -212,13 +296,13 @@ def learn(config: LearnConfig, *, progress: Callable[[int], None] | None = None)
             collisions.append(count)
             count = 0
             ev = evaluate(net, config.controller, maze_seed=config.maze_seed,
-                          steps=config.check_steps, seed=config.seed + 1,
+                          steps=config.check_steps, seed=config.seed + 1, give_up=criterion,
                           env_kwargs=config.env_kwargs)  # fmt: skip
             checks.append({"step": t + 1, **ev})
-            if passes(ev, config.min_forward_share):
+            if passes(ev, config.min_forward_share, band):
                 learned = t + 1
                 break
         if progress is not None:
             progress(t)
     env.close()
-    return LearnResult(net, learned, checks, collisions)
+    return LearnResult(net, learned, t + 1, checks, collisions)
