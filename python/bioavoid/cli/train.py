@@ -84,7 +84,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         )
         h.add_argument(
             "--weights", default=None, metavar="PATH",
-            help="weights file to write (default: DIR/ and the file name the system's runs read)",
+            help="weights file to write, or folder for a system of several networks (default: "
+            "DIR/ and the file names the system's runs read)",
         )  # fmt: skip
         h.add_argument("--workers", type=int, default=None, help="processes (all cores)")
         h.add_argument("--no-progress", action="store_true", help="hide the progress bars")

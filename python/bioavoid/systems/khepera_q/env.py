@@ -58,7 +58,13 @@ REWARDS: dict[str, tuple[float, ...]] = {
     "B": (0.05, 0.00, 0.00, -0.10, -0.10),  # IR wall following (+ the 250-600 band)
     "C": (0.30, 0.15, 0.15, -0.10, -0.10),  # camera: "designed similar to" A's
     "D": (0.50, 0.15, 0.15, -0.20, -0.20),  # IR + camera (+ the 200 bonus)
+    # The naive reading of the extracted text (spec 002 Pitfall 1), an ablation:
+    # obstacle avoidance with the +0.05 row, wall following with the +0.30 row.
+    "A_swapped": (0.05, 0.00, 0.00, -0.10, -0.10),
+    "B_swapped": (0.30, 0.15, 0.15, -0.10, -0.10),  # + the 250-600 band
 }
+#: The tables whose "final reward" is +1 in the 250–600 band.
+BAND_TABLES = ("B", "B_swapped")
 #: The collision reward, "the reward for that iteration is -10.00".
 COLLISION_REWARD = -10.0
 #: B: "if the reading is in between 250-600, then the final reward obtained is +1.00".
@@ -113,8 +119,9 @@ def reward(
     whose IR readings are ``ir_next``.
 
     - A collision gives −10 whatever the table.
-    - B: +1 instead of the action's reward if a reading of ``band_sensors`` lies in
-      250–600 (bounds included; the "final reward", a replacement; spec 002 §4).
+    - B (and ``"B_swapped"``): +1 instead of the action's reward if a reading of
+      ``band_sensors`` lies in 250–600 (bounds included; the "final reward", a
+      replacement; spec 002 §4).
     - D: the action's reward plus 0.5 when fewer of the network's ``inputs`` exceed
       200 than of ``inputs_next`` (``bonus="literal"``, the seed's sentence) or, with
       ``bonus="inverted"``, when more do (fewer inputs near obstacles or dark things
@@ -123,7 +130,7 @@ def reward(
     if collided:
         return COLLISION_REWARD
     r = REWARDS[table][action]
-    if table == "B":
+    if table in BAND_TABLES:
         band = ir_next[list(band_sensors)]
         if np.any((band >= BAND[0]) & (band <= BAND[1])):
             return BAND_REWARD
@@ -176,7 +183,8 @@ class KheperaQEnv(ArenaEnv[npt.NDArray[np.float32], np.int64]):
     −0.10, −0.10), B (wall following: +0.05, 0, 0, −0.10, −0.10, and +1.00 instead
     when a front reading is in 250–600), C (camera: A's), D (fusion: +0.50, +0.15,
     +0.15, −0.20, −0.20, plus 0.50 by the "200" rule, ``d_bonus``); −10.00 on a
-    collision (:func:`reward`).
+    collision (:func:`reward`). ``"A_swapped"`` and ``"B_swapped"`` are the two
+    tables read the other way round (an ablation, spec 002 Pitfall 1).
 
     ## Episode End
     Terminated on a collision: "If a collision occurred, a negative numerical reward

@@ -122,13 +122,9 @@ class LearnResult:
 
 
 def _env(controller: Controller, maze_seed: int, extra: dict[str, Any]) -> KheperaQEnv:
-    kwargs = {"look": controller.look, **extra}
-    return KheperaQEnv(
-        maze_seed=maze_seed,
-        observation=controller.observation,
-        reward=controller.reward,
-        **kwargs,
-    )
+    # ``extra`` may override the controller's look or reward table (the ablations).
+    kwargs = {"look": controller.look, "reward": controller.reward, **extra}
+    return KheperaQEnv(maze_seed=maze_seed, observation=controller.observation, **kwargs)
 
 
 def evaluate(

@@ -82,8 +82,7 @@ def _networks(config: RunConfig, out: Path, workers: int | None,
         recipe = shipped_recipe()
         fields = {**recipe.__dict__, "controllers": config.controllers, "seeds": config.seeds}
         folder = out / "networks"
-        train(TrainConfig(**fields), out, workers=workers, progress=progress,
-              weights=folder, log=lambda _: None)  # fmt: skip
+        train(TrainConfig(**fields), out, workers=workers, progress=progress, weights=folder)
     else:
         folder = shipped_folder()
     path = folder / MANIFEST

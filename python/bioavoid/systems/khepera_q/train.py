@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -158,7 +157,6 @@ def train(
     workers: int | None = None,
     progress: bool = True,
     weights: str | Path | None = None,
-    log: Callable[[str], None] = print,
 ) -> dict[str, Any]:
     """Train every (controller, seed) of ``config`` and write the networks, the
     manifest and the learning curves into ``weights`` (a folder; default ``out``)."""
@@ -201,17 +199,23 @@ def train(
         json.dump(manifest, fh, indent=1)
     png = out / "learning_curves.png"
     plot_learning(records, config.check_every, png)
-    for rec in records:
-        log(
-            f"{rec['controller']:>3} seed {rec['seed']}: "
-            + (
-                f"learnt in {rec['steps_to_learn']} steps"
-                if rec["steps_to_learn"] is not None
-                else f"not learnt in {rec['steps_run']} steps"
-            )
-            + f" ({rec['seconds']:.0f} s)"
+    lines = [
+        f"{rec['controller']:>3} seed {rec['seed']}: "
+        + (
+            f"learnt in {rec['steps_to_learn']} steps"
+            if rec["steps_to_learn"] is not None
+            else f"not learnt in {rec['steps_run']} steps"
         )
-    return {"manifest": str(folder / MANIFEST), "learning_curves": str(png), **manifest}
+        + f" ({rec['seconds']:.0f} s)"
+        for rec in records
+    ]
+    lines.append(f"wrote {len(records)} networks and {MANIFEST} to {folder}, {png.name} to {out}")
+    return {
+        "summary": "\n".join(lines),
+        "manifest": str(folder / MANIFEST),
+        "learning_curves": str(png),
+        **manifest,
+    }
 
 
 def _bar(total: int, desc: str, enabled: bool) -> Any:
