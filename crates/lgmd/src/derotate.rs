@@ -493,7 +493,8 @@ mod tests {
         // Scale does not matter otherwise (after a first frame, so the warp runs;
         // powers of two, so that the border pixels land exactly on the border).
         lg.step(FrameRef::new(&f, h, w).unwrap(), None).unwrap();
-        for s in [2f64.powi(-400), 2f64.powi(660)] {
+        // The smallest normal scale, f64::MIN_POSITIVE = 2^-1022, is still accepted.
+        for s in [f64::MIN_POSITIVE, 2f64.powi(-400), 2f64.powi(660)] {
             let scaled = [s, 0.0, 0.0, 0.0, s, 0.0, 0.0, 0.0, s];
             lg.step(FrameRef::new(&f, h, w).unwrap(), Some(&scaled))
                 .unwrap();

@@ -427,6 +427,8 @@ fn batch_equals_singles() {
     let mut rng = Rng(3);
     let params = LgmdParams::yue_rind_binocular();
     let mut batch = LgmdBatch::new(count, h, w, params.clone()).unwrap();
+    // A batch holds at least one detector (n = 0 is refused below).
+    assert_eq!((batch.len(), batch.is_empty()), (count, false));
     let mut singles: Vec<Lgmd> = (0..count)
         .map(|_| Lgmd::new(h, w, params.clone()).unwrap())
         .collect();
