@@ -50,9 +50,11 @@ def test_a_check_gives_up_as_soon_as_it_cannot_pass():
 
 
 def test_wall_following_passes_on_the_band_not_on_forward():
-    run = {"collisions": 0, "gave_up": False, "band_fraction": 0.65,
+    run = {"collisions": 0, "gave_up": False, "band_fraction": 0.65, "distance_m": 2.0,
            "action_share": {"forward": 0.1}}  # fmt: skip
-    assert passes(run, 0.5, 0.6) and not passes(run, 0.5)
+    assert passes(run, 0.5, 0.6, 1.0) and not passes(run, 0.5)
+    # Spinning beside a wall: in the band, but following nothing.
+    assert not passes({**run, "distance_m": 0.1}, 0.5, 0.6, 1.0)
     assert not passes({**run, "band_fraction": 0.55}, 0.5, 0.6)
     assert not passes({**run, "collisions": 1}, 0.5, 0.6)
 

@@ -91,6 +91,7 @@ class LearnConfig:
     check_steps: int = 3_000
     min_forward_share: float = 0.5
     min_band_fraction: float = 0.6
+    min_distance_m: float = 1.0
     maze_seed: int = 0
     seed: int = 0
     env_kwargs: dict[str, Any] = field(default_factory=dict)
@@ -106,6 +107,8 @@ class LearnConfig:
         for name in ("min_forward_share", "min_band_fraction"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"{name}: must be in [0, 1], got {getattr(self, name)}")
+        if not self.min_distance_m >= 0.0:
+            raise ValueError(f"min_distance_m: must be ≥ 0, got {self.min_distance_m}")
 
 
 @dataclass
@@ -239,18 +242,26 @@ def _mean(values: list[float]) -> float | None:
 
 
 def passes(
-    evaluation: dict[str, Any], min_forward_share: float, min_band_fraction: float | None = None
+    evaluation: dict[str, Any],
+    min_forward_share: float,
+    min_band_fraction: float | None = None,
+    min_distance_m: float = 0.0,
 ) -> bool:
     """The expected behaviour (step (x)): a whole run with no collision, and
 
     - moving: forward the greedy policy's choice on at least ``min_forward_share``
-      of the steps (a robot that spins on the spot avoids everything); or, with
-      ``min_band_fraction`` (wall following, controller B),
-    - a front reading in B's 250–600 band on at least that share of the steps."""
+      of the steps (a robot that spins on the spot or circles in the open avoids
+      everything); or, with ``min_band_fraction`` (wall following, controller B),
+    - a front reading in B's 250–600 band on at least that share of the steps, with
+      a path of at least ``min_distance_m`` (a robot spinning beside a wall keeps a
+      reading in the band without following anything)."""
     if evaluation.get("gave_up") or evaluation["collisions"]:
         return False
     if min_band_fraction is not None:
-        return bool(evaluation["band_fraction"] >= min_band_fraction)
+        return bool(
+            evaluation["band_fraction"] >= min_band_fraction
+            and evaluation["distance_m"] >= min_distance_m
+        )
     return bool(evaluation["action_share"]["forward"] >= min_forward_share)
 
 
@@ -295,7 +306,7 @@ def learn(config: LearnConfig, *, progress: Callable[[int], None] | None = None)
                           steps=config.check_steps, seed=config.seed + 1, give_up=criterion,
                           env_kwargs=config.env_kwargs)  # fmt: skip
             checks.append({"step": t + 1, **ev})
-            if passes(ev, config.min_forward_share, band):
+            if passes(ev, config.min_forward_share, band, config.min_distance_m):
                 learned = t + 1
                 break
         if progress is not None:

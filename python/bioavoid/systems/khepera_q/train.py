@@ -62,8 +62,8 @@ class TrainConfig:
     a transition; every ``check_every`` steps a greedy run of ``check_steps`` steps
     from the start, and learning stops at the first with no collision and forward on
     at least ``min_forward_share`` of the steps (for B, wall following: a front
-    reading in 250–600 on at least ``min_band_fraction``) (step (x)), or after
-    ``steps``."""
+    reading in 250–600 on at least ``min_band_fraction`` and a path of at least
+    ``min_distance_m``) (step (x)), or after ``steps``."""
 
     controllers: tuple[str, ...] = option(
         CONTROLLER_NAMES, "controllers to train", choices=CONTROLLER_NAMES, metavar="C"
@@ -86,6 +86,7 @@ class TrainConfig:
     min_band_fraction: float = option(
         0.6, "controller B: share of steps with a front reading in 250-600 a passing check needs"
     )
+    min_distance_m: float = option(1.0, "controller B: path (m) a passing check needs")
 
     def __post_init__(self) -> None:
         _check("controllers", len(self.controllers) > 0, "must name at least one controller")
@@ -117,6 +118,9 @@ class TrainConfig:
         for name in ("min_forward_share", "min_band_fraction"):
             v = getattr(self, name)
             _check(name, 0 <= v <= 1, f"must be in [0, 1], got {v}")
+        _check(
+            "min_distance_m", self.min_distance_m >= 0, f"must be ≥ 0, got {self.min_distance_m}"
+        )
 
 
 def learn_config(config: TrainConfig, controller: str, seed: int, **env_kwargs: Any) -> Any:
