@@ -465,6 +465,23 @@ mod tests {
     }
 
     #[test]
+    fn a_known_vertical_shift_is_undone() {
+        // The scene moves 3 rows up between frames: (u, v) → (u, v + 3) registers them,
+        // and the last 3 rows were outside the previous frame.
+        let (h, w) = (20, 48);
+        let scene: Vec<u8> = frames(h + 3, w, 1, 5).remove(0);
+        let (f0, f1) = (scene[..h * w].to_vec(), scene[3 * w..(h + 3) * w].to_vec());
+        let mut lg = DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+        lg.step(FrameRef::new(&f0, h, w).unwrap(), None).unwrap();
+        let shift = [1.0, 0.0, 0.0, 0.0, 1.0, 3.0, 0.0, 0.0, 1.0];
+        let (ul, ur) = lg
+            .step(FrameRef::new(&f1, h, w).unwrap(), Some(&shift))
+            .unwrap();
+        assert_eq!((ul, ur), (0.5, 0.5));
+        assert!((lg.valid_fraction() - (h - 3) as f64 / h as f64).abs() < 1e-12);
+    }
+
+    #[test]
     fn bad_homographies_and_params_are_refused() {
         let (h, w) = (8, 8);
         let f = vec![0u8; h * w];
