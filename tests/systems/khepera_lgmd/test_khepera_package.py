@@ -35,7 +35,7 @@ def test_it_registers_the_system_and_its_env_after_the_hexapod():
     from bioavoid.systems.khepera_lgmd import SYSTEM, RunConfig
     from bioavoid.systems.khepera_lgmd.env import MAX_EPISODE_STEPS
 
-    assert list(systems()) == ["hexapod", "khepera-lgmd"]
+    assert list(systems())[:2] == ["hexapod", "khepera-lgmd"]
     assert get("khepera-lgmd") is SYSTEM and SYSTEM.config is RunConfig
     spec = gym.spec("bioavoid/KheperaLgmd-v0")
     assert spec.entry_point == "bioavoid.systems.khepera_lgmd.env:KheperaLgmdEnv"

@@ -53,9 +53,8 @@ TINY = {"controllers": ("A",), "seeds": 2, "steps": 300, "check_every": 150,
 def trained(tmp_path_factory):
     out = tmp_path_factory.mktemp("train")
     cfg = TrainConfig(**TINY)
-    lines: list[str] = []
-    result = train(cfg, out, workers=1, progress=False, log=lines.append)
-    return cfg, out, result, lines
+    result = train(cfg, out, workers=1, progress=False)
+    return cfg, out, result, result["summary"].splitlines()
 
 
 def test_training_writes_networks_manifest_and_curves(trained):
@@ -72,7 +71,7 @@ def test_training_writes_networks_manifest_and_curves(trained):
         assert len(n["collisions"]) == len(n["checks"]) == (1 if n["steps_to_learn"] else 2)
         assert n["steps_run"] == (n["steps_to_learn"] or 300)
     assert (out / "learning_curves.png").stat().st_size > 1000
-    assert len(lines) == 2 and lines[0].startswith("  A seed 0: ")
+    assert len(lines) == 3 and lines[0].startswith("  A seed 0: ")
     # The two seeds learn differently.
     a, b = (QNetwork.load(out / network_name("A", s)).parameters() for s in (0, 1))
     assert not np.array_equal(a, b)
@@ -118,3 +117,20 @@ def test_the_learning_defaults_are_the_recipe_defaults():
     from bioavoid.systems.khepera_q.train import learn_config
 
     assert learn_config(TrainConfig(), "A", 0) == LearnConfig()
+
+
+def test_the_train_command_writes_into_the_weights_folder(tmp_path, capsys):
+    from bioavoid.cli import main
+
+    argv = ["train", "khepera-q", "--out", str(tmp_path / "report"), "--weights",
+            str(tmp_path / "nets"), "--controllers", "B", "--seeds", "1", "--steps", "200",
+            "--check-every", "100", "--check-steps", "50", "--no-progress"]  # fmt: skip
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("  B seed 0: ") and "wrote 1 networks" in out
+    manifest = json.loads((tmp_path / "nets" / MANIFEST).read_text())
+    assert manifest["recipe"]["controllers"] == ["B"] and manifest["recipe"]["steps"] == 200
+    assert (tmp_path / "nets" / network_name("B", 0)).is_file()
+    assert (tmp_path / "report" / "learning_curves.png").is_file()
+    assert main([*argv[:-1], "--t-min", "5.0"]) == 2
+    assert "--t-min: must be in (0, t0]" in capsys.readouterr().err

@@ -8,10 +8,17 @@ camera, and a fuzzy fusion of the two.
   three looks;
 - :mod:`~bioavoid.systems.khepera_q.robot`: the Khepera II, its IR response and
   camera;
+- :mod:`~bioavoid.systems.khepera_q.learning`: the online learning loop (§IV steps
+  (i)–(x)) and the greedy evaluation;
+- :mod:`~bioavoid.systems.khepera_q.train`, :mod:`~bioavoid.systems.khepera_q.runner`,
+  :mod:`~bioavoid.systems.khepera_q.protocol`: ``bioavoid train khepera-q`` and
+  ``bioavoid run khepera-q`` (the shipped networks in ``weights/``, their recipe in
+  ``recipes/``);
 - :mod:`~bioavoid.systems.khepera_q.config`: the seed's and the robot's constants.
 
-The names below are loaded on first use, so that ``import bioavoid`` (which imports
-every system package) does not load MuJoCo.
+The system's registry entry (``SYSTEM``, in :mod:`~bioavoid.systems.khepera_q.system`)
+is declared on import; the names below are loaded on first use, so that ``import
+bioavoid`` (which imports every system package) does not load MuJoCo.
 """
 
 from __future__ import annotations
@@ -19,7 +26,11 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-__all__ = ["KheperaQEnv", "build_maze", "khepera2_spec"]
+from bioavoid.systems.khepera_q.protocol import RunConfig
+from bioavoid.systems.khepera_q.system import SYSTEM
+from bioavoid.systems.khepera_q.train import TrainConfig
+
+__all__ = ["SYSTEM", "KheperaQEnv", "RunConfig", "TrainConfig", "build_maze", "khepera2_spec"]
 
 _LAZY = {
     "KheperaQEnv": "bioavoid.systems.khepera_q.env",

@@ -27,7 +27,7 @@ def plot_learning(records: Sequence[dict[str, Any]], check_every: int, path: Pat
     one panel a controller; a dot where the network passed its check."""
     plt = _pyplot()
     controllers = list(dict.fromkeys(r["controller"] for r in records))
-    fig, axes = plt.subplots(1, len(controllers), figsize=(3.6 * len(controllers), 3.2),
+    fig, axes = plt.subplots(1, len(controllers), figsize=(max(4.5, 3.6 * len(controllers)), 3.2),
                              squeeze=False, sharey=True)  # fmt: skip
     for ax, c in zip(axes[0], controllers, strict=True):
         for r in records:
@@ -41,7 +41,7 @@ def plot_learning(records: Sequence[dict[str, Any]], check_every: int, path: Pat
         ax.set_xlabel("learning step")
     axes[0][0].set_ylabel(f"collisions per {check_every} steps")
     axes[0][-1].legend(fontsize=7)
-    fig.suptitle("Learning (dot: the greedy check passed, learning stopped)")
+    fig.suptitle("Learning (dot: the greedy check passed, learning stopped)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -70,7 +70,9 @@ def plot_trajectories(
     (:func:`maze_drawing`)."""
     plt = _pyplot()
     names = list(runs)
-    fig, axes = plt.subplots(1, len(names), figsize=(3.6 * len(names), 3.8), squeeze=False)
+    fig, axes = plt.subplots(
+        1, len(names), figsize=(max(4.5, 3.6 * len(names)), 3.8), squeeze=False
+    )
     for ax, c in zip(axes[0], names, strict=True):
         run = runs[c]
         _maze(ax, layouts[c])
@@ -85,7 +87,7 @@ def plot_trajectories(
         ax.set_title(run["title"], fontsize=9)
         ax.set_xticks([])
         ax.set_yticks([])
-    fig.suptitle("Greedy runs of 3000 steps from the start (x: collision, then reset)")
+    fig.suptitle("Greedy runs from the start (x: a collision, then back to the start)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -84,12 +84,17 @@ def figures(results: dict[str, Any]) -> list[Figure]:
     for name, block in ctrl.items():
         n = block["n_seeds"]
         free = block["seeds_collision_free"]
+        passing = block["seeds_passing"]
         measured = {
+            "seeds_passing": passing,
             "seeds_collision_free": free,
             "n_seeds": n,
             "collisions_per_3000": block["collisions_per_3000"],
         }
-        text = f"{free}/{n} nets collision-free; {block['collisions_per_3000']:.1f} collisions"
+        text = (
+            f"{passing}/{n} nets avoid and move, {free}/{n} collision-free; "
+            f"{block['collisions_per_3000']:.1f} collisions"
+        )
         if name == "B":
             measured["band_fraction"] = block["band_fraction"]
             text += f"; band {100 * block['band_fraction']:.0f} %"

@@ -123,15 +123,26 @@ def _mean_of(runs: list[dict[str, Any]], key: str) -> float | None:
 
 
 def _block(name: str, runs: list[dict[str, Any]], manifest: dict[str, Any]) -> dict[str, Any]:
+    from bioavoid.systems.khepera_q.learning import passes
+
     learnt = {n["seed"]: n for n in manifest["networks"] if n["controller"] == name}
+    recipe = manifest["recipe"]
+    band = recipe["min_band_fraction"] if name == "B" else None
     cols = [r["collisions"] for r in runs]
+    steps = [learnt[r["seed"]]["steps_to_learn"] for r in runs]
     return {
         "label": LABELS[name],
         "n_seeds": len(runs),
         "collisions_by_seed": cols,
         "collisions_per_3000": round(float(np.mean(cols)) * 3000 / runs[0]["steps"], 3),
         "seeds_collision_free": sum(c == 0 for c in cols),
-        "steps_to_learn": [learnt[r["seed"]]["steps_to_learn"] for r in runs],
+        # The learning check's criterion on the evaluation run: no collision and
+        # moving (a circling or spinning network avoids everything).
+        "seeds_passing": sum(
+            passes(r, recipe["min_forward_share"], band, recipe["min_distance_m"]) for r in runs
+        ),
+        "seeds_learnt": sum(s is not None for s in steps),
+        "steps_to_learn": steps,
         "forward_share": [r["action_share"]["forward"] for r in runs],
         "cells_visited": [r["cells_visited"] for r in runs],
         "distance_m": [r["distance_m"] for r in runs],
@@ -252,7 +263,7 @@ def _json(value: Any) -> Any:
 
 def format_table(results: dict[str, Any]) -> str:
     """This run's numbers, a controller a row."""
-    rows = [("controller", "collision-free nets", "collisions/3000", "forward", "band",
+    rows = [("controller", "passing", "collision-free", "collisions/3000", "forward", "band",
              "side share", "steps to learn")]  # fmt: skip
     for name, b in results["controllers"].items():
         fwd = np.mean(b["forward_share"])
@@ -260,6 +271,7 @@ def format_table(results: dict[str, Any]) -> str:
         steps = ", ".join("–" if s is None else f"{s // 1000}k" for s in b["steps_to_learn"])
         rows.append((
             f"{name} ({b['label']})",
+            f"{b['seeds_passing']}/{b['n_seeds']}",
             f"{b['seeds_collision_free']}/{b['n_seeds']}",
             f"{b['collisions_per_3000']:.1f}",
             f"{100 * fwd:.0f} %",

@@ -28,6 +28,7 @@ from bioavoid.config import config_to_mapping, option
 from bioavoid.errors import ConfigError
 
 __all__ = [
+    "CHECK_FIELDS",
     "CONTROLLER_NAMES",
     "MANIFEST",
     "TrainConfig",
@@ -41,6 +42,8 @@ __all__ = [
 CONTROLLER_NAMES = ("A", "B", "C", "C64", "D")
 #: The manifest's file name, beside the networks.
 MANIFEST = "khepera_q_manifest.json"
+#: What a row of a network's ``checks`` in the manifest holds.
+CHECK_FIELDS = ("step", "steps", "collisions", "forward_share", "band_fraction", "distance_m")
 
 
 def network_name(controller: str, seed: int) -> str:
@@ -149,7 +152,19 @@ def train_one(job: tuple[TrainConfig, str, int, dict[str, Any]]) -> dict[str, An
         "steps_to_learn": result.steps_to_learn,
         "steps_run": result.steps_run,
         "collisions": result.collisions,
-        "checks": result.checks,
+        # Each check's headline counts, a row of CHECK_FIELDS (the whole evaluations
+        # would make the manifest of 25 networks half a megabyte).
+        "checks": [
+            [
+                c["step"],
+                c["steps"],
+                c["collisions"],
+                c["action_share"]["forward"],
+                c["band_fraction"],
+                c["distance_m"],
+            ]
+            for c in result.checks
+        ],
         "seconds": round(time.perf_counter() - t, 2),
     }
 
@@ -197,10 +212,11 @@ def train(
         "recipe": config_to_mapping(config),
         "command": "bioavoid train khepera-q --config recipes/shipped.toml --out DIR",
         "wall_s": round(time.perf_counter() - started, 1),
+        "check_fields": list(CHECK_FIELDS),
         "networks": records,
     }
     with open(folder / MANIFEST, "w") as fh:
-        json.dump(manifest, fh, indent=1)
+        json.dump(manifest, fh, separators=(",", ":"))
     png = out / "learning_curves.png"
     plot_learning(records, config.check_every, png)
     lines = [
