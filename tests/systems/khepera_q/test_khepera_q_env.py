@@ -241,3 +241,14 @@ def test_bad_actions_and_options_raise():
         env.reset(options={"start_pose": (0.6, 0.0, 0.0)})
     env.step(0)  # still usable
     env.close()
+
+
+def test_the_shipped_mjcf_is_the_built_model():
+    from importlib import resources
+
+    from bioavoid.systems.khepera_q.robot import khepera2_spec
+
+    path = resources.files("bioavoid") / "systems" / "khepera_q" / "assets" / "khepera2.xml"
+    assert path.read_text() == khepera2_spec().to_xml(), (
+        "assets/khepera2.xml is stale: write khepera2_spec().to_xml() to it"
+    )

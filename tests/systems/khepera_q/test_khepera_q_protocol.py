@@ -65,6 +65,8 @@ def test_training_writes_networks_manifest_and_curves(trained):
     nets = manifest["networks"]
     assert [(n["controller"], n["seed"]) for n in nets] == [("A", 0), ("A", 1)]
     for n in nets:
+        card = (out / network_name("A", n["seed"])).with_suffix(".md").read_text()
+        assert card.startswith(f"# `{network_name('A', n['seed'])}`") and "--controllers A" in card
         net = QNetwork.load(out / network_name("A", n["seed"]))
         assert (net.n_inputs, net.n_hidden, net.n_actions) == (8, 16, 5)
         # 300 steps checked every 150: two checks unless the first passed.

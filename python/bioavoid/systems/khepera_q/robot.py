@@ -14,6 +14,10 @@ linear camera in place of the panoramic turret.
   through the Webots table.
 - Camera ``k213``: a pinhole at the turret, 45 mm above the floor, looking ahead;
   :data:`LINE_ROWS` rows of 64 square pixels across 36°, whose mean is the line.
+
+``assets/khepera2.xml`` is this model as MJCF (``khepera2_spec().to_xml()``, kept
+equal to it by the tests), for MuJoCo's viewer and other tools; the envs build the
+model from this module.
 """
 
 from __future__ import annotations

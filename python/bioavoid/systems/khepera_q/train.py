@@ -7,7 +7,8 @@ Q-networks that ``bioavoid run khepera-q`` evaluates.
 (controller, seed) on a process pool and writes, into ``out`` (or ``weights``):
 
 - ``khepera_q_<controller>_s<seed>.npz``: the networks (:class:`bioavoid.QNetwork`
-  files, 229 parameters for 8-16-5, 485 for 8-32-5);
+  files, 229 parameters for 8-16-5, 453 for 8-32-5), each with its model card
+  (``.md``);
 - ``khepera_q_manifest.json``: for each network the steps it took to learn (None:
   the budget ran out first), its checks and the collisions met while learning, and
   the recipe;
@@ -33,6 +34,7 @@ __all__ = [
     "MANIFEST",
     "TrainConfig",
     "learn_config",
+    "model_card",
     "network_name",
     "train",
     "train_one",
@@ -136,6 +138,44 @@ def learn_config(config: TrainConfig, controller: str, seed: int, **env_kwargs: 
     return LearnConfig(controller=controller, seed=seed, env_kwargs=env_kwargs, **m)
 
 
+def model_card(record: dict[str, Any], recipe: dict[str, Any]) -> str:
+    """The model card (Markdown) of one network of the manifest: what it is, how it
+    was learnt and how to regenerate it."""
+    from bioavoid.systems.khepera_q.learning import CONTROLLERS
+
+    c = CONTROLLERS[record["controller"]]
+    learnt = (
+        f"passed its check after {record['steps_to_learn']} learning steps"
+        if record["steps_to_learn"] is not None
+        else f"did not pass a check within the budget of {record['steps_run']} steps; "
+        "this is the network at the end of it"
+    )
+    inputs = {"ir": "the 8 IR readings / 1023", "segments": "the 8 camera segment means / 255",
+              "camera": "the 64 camera pixels / 255",
+              "fused": "the 8 fused outputs / 1023"}[c.observation]  # fmt: skip
+    n_inputs = 64 if c.observation == "camera" else 8
+    return (
+        f"# `{record['file']}` — seed 002's controller {record['controller']}, seed "
+        f"{record['seed']}\n\n"
+        f"**What it is.** A `bioavoid.QNetwork` ({n_inputs} → {c.hidden} tanh → 5 linear: the Q "
+        "values of forward, turn left, turn right, rotate left, rotate right) learnt "
+        f"online by ganapathy2008 (seed 002) §IV on `bioavoid/KheperaQ-v0` with "
+        f"observation `{c.observation}`, reward table `{c.reward}` and the `{c.look}` "
+        f"maze {recipe['maze_seed']}. Its inputs: {inputs}. It {learnt} "
+        f"({record['seconds']:.0f} s on one core). `bioavoid run khepera-q` evaluates "
+        "it greedily.\n\n"
+        "**Recipe.** `python/bioavoid/systems/khepera_q/recipes/shipped.toml`, learning "
+        f"seed {record['seed']}; the manifest `{MANIFEST}` holds its checks and the "
+        "collisions met while learning:\n\n"
+        "```bash\n"
+        "bioavoid train khepera-q --config python/bioavoid/systems/khepera_q/recipes/"
+        "shipped.toml \\\n"
+        f"    --controllers {record['controller']} --seeds {record['seed'] + 1} --out DIR "
+        "--weights DIR\n"
+        "```\n"
+    )
+
+
 def train_one(job: tuple[TrainConfig, str, int, dict[str, Any]]) -> dict[str, Any]:
     """One (config, controller, seed, env kwargs) job: the network's weights and its
     learning record (a process-pool worker's function: the network travels as
@@ -204,6 +244,7 @@ def train(
         path = folder / network_name(rec["controller"], rec["seed"])
         net.save(path)
         rec["file"] = path.name
+        path.with_suffix(".md").write_text(model_card(rec, config_to_mapping(config)))
         records.append(rec)
         bar.update(1)
     bar.close()
