@@ -340,6 +340,8 @@ impl Lgmd {
         p: FrameRef<'_, f32>,
         p_prev: FrameRef<'_, f32>,
     ) -> f64 {
+        #[cfg(test)]
+        crate::simd::LAST_STEP.with(|c| c.set(Some(L::ISA)));
         let (h, w, n, pw) = (self.height, self.width, self.n, self.pw);
         // A given P is the difference of two frames (first_given_frame saw one).
         self.frames_seen = self.frames_seen.max(1) + 1;

@@ -419,6 +419,19 @@ fn forcing_a_variant_selects_its_build() {
         crate::simd::LAST_STEP.with(|c| c.get()),
         Some(cpu_best_isa())
     );
+    // So does the derotated pair, whose halves step on a P computed outside.
+    let mut derotated =
+        crate::DerotatedBinocularLgmd::new(h, w, LgmdParams::cizek2017(), 0.1).unwrap();
+    for frame in &frames[..2] {
+        crate::simd::LAST_STEP.with(|c| c.set(None));
+        derotated
+            .step(FrameRef::new(frame, h, w).unwrap(), None)
+            .unwrap();
+    }
+    assert_eq!(
+        crate::simd::LAST_STEP.with(|c| c.get()),
+        Some(cpu_best_isa())
+    );
 }
 
 #[test]
