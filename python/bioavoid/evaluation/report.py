@@ -3,6 +3,7 @@ results (the system's ``results.json``), and the files it wrote."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -42,6 +43,23 @@ class Report:
     out: Path
     files: dict[str, str] = field(default_factory=dict)
     wall_s: float = 0.0
+
+    @classmethod
+    def from_results(
+        cls,
+        system: str,
+        citation: str,
+        figures: list[Figure],
+        results: dict[str, Any],
+        table: str,
+        out: Path,
+    ) -> Report:
+        """The report of a runner's ``results`` (its ``files`` and
+        ``timing["wall_s"]``; a non-finite wall time counts as 0)."""
+        wall = results["timing"]["wall_s"]
+        return cls(system, citation, figures, results, table, Path(out),
+                   files=dict(results["files"]),
+                   wall_s=float(wall) if math.isfinite(wall) else 0.0)  # fmt: skip
 
     def summary(self) -> dict[str, Any]:
         """The system's entry of ``summary.json``."""

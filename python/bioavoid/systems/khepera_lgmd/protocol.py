@@ -193,14 +193,6 @@ def run(
     from bioavoid.systems.khepera_lgmd import runner
 
     results = runner.run_experiment(config, Path(out), workers=workers, progress=progress)
-    wall = results["timing"]["wall_s"]
-    return Report(
-        system="khepera-lgmd",
-        citation=CITATION,
-        figures=figures(results),
-        results=results,
-        table=runner.format_table(results),
-        out=Path(out),
-        files=dict(results["files"]),
-        wall_s=float(wall) if math.isfinite(wall) else 0.0,
+    return Report.from_results(
+        "khepera-lgmd", CITATION, figures(results), results, runner.format_table(results), Path(out)
     )

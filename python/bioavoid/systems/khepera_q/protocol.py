@@ -13,7 +13,6 @@ from :class:`RunConfig` without loading MuJoCo.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -127,14 +126,6 @@ def run(
     from bioavoid.systems.khepera_q import runner
 
     results = runner.run_experiment(config, Path(out), workers=workers, progress=progress)
-    wall = results["timing"]["wall_s"]
-    return Report(
-        system="khepera-q",
-        citation=CITATION,
-        figures=figures(results),
-        results=results,
-        table=runner.format_table(results),
-        out=Path(out),
-        files=dict(results["files"]),
-        wall_s=float(wall) if math.isfinite(wall) else 0.0,
+    return Report.from_results(
+        "khepera-q", CITATION, figures(results), results, runner.format_table(results), Path(out)
     )
