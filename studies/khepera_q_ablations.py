@@ -11,7 +11,13 @@ Variants (each against its baseline, the shipped recipe):
 - ``A_ds0-4`` / ``A_ds1-5``: five of the six forward sensors define a collision
   (Pitfall 3);
 - ``A_fixed_gamma``: the discount fixed at its final value from the first step
-  instead of rising from 0.1 (§V.E: "should always start from a lower value").
+  instead of rising from 0.1 (§V.E: "should always start from a lower value");
+- ``D_both`` / ``D_both_inverted``: D learnt in the ``"patches_both"`` look (a patch
+  on both faces of every interior wall, so that one faces the start's pocket), with
+  the bonus as printed and inverted: whether D keeps farther from black patches than
+  from plain walls;
+- ``A_shipped_both``: the shipped A networks (no learning) run in that look, the
+  reference for D's distances (the IR cannot see a patch).
 
 Run ``python studies/khepera_q_ablations.py --help``. It writes ``ablations.csv``
 (one row a variant and seed) and prints a table. Every variant learns like a shipped
@@ -30,9 +36,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from bioavoid.systems.khepera_q.learning import evaluate, learn
-from bioavoid.systems.khepera_q.train import learn_config
-from bioavoid.systems.khepera_q.weights import shipped_recipe
+from bioavoid import QNetwork
+from bioavoid.systems.khepera_q.learning import evaluate, learn, passes
+from bioavoid.systems.khepera_q.train import learn_config, network_name
+from bioavoid.systems.khepera_q.weights import shipped_folder, shipped_recipe
 from tqdm import tqdm
 
 #: variant -> (controller, env overrides, learn-config overrides)
@@ -46,7 +53,12 @@ VARIANTS: dict[str, tuple[str, dict[str, Any], dict[str, Any]]] = {
     "A_ds0-4": ("A", {"collision_sensors": (0, 1, 2, 3, 4)}, {}),
     "A_ds1-5": ("A", {"collision_sensors": (1, 2, 3, 4, 5)}, {}),
     "A_fixed_gamma": ("A", {}, {"gamma0": "gamma_max"}),
+    "D_both": ("D", {"look": "patches_both"}, {}),
+    "D_both_inverted": ("D", {"look": "patches_both", "d_bonus": "inverted"}, {}),
+    "A_shipped_both": ("A", {"look": "patches_both"}, {}),
 }
+#: variants that run the shipped networks instead of learning
+SHIPPED = {"A_shipped_both"}
 
 
 def run_one(job: tuple[str, int, int | None]) -> dict[str, Any]:
@@ -57,14 +69,23 @@ def run_one(job: tuple[str, int, int | None]) -> dict[str, Any]:
     if steps is not None:
         changes["steps"] = steps
     cfg = dataclasses.replace(cfg, **changes)
-    result = learn(cfg)
-    ev = evaluate(result.network, controller, maze_seed=cfg.maze_seed, seed=1000 + seed,
+    if variant in SHIPPED:
+        network = QNetwork.load(shipped_folder() / network_name(controller, seed))
+        steps_to_learn = learning_collisions = None
+    else:
+        result = learn(cfg)
+        network = result.network
+        steps_to_learn = result.steps_to_learn
+        learning_collisions = int(np.sum(result.collisions))
+    ev = evaluate(network, controller, maze_seed=cfg.maze_seed, seed=1000 + seed,
                   env_kwargs=env_kwargs)  # fmt: skip
+    band = cfg.min_band_fraction if controller == "B" else None
     return {
         "variant": variant,
         "seed": seed,
-        "steps_to_learn": result.steps_to_learn,
-        "learning_collisions": int(np.sum(result.collisions)),
+        "steps_to_learn": steps_to_learn,
+        "learning_collisions": learning_collisions,
+        "passing": passes(ev, cfg.min_forward_share, band, cfg.min_distance_m),
         "collisions": ev["collisions"],
         "forward_share": ev["action_share"]["forward"],
         "band_fraction": ev["band_fraction"],
@@ -73,6 +94,12 @@ def run_one(job: tuple[str, int, int | None]) -> dict[str, Any]:
         "near_patch_m": ev["near_patch_m"],
         "near_plain_m": ev["near_plain_m"],
     }
+
+
+def _mean_m(rows: list[dict[str, Any]], key: str) -> str:
+    """The mean of a distance (m) over the rows that have one, as cm; "-" if none."""
+    values = [r[key] for r in rows if r[key] is not None]
+    return f"{100 * np.mean(values):.1f} cm" if values else "-"
 
 
 def main() -> None:
@@ -95,16 +122,19 @@ def main() -> None:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    print(f"{'variant':<15}{'learnt':>8}{'collision-free':>16}{'collisions':>12}"
-          f"{'forward':>9}{'band':>7}")  # fmt: skip
+    print(f"{'variant':<17}{'learnt':>8}{'passing':>9}{'collision-free':>16}{'collisions':>12}"
+          f"{'forward':>9}{'band':>7}{'near patch':>12}{'near plain':>12}")  # fmt: skip
     for v in args.variants:
         rs = [r for r in rows if r["variant"] == v]
         learnt = sum(r["steps_to_learn"] is not None for r in rs)
+        learnt_s = "shipped" if v in SHIPPED else f"{learnt}/{len(rs)}"
+        good = sum(r["passing"] for r in rs)
         free = sum(r["collisions"] == 0 for r in rs)
-        print(f"{v:<15}{learnt:>5}/{len(rs):<2}{free:>13}/{len(rs):<2}"
+        print(f"{v:<17}{learnt_s:>8}{good:>6}/{len(rs):<2}{free:>13}/{len(rs):<2}"
               f"{np.mean([r['collisions'] for r in rs]):>12.1f}"
               f"{np.mean([r['forward_share'] for r in rs]):>9.2f}"
-              f"{np.mean([r['band_fraction'] for r in rs]):>7.2f}")  # fmt: skip
+              f"{np.mean([r['band_fraction'] for r in rs]):>7.2f}"
+              f"{_mean_m(rs, 'near_patch_m'):>12}{_mean_m(rs, 'near_plain_m'):>12}")  # fmt: skip
     print(f"wrote {args.out / 'ablations.csv'}")
 
 

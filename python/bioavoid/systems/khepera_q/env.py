@@ -203,8 +203,9 @@ class KheperaQEnv(ArenaEnv[npt.NDArray[np.float32], np.int64]):
 
     ## Arguments
     - ``render_mode``: ``None`` or ``"rgb_array"`` (the overview camera, 480×640).
-    - ``maze_seed`` (0), ``look`` (``"plain"``, ``"striped"``, ``"patches"``; default
-      by observation: plain for IR, striped for the camera, patches for the fusion).
+    - ``maze_seed`` (0), ``look`` (``"plain"``, ``"striped"``, ``"patches"``,
+      ``"patches_both"``; default by observation: plain for IR, striped for the
+      camera, patches for the fusion).
     - ``observation`` (``"ir"``), ``reward`` (``"A"``), ``d_bonus`` (``"literal"`` or
       ``"inverted"``), ``collision_sensors`` (default ds0–ds5), ``band_sensors`` (B's
       band; default the collision sensors), ``ir_noise`` (0.01).

@@ -150,7 +150,7 @@ def evaluate(
 
     Near walls (the robot's centre within :data:`NEAR_M` of a wall or pillar), the
     mean distance at steps where the nearest wall point is on a black patch and at
-    steps where it is not (``look="patches"`` only; None where there were none).
+    steps where it is not (the ``"patches"`` looks only; None where there were none).
     ``look`` paints the maze otherwise than the controller's own look (the IR
     controllers cannot see it). With ``record``, also the path (x, y a step), its
     pieces between resets and the collisions' positions.
@@ -213,7 +213,7 @@ def evaluate(
             piece_start = len(path) - 1
     pieces.append((piece_start, len(path)))
     distance += info["distance"]
-    patches = env.look == "patches"
+    patches = env.look.startswith("patches")
     env.close()
     run = max(run, 1)
     out: dict[str, Any] = {

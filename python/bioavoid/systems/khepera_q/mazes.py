@@ -18,7 +18,10 @@ Looks (``look``), one per controller family:
   as the robot moves toward or away from the walls" (§IV.C);
 - ``"patches"`` (controller D): light walls with black patches "placed on strategic
   locations on the walls" (§V.D): one on a face of each interior wall and on the
-  outer walls, :data:`PATCH_M` wide.
+  outer walls, :data:`PATCH_M` wide;
+- ``"patches_both"``: the same with a patch on both faces of each interior wall, so
+  that one faces the start's pocket (the patch-distance measurement of the
+  ablations).
 
 Every random choice comes from the seed: the same (seed, look) gives the same maze,
 and the layout depends on the seed only, so a maze's three looks share one layout.
@@ -64,7 +67,7 @@ START = (-0.38, -0.38, 0.0)
 #: Radius (m) about the start that no interior wall or pillar enters.
 START_CLEAR_M = 0.16
 #: The looks :func:`build_maze` paints.
-LOOKS = ("plain", "striped", "patches")
+LOOKS = ("plain", "striped", "patches", "patches_both")
 
 _LIGHT = (0.78, 0.78, 0.76)
 
@@ -233,8 +236,8 @@ def build_maze(seed: int = 0, look: str = "plain", *, robot: mujoco.MjSpec) -> M
         for name, yaw in zip(names, (0.0, math.pi / 2), strict=True):
             add_box(body, name, (x, y, hz), (h, h + 0.0005, hz), wall_mat, yaw=yaw)
         maze.obstacles.append(Obstacle("pillar", x, y, h * math.sqrt(2), names))
-    if look == "patches":
-        maze.dark = _patches(spec, maze)
+    if look.startswith("patches"):
+        maze.dark = _patches(spec, maze, both_faces=look == "patches_both")
     floor = body.add_geom()
     floor.name = "floor"
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
@@ -261,10 +264,11 @@ def build_maze(seed: int = 0, look: str = "plain", *, robot: mujoco.MjSpec) -> M
     return maze
 
 
-def _patches(spec: mujoco.MjSpec, maze: Maze) -> tuple[str, ...]:
+def _patches(spec: mujoco.MjSpec, maze: Maze, *, both_faces: bool) -> tuple[str, ...]:
     """Black patches, thin boxes on wall faces that take no part in contacts: one on
-    the face of each interior wall that looks towards the arena's middle, and one
-    in the middle of each outer wall's inner face."""
+    the face of each interior wall that looks towards the arena's middle (with
+    ``both_faces``, on its other face too), and one in the middle of each outer
+    wall's inner face."""
     mat = _flat_material(spec, "patch_mat", (0.04, 0.04, 0.04))
     body = spec.worldbody
     inner = ARENA_M / 2
@@ -280,12 +284,14 @@ def _patches(spec: mujoco.MjSpec, maze: Maze) -> tuple[str, ...]:
     ]
     for seg in maze.segments:
         along = min(PATCH_M / 2, seg.half)
-        if seg.along_x:  # faces ±y: the one towards y = 0
+        if seg.along_x:  # faces ±y: the one towards y = 0 first
             side = -1.0 if seg.y > 0 else 1.0
-            spots.append(((seg.x, seg.y + side * (t + depth), hz), (along, depth, hz)))
+            for face in (side, -side) if both_faces else (side,):
+                spots.append(((seg.x, seg.y + face * (t + depth), hz), (along, depth, hz)))
         else:
             side = -1.0 if seg.x > 0 else 1.0
-            spots.append(((seg.x + side * (t + depth), seg.y, hz), (depth, along, hz)))
+            for face in (side, -side) if both_faces else (side,):
+                spots.append(((seg.x + face * (t + depth), seg.y, hz), (depth, along, hz)))
     for k, (pos, size) in enumerate(spots):
         name = f"patch{k}"
         add_box(body, name, pos, size, mat, collide=False)
