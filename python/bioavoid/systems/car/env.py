@@ -119,6 +119,19 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             raise ValueError(
                 f"render_mode: the kinematic engine renders nothing, got {render_mode!r}"
             )
+        self.render_mode = None
+        self._setup_task(scenario, preset, state, time_limit, paper_speed)
+
+    def _setup_task(
+        self,
+        scenario: Scenario | str,
+        preset: str,
+        state: str | None,
+        time_limit: int,
+        paper_speed: float,
+    ) -> None:
+        """Check the task's arguments and build the kinematics (:class:`CarSim`): the
+        car and the obstacles' motion of both engines."""
         if preset not in ("authors", "paper"):
             raise ValueError(f"preset: expected 'authors' or 'paper', got {preset!r}")
         state = ("authors" if preset == "authors" else "clean") if state is None else state
@@ -130,7 +143,6 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             raise ValueError(f"paper_speed: must be > 0, got {paper_speed}")
         self.scenario = authors_scenario(scenario) if isinstance(scenario, str) else scenario
         self.preset, self.state_mode, self.time_limit = preset, state, time_limit
-        self.render_mode = None
         s = self.scenario
         a = s.area
         obstacles = np.array(
@@ -154,6 +166,13 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.observation_space = spaces.Box(-np.inf, np.inf, (23,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self._steps = -1
+        self._ranges = self.sim.ranges.copy()
+
+    def _scan(self) -> npt.NDArray[np.float64]:
+        """The LIDAR ranges (m) for the kinematics' current state: the exact ray cast
+        of :class:`CarSim` (the MuJoCo engine reads its rangefinders instead)."""
+        ranges: npt.NDArray[np.float64] = self.sim.ranges.copy()
+        return ranges
 
     def _goal_terms(self, pose: npt.NDArray[np.float64]) -> tuple[float, float]:
         x, y, theta = float(pose[0]), float(pose[1]), float(pose[2])
@@ -169,7 +188,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         distance, angle = self._goal_terms(pose)
         st = self.sim.state
         return np.concatenate(
-            [self.sim.ranges / _RANGE, [distance, angle, st[0], st[1], st[2]]]
+            [self._ranges / _RANGE, [distance, angle, st[0], st[1], st[2]]]
         ).astype(np.float32)
 
     def reset(
@@ -184,6 +203,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self._old = self.sim.state.copy()
         self.sim.update_car(0.0, 0.0)
         self._steps = 0
+        self._ranges = self._scan()
         return self._observe(), self._info(None, 0.0)
 
     def step(
@@ -195,14 +215,14 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         if a.shape != (1,) or not np.isfinite(a[0]) or abs(a[0]) > 1.0:
             raise ValueError(f"action: expected one steering fraction in [-1, 1], got {action!r}")
         old_pose = self.sim.state.copy()
-        old_ranges = self.sim.ranges.copy()
+        old_ranges = self._ranges
         alpha_old = self._goal_terms(old_pose if self.state_mode == "clean" else self._old)[1]
         rate = self.sim.step(float(a[0]))
         self._old = old_pose
         self._steps += 1
         st = self.sim.state
         goal_distance = math.hypot(self.goal[0] - st[0], self.goal[1] - st[1])
-        ranges = self.sim.ranges
+        ranges = self._ranges = self._scan()
         outcome = None
         if goal_distance <= CarSim.GOAL_RADIUS:
             reward, outcome = GOAL_REWARD, "goal"
@@ -228,7 +248,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             "pose": st[:3].copy(),
             "speed": float(st[4]),
             "steer_rate": rate,
-            "min_range": float(self.sim.ranges.min()),
+            "min_range": float(self._ranges.min()),
             "goal_distance": math.hypot(self.goal[0] - st[0], self.goal[1] - st[1]),
             "step": self._steps,
         }
