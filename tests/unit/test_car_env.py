@@ -95,6 +95,7 @@ def test_clean_angles_are_wrapped_and_authors_angles_are_not():
         ({"scenario": "nowhere"}, "name"),
         ({"render_mode": "rgb_array"}, "render_mode"),
         ({"paper_speed": -1.0}, "paper_speed"),
+        ({"reward": "progress"}, "reward"),
     ],
 )
 def test_bad_arguments_raise(kwargs, match):
@@ -110,3 +111,38 @@ def test_bad_actions_raise_and_the_paper_preset_moves_at_constant_speed():
             env.step(bad)
     speeds = [env.step(np.array([0.3], np.float32))[4]["speed"] for _ in range(20)]
     assert speeds == [5.0] * 20
+
+
+def test_the_distance_reward_pays_the_approach_and_the_heading_reward_does_not():
+    # Heading east at 5 m/s from (10, 20) towards the goal (80, 30): 0.5 m a step.
+    env = CarEnv(scenario="static_obstacle", preset="paper", reward="distance")
+    ref = CarEnv(scenario="static_obstacle", preset="paper")
+    env.reset()
+    ref.reset()
+    before = env.sim.state.copy()
+    _, reward, *_ = env.step(np.array([0.0], np.float32))
+    _, ref_reward, *_ = ref.step(np.array([0.0], np.float32))
+    after = env.sim.state
+    approach = math.hypot(80 - before[0], 30 - before[1]) - math.hypot(80 - after[0], 30 - after[1])
+    obstacle = ref_reward - CarSim.heading_term(ref._goal_terms(before)[1], 0.0)
+    assert reward == pytest.approx(0.2 * approach + obstacle, abs=1e-12)
+    assert approach > 0.45 and abs(ref_reward) < 0.01
+
+
+def test_the_steering_state_replaces_the_pose_with_phi_and_the_goal_angles_sine_and_cosine():
+    env = CarEnv(scenario="static_obstacle", preset="paper", state="steering")
+    env.reset()
+    for _ in range(4):
+        obs, *_ = env.step(np.array([1.0], np.float32))  # 5° of steering a step
+    x, y, theta, phi, _ = env.sim.state
+    assert phi == pytest.approx(math.radians(20.0))
+    assert obs[20] == pytest.approx(20.0 / 45.0, rel=1e-6)
+    angle = math.radians(obs[19])
+    assert -math.pi < angle <= math.pi
+    assert (obs[21], obs[22]) == pytest.approx((math.sin(angle), math.cos(angle)), abs=1e-6)
+    clean = CarEnv(scenario="static_obstacle", preset="paper", state="clean")
+    clean.reset()
+    for _ in range(4):
+        cobs, *_ = clean.step(np.array([1.0], np.float32))
+    np.testing.assert_array_equal(cobs[:20], obs[:20])
+    assert (cobs[20], cobs[21]) == pytest.approx((x, y))

@@ -25,6 +25,9 @@ __all__ = [
     "AUTHORS_SCENARIOS",
     "GOAL_REWARD",
     "COLLISION_REWARD",
+    "DISTANCE_SCALE",
+    "REWARDS",
+    "STATES",
     "TIMEOUT_REWARD",
     "CarEnv",
     "authors_scenario",
@@ -34,6 +37,10 @@ __all__ = [
 GOAL_REWARD = 10.0
 COLLISION_REWARD = -10.0
 TIMEOUT_REWARD = -10.0
+#: Reward per metre of approach to the goal of ``reward="distance"`` (the report's
+#: "scaled value of change in distance from goal", spec 003 §4 term 3; the scale is
+#: unstated): a 50 m approach earns +10, as much as the goal itself.
+DISTANCE_SCALE = 0.2
 #: Scale of the LIDAR entries of the state (ranges / 15 m, spec 003 §2).
 _RANGE = 15.0
 
@@ -46,6 +53,11 @@ def authors_scenario(name: str) -> Scenario:
         raise ValueError(f"name: expected one of {files}, got {name!r}")
     return load_scenario(path / f"{name}.yaml")
 
+
+#: The state vectors ``state`` chooses between (Observation Space).
+STATES = ("authors", "clean", "steering")
+#: The shaping terms ``reward`` chooses between (spec 003 §4, pitfall P5).
+REWARDS = ("heading", "distance")
 
 AUTHORS_SCENARIOS = (
     "ex_static_no_obs_success",
@@ -72,15 +84,23 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     goal terms are the authors' code's: from the pose before the last step (one step
     stale) and the angle in (−360°, 180°] (unwrapped below −180°), which their trained
     policies expect; ``state="clean"`` takes them from the current pose and wraps the
-    angle into (−180°, 180°].
+    angle into (−180°, 180°]. ``state="steering"`` is ``"clean"`` with the last three
+    entries, the absolute pose (which ties a policy to places in one arena), replaced
+    by what a car knows of itself and its goal: the steering angle φ / φ_max and the
+    sine and cosine of the goal's angle (continuous where the angle jumps at ±180°);
+    the steering command is a rate, and without φ a policy cannot tell a straight
+    course from a turn within its window.
 
     ## Rewards
     Spec 003 §4 (the authors' code): +10 when the goal is within 2 m, −10 when a LIDAR
     range is ≤ 2 m (a "collision"), −10 instead of the step's reward at the last step
-    of ``time_limit`` without the goal, and otherwise the heading term (+0.01·|φ̇| when
-    turning towards the goal, −0.03·|φ̇| away) plus the obstacle term (0.1 · the
-    Gaussian-weighted change of the front ranges), :meth:`bioavoid.CarSim.heading_term`
-    and :meth:`~bioavoid.CarSim.obstacle_term`.
+    of ``time_limit`` without the goal, and otherwise a goal term plus the obstacle
+    term (0.1 · the Gaussian-weighted change of the front ranges,
+    :meth:`~bioavoid.CarSim.obstacle_term`). The goal term: with
+    ``reward="heading"`` the code's (+0.01·|φ̇| when turning towards the goal,
+    −0.03·|φ̇| away, :meth:`bioavoid.CarSim.heading_term`); with ``"distance"`` the
+    report's, :data:`DISTANCE_SCALE` times the step's decrease of the goal distance
+    (m, from the current poses: no lag).
 
     ## Episode End
     Terminated at the goal or a collision; truncated after ``time_limit`` steps (the
@@ -98,8 +118,9 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     - ``preset``: ``"authors"`` (their code: speed rising 7 m/s² to 20 m/s, steering
       rate applied with dt twice) or ``"paper"`` (the report: constant speed, 50°/s;
       a car that starts at rest is given the report's speed, ``paper_speed``).
-    - ``state``: ``"authors"`` or ``"clean"`` (Observation Space); default ``"authors"``
-      with the ``authors`` preset, ``"clean"`` with ``paper``.
+    - ``state``: ``"authors"``, ``"clean"`` or ``"steering"`` (Observation Space);
+      default ``"authors"`` with the ``authors`` preset, ``"clean"`` with ``paper``.
+    - ``reward``: ``"heading"`` (the code's, default) or ``"distance"`` (Rewards).
     - ``time_limit``: 250.
     """
 
@@ -114,13 +135,14 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         state: str | None = None,
         time_limit: int = 250,
         paper_speed: float = 5.0,
+        reward: str = "heading",
     ) -> None:
         if render_mode is not None:
             raise ValueError(
                 f"render_mode: the kinematic engine renders nothing, got {render_mode!r}"
             )
         self.render_mode = None
-        self._setup_task(scenario, preset, state, time_limit, paper_speed)
+        self._setup_task(scenario, preset, state, time_limit, paper_speed, reward)
 
     def _setup_task(
         self,
@@ -129,14 +151,18 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         state: str | None,
         time_limit: int,
         paper_speed: float,
+        reward: str = "heading",
     ) -> None:
         """Check the task's arguments and build the kinematics (:class:`CarSim`): the
         car and the obstacles' motion of both engines."""
+        if reward not in REWARDS:
+            raise ValueError(f"reward: expected one of {REWARDS}, got {reward!r}")
+        self.reward_mode = reward
         if preset not in ("authors", "paper"):
             raise ValueError(f"preset: expected 'authors' or 'paper', got {preset!r}")
         state = ("authors" if preset == "authors" else "clean") if state is None else state
-        if state not in ("authors", "clean"):
-            raise ValueError(f"state: expected 'authors' or 'clean', got {state!r}")
+        if state not in STATES:
+            raise ValueError(f"state: expected one of {STATES}, got {state!r}")
         if isinstance(time_limit, bool) or not isinstance(time_limit, int) or time_limit < 1:
             raise ValueError(f"time_limit: expected an integer >= 1, got {time_limit!r}")
         if not (math.isfinite(paper_speed) and paper_speed > 0):
@@ -163,6 +189,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             walls=False,  # the scenario lists its walls among the obstacles
         )
         self.goal = s.goal
+        self._max_steer = float(self.sim.params["max_steer"])
         self.observation_space = spaces.Box(-np.inf, np.inf, (23,), np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
         self._steps = -1
@@ -178,7 +205,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         x, y, theta = float(pose[0]), float(pose[1]), float(pose[2])
         distance = math.hypot(self.goal[0] - x, self.goal[1] - y)
         angle = CarSim.goal_bearing(x, y, theta, self.goal)
-        if self.state_mode == "clean":
+        if self.state_mode != "authors":
             angle = (angle + 180.0) % 360.0 - 180.0
             angle = 180.0 if angle == -180.0 else angle
         return distance, angle
@@ -187,9 +214,12 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         pose = self._old if self.state_mode == "authors" else self.sim.state
         distance, angle = self._goal_terms(pose)
         st = self.sim.state
-        return np.concatenate(
-            [self._ranges / _RANGE, [distance, angle, st[0], st[1], st[2]]]
-        ).astype(np.float32)
+        if self.state_mode == "steering":
+            a = math.radians(angle)
+            tail = [st[3] / self._max_steer, math.sin(a), math.cos(a)]
+        else:
+            tail = [st[0], st[1], st[2]]
+        return np.concatenate([self._ranges / _RANGE, [distance, angle], tail]).astype(np.float32)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -216,7 +246,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             raise ValueError(f"action: expected one steering fraction in [-1, 1], got {action!r}")
         old_pose = self.sim.state.copy()
         old_ranges = self._ranges
-        alpha_old = self._goal_terms(old_pose if self.state_mode == "clean" else self._old)[1]
+        alpha_old = self._goal_terms(self._old if self.state_mode == "authors" else old_pose)[1]
         rate = self.sim.step(float(a[0]))
         self._old = old_pose
         self._steps += 1
@@ -229,7 +259,12 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         elif ranges.min() <= CarSim.COLLISION_RANGE:
             reward, outcome = COLLISION_REWARD, "collision"
         else:
-            reward = CarSim.heading_term(alpha_old, rate) + CarSim.obstacle_term(old_ranges, ranges)
+            if self.reward_mode == "heading":
+                goal_term = CarSim.heading_term(alpha_old, rate)
+            else:
+                old_distance = math.hypot(self.goal[0] - old_pose[0], self.goal[1] - old_pose[1])
+                goal_term = DISTANCE_SCALE * (old_distance - goal_distance)
+            reward = goal_term + CarSim.obstacle_term(old_ranges, ranges)
         truncated = outcome is None and self._steps >= self.time_limit
         if truncated:
             reward, outcome = TIMEOUT_REWARD, "timeout"

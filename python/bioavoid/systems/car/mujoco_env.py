@@ -72,7 +72,7 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
     ## Arguments
     ``render_mode`` (None or ``"rgb_array"``: the overview camera above the arena),
     and :class:`CarEnv`'s ``scenario``, ``preset``, ``state``, ``time_limit``,
-    ``paper_speed``.
+    ``paper_speed``, ``reward``.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -86,11 +86,12 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
         state: str | None = None,
         time_limit: int = 250,
         paper_speed: float = 5.0,
+        reward: str = "heading",
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
-        self._setup_task(scenario, preset, state, time_limit, paper_speed)
+        self._setup_task(scenario, preset, state, time_limit, paper_speed, reward)
         model = build_car_world(self.scenario).compile()
         self._attach_model(
             model,

@@ -17,6 +17,15 @@ Updates (``update``):
 ``baseline`` subtracts the episode's mean return from G_t and ``normalize`` divides
 by its spread: standard variance reductions the authors' code does not have.
 
+``"batch"`` (bioavoid's own preset, :func:`train_batched`): ``batch`` episodes run
+side by side, each in its own seeded random scenario of ``conditions``
+(:func:`~bioavoid.systems.car.scenario.random_scenario`), the policy evaluated on
+all their windows at once; the returns normalised over the batch's steps (mean 0,
+spread 1: a baseline and a scale); one Adam step a batch on the mean of the steps'
+gradients. The state entries are multiplied by ``input_scale`` before the network
+(folded into the input weights of the policy it returns, which therefore reads the
+raw state vector).
+
 Deviation from the authors' code, whatever the settings: their loss applies
 PyTorch's ``CrossEntropyLoss`` (a log-softmax) to the softmax *probabilities*, a
 double softmax whose gradient is compressed and fades as p saturates (spec 003 §5);
@@ -25,6 +34,7 @@ here the loss is the proper −log π.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -37,8 +47,22 @@ from bioavoid._lstm import Lstm
 from bioavoid.learning.bptt import adam_step
 from bioavoid.systems.car.env import CarEnv
 from bioavoid.systems.car.policy import STATE_SIZE, WINDOW
+from bioavoid.systems.car.scenario import CONDITIONS, random_scenario
 
-__all__ = ["ReinforceConfig", "discounted_returns", "rollout", "train_reinforce"]
+__all__ = [
+    "UPDATES",
+    "ReinforceConfig",
+    "discounted_returns",
+    "fold_input_scale",
+    "rollout",
+    "train_batched",
+    "train_reinforce",
+]
+
+#: The update schemes of :class:`ReinforceConfig` (module docstring).
+UPDATES = ("per-step", "per-episode", "batch")
+#: The exploration schemes of :class:`ReinforceConfig`.
+EXPLORATIONS = ("class", "gaussian")
 
 
 @dataclass(frozen=True)
@@ -56,15 +80,51 @@ class ReinforceConfig:
     normalize: bool = False
     hidden: int = 36
     seed: int = 0
+    #: The env's state mode and shaping term (None: the preset's state mode).
+    state: str | None = None
+    reward: str = "heading"
+    #: Random scenarios of these conditions, one drawn per episode (``"batch"`` only;
+    #: empty: ``scenario`` every episode).
+    conditions: tuple[str, ...] = ()
+    #: Episodes per update (``"batch"``).
+    batch: int = 1
+    #: Per-entry factors of the state vector (``"batch"``); empty: all ones.
+    input_scale: tuple[float, ...] = ()
+    #: How a training step explores (``"batch"``): ``"class"`` (the authors': a class
+    #: drawn from (P(L), P(R)), steering ±|P(L) − P(R)|) or ``"gaussian"`` (the
+    #: steering P(L) − P(R) plus N(0, ``sigma``²) noise, clipped to [−1, 1]).
+    exploration: str = "class"
+    sigma: float = 0.3
 
     def __post_init__(self) -> None:
-        if self.update not in ("per-step", "per-episode"):
-            raise ValueError(f"update: expected 'per-step' or 'per-episode', got {self.update!r}")
+        if self.update not in UPDATES:
+            raise ValueError(f"update: expected one of {UPDATES}, got {self.update!r}")
+        for c in self.conditions:
+            if c not in CONDITIONS:
+                raise ValueError(f"conditions: expected names from {CONDITIONS}, got {c!r}")
+        if self.input_scale and (
+            len(self.input_scale) != STATE_SIZE
+            or not all(math.isfinite(x) for x in self.input_scale)
+        ):
+            raise ValueError(
+                f"input_scale: expected {STATE_SIZE} finite factors, got {self.input_scale!r}"
+            )
+        if self.exploration not in EXPLORATIONS:
+            raise ValueError(
+                f"exploration: expected one of {EXPLORATIONS}, got {self.exploration!r}"
+            )
+        if not (math.isfinite(self.sigma) and self.sigma > 0):
+            raise ValueError(f"sigma: must be > 0, got {self.sigma}")
+        if self.update != "batch" and (self.conditions or self.input_scale or self.batch != 1):
+            raise ValueError(
+                "conditions, input_scale and batch: only with update='batch', "
+                f"got update={self.update!r}"
+            )
         if not 0.0 <= self.gamma <= 1.0:
             raise ValueError(f"gamma: must be in [0, 1], got {self.gamma}")
         if not self.lr > 0:
             raise ValueError(f"lr: must be > 0, got {self.lr}")
-        for name in ("episodes", "time_limit", "hidden"):
+        for name in ("episodes", "time_limit", "hidden", "batch"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name}: must be >= 1, got {getattr(self, name)}")
 
@@ -149,3 +209,131 @@ def train_reinforce(
         if progress is not None:
             progress(episode, record)
     return lstm, history
+
+
+def fold_input_scale(lstm: Lstm, scale: npt.ArrayLike) -> Lstm:
+    """A copy of ``lstm`` that reads the raw state: the input weights' columns times
+    ``scale`` (an LSTM's input enters only through W_ih·x)."""
+    state = lstm.state_dict()
+    state["weight_ih_l0"] = np.asarray(state["weight_ih_l0"]) * np.asarray(scale)[None, :]
+    return Lstm.from_state_dict(state, lstm.head_activation)
+
+
+def _envs(config: ReinforceConfig, first: int) -> list[CarEnv]:
+    """The batch's envs: episode ``first + k``'s seeded random scenario, its condition
+    cycling through ``conditions`` (``scenario`` every time when there are none)."""
+    out = []
+    for k in range(config.batch):
+        e = first + k
+        if config.conditions:
+            condition = config.conditions[e % len(config.conditions)]
+            scenario: Any = random_scenario(condition, config.seed * 1_000_003 + e)
+        else:
+            scenario = config.scenario
+        out.append(CarEnv(scenario=scenario, preset=config.preset, state=config.state,
+                          time_limit=config.time_limit, reward=config.reward))  # fmt: skip
+    return out
+
+
+_Rollouts = tuple[
+    list[list[npt.NDArray[np.float64]]], list[list[int]], list[list[float]], list[dict[str, Any]]
+]
+
+
+def batched_rollout(
+    envs: list[CarEnv],
+    lstm: Lstm,
+    rng: np.random.Generator | None,
+    scale: npt.NDArray[np.float64],
+    sigma: float | None = None,
+) -> _Rollouts:
+    """One episode in each env side by side, the policy evaluated on every running
+    env's window at once; per env the (scaled) windows, the actions, rewards and last
+    info, as :func:`rollout`. The action of a step is its class (0 = L, 1 = R) or,
+    with ``sigma`` (Gaussian exploration), the policy-gradient target row's weight
+    for P(L) − P(R): (a − μ)/σ²·2·P(L)·P(R), a the noisy steering, μ = P(L) − P(R)."""
+    n = len(envs)
+    states: list[deque[npt.NDArray[np.float64]]] = [deque(maxlen=WINDOW) for _ in range(n)]
+    windows: list[list[npt.NDArray[np.float64]]] = [[] for _ in range(n)]
+    actions: list[list[int]] = [[] for _ in range(n)]
+    rewards: list[list[float]] = [[] for _ in range(n)]
+    infos: list[dict[str, Any]] = [{} for _ in range(n)]
+    obs = [env.reset()[0] for env in envs]
+    running = list(range(n))
+    while running:
+        for k in running:
+            states[k].append(np.asarray(obs[k], dtype=np.float64) * scale)
+        batch = np.array([np.array(states[k]) for k in running])  # all one length
+        p = lstm.forward_batch(batch)[:, -1]
+        still = []
+        for j, k in enumerate(running):
+            gap = float(p[j, 0] - p[j, 1])
+            if rng is None:
+                c, steer = (0 if gap >= 0 else 1), gap
+            elif sigma is not None:
+                noisy = gap + sigma * float(rng.standard_normal())
+                steer = min(1.0, max(-1.0, noisy))
+                c = (noisy - gap) / sigma**2 * 2.0 * float(p[j, 0] * p[j, 1])  # type: ignore[assignment]
+            else:
+                c = 0 if rng.random() < p[j, 0] else 1
+                steer = abs(gap) if c == 0 else -abs(gap)
+            obs[k], r, terminated, truncated, info = envs[k].step(np.array([steer], np.float32))
+            windows[k].append(batch[j])
+            actions[k].append(c)
+            rewards[k].append(float(r))
+            if terminated or truncated:
+                infos[k] = info
+            else:
+                still.append(k)
+        running = still
+    return windows, actions, rewards, infos
+
+
+def train_batched(
+    config: ReinforceConfig, *, progress: Callable[[int, dict[str, Any]], None] | None = None
+) -> tuple[Lstm, list[dict[str, Any]]]:
+    """REINFORCE with ``update="batch"`` (module docstring) from ``config.seed``;
+    returns the policy (reading the raw state) and one record per episode (return,
+    steps, outcome, condition)."""
+    if config.update != "batch":
+        raise ValueError(f"update: train_batched needs 'batch', got {config.update!r}")
+    rng = np.random.default_rng(config.seed)
+    scale = np.asarray(config.input_scale or np.ones(STATE_SIZE), dtype=np.float64)
+    lstm = Lstm(STATE_SIZE, config.hidden, 2, head_activation="softmax", seed=config.seed)
+    theta = lstm.parameters()
+    m, v = np.zeros_like(theta), np.zeros_like(theta)
+    history: list[dict[str, Any]] = []
+    k = 0
+    for first in range(0, config.episodes, config.batch):
+        envs = _envs(config, first)
+        sigma = config.sigma if config.exploration == "gaussian" else None
+        windows, actions, rewards, infos = batched_rollout(envs, lstm, rng, scale, sigma)
+        returns = [discounted_returns(r, config.gamma) for r in rewards]
+        flat = np.concatenate(returns)
+        spread = flat.std()
+        inputs, targets = [], []
+        for ws, cs, gs in zip(windows, actions, returns, strict=True):
+            for w, c, g in zip(ws, cs, gs, strict=True):
+                y = np.zeros((len(w), 2))
+                advantage = (g - flat.mean()) / spread if spread > 0 else 0.0
+                if sigma is None:
+                    y[-1, c] = advantage
+                else:
+                    # −A·∇ log N(a; μ, σ²) through μ = P(L) − P(R): the cross-entropy
+                    # gradient (Σy)·p − y with the zero-sum row y = A·c·(1, −1).
+                    y[-1] = (advantage * c, -advantage * c)
+                inputs.append(w)
+                targets.append(y)
+        _, grad = lstm.loss_and_grad(inputs, targets, loss="cross_entropy", parallel=False)
+        rows = sum(len(w) for w in inputs)
+        k += 1
+        adam_step(theta, grad * rows / len(inputs), m, v, k, config.lr)
+        lstm.set_parameters(theta)
+        for j, (r, info) in enumerate(zip(rewards, infos, strict=True)):
+            record = {"episode": first + j, "return": float(sum(r)), "steps": len(r),
+                      "outcome": info["outcome"],
+                      "condition": envs[j].scenario.name.split("-")[0]}  # fmt: skip
+            history.append(record)
+            if progress is not None:
+                progress(first + j, record)
+    return fold_input_scale(lstm, scale), history
