@@ -249,7 +249,8 @@ def batched_rollout(
 ) -> _Rollouts:
     """One episode in each env side by side, the policy evaluated on every running
     env's window at once; per env the (scaled) windows, the actions, rewards and last
-    info, as :func:`rollout`. The action of a step is its class (0 = L, 1 = R) or,
+    info, as :func:`rollout`, the info with ``path``: the (steps + 1, 3) poses x, y, θ
+    from the reset on. The action of a step is its class (0 = L, 1 = R) or,
     with ``sigma`` (Gaussian exploration), the policy-gradient target row's weight
     for P(L) − P(R): (a − μ)/σ²·2·P(L)·P(R), a the noisy steering, μ = P(L) − P(R)."""
     n = len(envs)
@@ -258,7 +259,12 @@ def batched_rollout(
     actions: list[list[int]] = [[] for _ in range(n)]
     rewards: list[list[float]] = [[] for _ in range(n)]
     infos: list[dict[str, Any]] = [{} for _ in range(n)]
-    obs = [env.reset()[0] for env in envs]
+    obs = []
+    paths: list[list[npt.NDArray[np.float64]]] = []
+    for env in envs:
+        o, info = env.reset()
+        obs.append(o)
+        paths.append([info["pose"]])
     running = list(range(n))
     while running:
         for k in running:
@@ -281,8 +287,9 @@ def batched_rollout(
             windows[k].append(batch[j])
             actions[k].append(c)
             rewards[k].append(float(r))
+            paths[k].append(info["pose"])
             if terminated or truncated:
-                infos[k] = info
+                infos[k] = {**info, "path": np.array(paths[k])}
             else:
                 still.append(k)
         running = still
