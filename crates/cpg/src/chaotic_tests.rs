@@ -301,6 +301,10 @@ fn control_settings_are_validated() {
             cfg(None, None, Some(-1.0)),
             "mu_max: must be a finite number > 0, got -1",
         ),
+        (
+            cfg(None, None, Some(0.0)),
+            "mu_max: must be a finite number > 0, got 0",
+        ),
         (cfg(None, Some(0), None), "budget: must be ≥ 1 step, got 0"),
     ];
     for (c, want) in cases {
@@ -365,6 +369,14 @@ fn measured_period_and_lock_index_on_known_sequences() {
     let mut t = constant.clone();
     t[42][0] -= 2e-6;
     assert_eq!(lock_index(&t, 1, 1e-6), 42);
+    // A difference of exactly the tolerance (1e-6 − 0 is exact) does not repeat.
+    for c in 0..2 {
+        let mut t = vec![[0.0, 0.0]; 43];
+        t[42][c] = 1e-6;
+        assert_eq!(measured_period(&t, 1, 1e-6), None, "coordinate {c}");
+        t[42][c] = 0.999e-6;
+        assert_eq!(measured_period(&t, 1, 1e-6), Some(1), "coordinate {c}");
+    }
 }
 
 #[test]
@@ -457,5 +469,135 @@ fn the_schedule_is_the_measured_table() {
             "p = {p}"
         );
         assert_eq!(ChaoticCpg::new(Some(p)).unwrap().rate(), rate, "p = {p}");
+    }
+}
+
+/// The bytes of a period-p CPG at the end of a control window (k = p: its next step
+/// runs the supervisor), with `history` as its last states (oldest first, the last
+/// the current state), `filled` states counted as recorded and the given counters.
+/// The fields are those of `ChaoticCpg::write_to`, in its order.
+fn window_end_bytes(
+    p: u32,
+    history: &[[f64; 2]],
+    filled: usize,
+    [t, switched_at, attempt_start]: [u64; 3],
+) -> Vec<u8> {
+    let o = *history.last().unwrap();
+    let mut ring = [[0.0; 2]; 64];
+    for (back, h) in history.iter().rev().enumerate() {
+        ring[(t as usize - back) % 64] = *h;
+    }
+    bioavoid_snapshot::write("ChaoticCpg", 1, |w| {
+        w.opt_f64(None);
+        w.bool(true);
+        w.opt_u32(None);
+        w.opt_f64(None);
+        w.opt_u32(Some(p));
+        w.f64s(&o);
+        w.f64(0.0);
+        w.u32(p);
+        w.f64s(&o);
+        w.f64s(ring.as_flattened());
+        w.usize(filled);
+        w.u64(t);
+        w.u64(switched_at);
+        w.u64(attempt_start);
+        w.bool(false);
+        w.opt_u64(None);
+        w.u32(0);
+    })
+}
+
+/// A supervised period-2 CPG at step 63, switched to p = 2 at step 10, whose next
+/// step ends a window with `history` as its last states.
+fn period_2_window_end(history: &[[f64; 2]]) -> ChaoticCpg {
+    ChaoticCpg::from_snapshot(&window_end_bytes(2, history, history.len(), [63, 10, 63])).unwrap()
+}
+
+#[test]
+fn a_lock_needs_repeats_closer_than_lock_tol() {
+    let (x, y) = ([1e-7, 0.5], [0.9, 0.1]);
+    // o(s) − o(s − 2) is 0 and then exactly 1e-7 (1e-7 − 0 is exact): not locked.
+    let mut cpg = period_2_window_end(&[[0.0, 0.5], y, x, y]);
+    cpg.step();
+    assert!(!cpg.locked());
+    assert_eq!((cpg.lock_steps(), cpg.kicks()), (None, 0));
+    // An exact repeat locks; the lock is counted from the switch at step 10 to the
+    // window end at step 63.
+    let mut cpg = period_2_window_end(&[x, y, x, y]);
+    cpg.step();
+    assert!(cpg.locked());
+    assert_eq!((cpg.lock_steps(), cpg.kicks()), (Some(53), 0));
+}
+
+#[test]
+fn a_repeat_with_a_proper_divisor_of_p_is_kicked_unless_it_is_divisor_tol_apart() {
+    // A fixed point also repeats with period 2, but it repeats with 1 | 2: a kick
+    // moves each coordinate to 0.05 + 0.9·frac(o + c), c = (√5 − 1)/2 and √2 − 1.
+    let z = [0.3, 0.7];
+    let mut cpg = period_2_window_end(&[z; 4]);
+    let kicked = cpg.step();
+    assert!(!cpg.locked());
+    assert_eq!((cpg.lock_steps(), cpg.kicks()), (None, 1));
+    let c = [(5f64.sqrt() - 1.0) / 2.0, 2f64.sqrt() - 1.0];
+    let want = [0.05 + 0.9 * (0.3 + c[0]), 0.05 + 0.9 * (0.7 + c[1] - 1.0)];
+    assert!((kicked[0] - want[0]).abs() < 1e-15, "{kicked:?}");
+    assert!((kicked[1] - want[1]).abs() < 1e-15, "{kicked:?}");
+    // Neighbours exactly 1e-4 apart (1e-4 − 0 is exact) are a true period-2 orbit.
+    let (x, y) = ([1e-4, 0.5], [0.0, 0.5]);
+    let mut cpg = period_2_window_end(&[x, y, x, y]);
+    cpg.step();
+    assert!(cpg.locked());
+    assert_eq!((cpg.lock_steps(), cpg.kicks()), (Some(53), 0));
+}
+
+#[test]
+fn a_lock_is_seen_with_exactly_two_periods_of_history() {
+    let (x, y) = ([0.2, 0.5], [0.9, 0.1]);
+    let at = |filled| {
+        let bytes = window_end_bytes(2, &[x, y, x, y], filled, [63, 10, 63]);
+        let mut cpg = ChaoticCpg::from_snapshot(&bytes).unwrap();
+        cpg.step();
+        cpg.locked()
+    };
+    // o(s) = o(s − 2) for the last 2 steps needs 2 + 2 recorded states.
+    assert!(at(4));
+    assert!(!at(3));
+}
+
+#[test]
+fn restored_counters_are_checked_each_on_its_own() {
+    let (x, y) = ([0.2, 0.5], [0.9, 0.1]);
+    let bytes = |filled, counters| window_end_bytes(2, &[x, y, x, y], filled, counters);
+    ChaoticCpg::from_snapshot(&bytes(64, [63, 63, 63])).unwrap();
+    let bad = [
+        (
+            0,
+            [63, 10, 63],
+            "0 states recorded (1..=64), step 63, switched at 10, attempt started at 63",
+        ),
+        (
+            65,
+            [63, 10, 63],
+            "65 states recorded (1..=64), step 63, switched at 10, attempt started at 63",
+        ),
+        (
+            4,
+            [63, 64, 63],
+            "4 states recorded (1..=64), step 63, switched at 64, attempt started at 63",
+        ),
+        (
+            4,
+            [63, 10, 64],
+            "4 states recorded (1..=64), step 63, switched at 10, attempt started at 64",
+        ),
+    ];
+    for (filled, counters, want) in bad {
+        let e = ChaoticCpg::from_snapshot(&bytes(filled, counters)).unwrap_err();
+        assert_eq!(e.argument(), "state");
+        assert_eq!(
+            e.reason(),
+            format!("ChaoticCpg snapshot does not fit: counters: {want}")
+        );
     }
 }

@@ -449,6 +449,49 @@ fn amplitudes_and_biases_follow_the_exact_critically_damped_filter() {
 }
 
 #[test]
+fn retargeting_to_where_an_amplitude_is_lets_it_coast_on_its_velocity() {
+    let spec = single(1.0, 1.0, 1.0);
+    let lambda = spec.amplitude_rate;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    net.set_amplitudes(&[0.9]).unwrap();
+    for _ in 0..50 {
+        net.step(1e-3).unwrap();
+    }
+    // From rest at 0.5 towards 0.9 for t1 = 0.05 s: ẋ = (0.9 − 0.5)·λ²t1·e^{−λt1}.
+    let t1 = 0.05;
+    let v1 = 0.4 * lambda * lambda * t1 * (-lambda * t1).exp();
+    let x1 = net.amplitudes()[0];
+    assert!((x1 - damped(0.5, 0.9, lambda, t1)).abs() < 1e-13);
+    // The new target is where it is (an error of exactly 0) but it still moves:
+    // e(t) = v1·t·e^{−λt} past the target, then back.
+    net.set_amplitudes(&[x1]).unwrap();
+    let mut t = 0.0;
+    for _ in 0..10 {
+        net.step(1e-3).unwrap();
+        t += 1e-3;
+        let want = x1 + v1 * t * (-lambda * t).exp();
+        assert!((net.amplitudes()[0] - want).abs() < 1e-12, "at {t}");
+    }
+    assert!(net.amplitudes()[0] - x1 > 0.02);
+}
+
+#[test]
+fn a_target_a_hair_away_is_approached_not_snapped_to() {
+    // 1e-13 away: after one step the error is still ≈ 1e-13, far above the snap
+    // threshold 1e-15·(1 + |target|), although the rate is already below 1e-13.
+    let spec = single(1.0, 1.0, 1.0);
+    let lambda = spec.amplitude_rate;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    let target = 0.5 + 1e-13;
+    net.set_amplitudes(&[target]).unwrap();
+    net.step(1e-3).unwrap();
+    let got = net.amplitudes()[0];
+    let want = damped(0.5, target, lambda, 1e-3);
+    assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+    assert!(target - got > 0.9e-13, "{got}");
+}
+
+#[test]
 fn a_blended_joints_stance_bias_follows_the_bias_change() {
     // Gecko knee: stance bias 50°, bias 15°; a bias change of +5° moves both.
     let mut net = HopfNetwork::gecko();
