@@ -341,6 +341,50 @@ fn the_phase_warp_puts_stance_in_exactly_the_duty_fraction() {
 }
 
 #[test]
+fn the_warp_at_exactly_the_start_of_stance_is_psi_pi() {
+    // β = 0.542: there π·split/split rounds one ulp off π, the stance branch
+    // π + π·0/(2πβ) does not.
+    let beta = 0.542;
+    let mut spec = single(1.0, 1.0, 1.0);
+    spec.oscillators[0].duty = beta;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    let split = TAU * (1.0 - beta);
+    // A state whose angle is exactly 2π(1 − β): the nearest y that atan2 maps there.
+    let (x, y0) = (split.cos(), split.sin());
+    let y = (0..64i64)
+        .flat_map(|k| [k, -k])
+        .map(|k| f64::from_bits((y0.to_bits() as i64 + k) as u64))
+        .find(|y| y.atan2(x).rem_euclid(TAU) == split)
+        .expect("a y at the split angle");
+    net.set_state(&[[x, y]]).unwrap();
+    let r = (x * x + y * y).sqrt();
+    let w = net.warped(0);
+    assert_eq!(w, [r * PI.cos(), r * PI.sin()]);
+}
+
+#[test]
+fn an_oscillator_at_radius_1e_minus_12_counts_as_the_origin_for_the_coupling() {
+    // Two oscillators coupled both ways (K = 2, offsets 0); oscillator 0 at
+    // r² = 1e-24 exactly has no phase: it neither pulls oscillator 1 nor is pulled.
+    let mut spec = single(1.0, 3.0, 1.0);
+    spec.oscillators = vec![osc("a", 1.0, 0.5, 0.0), osc("b", 1.0, 0.5, 0.0)];
+    spec.coupling = vec![0.0, 2.0, 2.0, 0.0];
+    let mut net = HopfNetwork::new(spec, Integrator::Euler).unwrap();
+    let r0: f64 = 1e-12;
+    assert_eq!(r0 * r0, 1e-24);
+    net.set_state(&[[r0, 0.0], [0.0, 1.0]]).unwrap();
+    let dt = 1e-3;
+    net.step(dt).unwrap();
+    // One Euler step of the uncoupled field: oscillator 1 on its limit cycle only
+    // turns (ẋ = −ω), oscillator 0 grows at α(μ − r²) and turns at ω.
+    let omega = TAU;
+    assert_eq!(net.state()[1], [-omega * dt, 1.0]);
+    let [x, y] = net.state()[0];
+    assert!((x - r0 * (1.0 + 3.0 * dt)).abs() < 1e-27, "{x}");
+    assert!((y - r0 * omega * dt).abs() < 1e-27, "{y}");
+}
+
+#[test]
 fn joint_angles_follow_the_linear_and_the_blended_mappings() {
     let mut spec = trio();
     // Oscillator 1 has a separate stance mapping led by oscillator 2; 0 and 2 are linear.
