@@ -429,6 +429,42 @@ fn joint_angles_follow_the_linear_and_the_blended_mappings() {
     }
 }
 
+#[test]
+fn a_stance_bias_alone_makes_a_joint_blended() {
+    // Stance gain 1 but stance bias 0.6 ≠ bias 0.1: the stance mapping still differs.
+    let mut spec = single(1.0, 1.0, 1.0);
+    spec.oscillators[0].stance_bias = 0.6;
+    let b = spec.switch_steepness;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    for y in [-1.0, 1.0] {
+        // x̃ = 0: the swing map gives the bias 0.1, the stance map the stance bias 0.6.
+        net.set_state(&[[0.0, y]]).unwrap();
+        let w = 1.0 / (1.0 + (-b * y).exp());
+        let want = w * 0.1 + (1.0 - w) * 0.6;
+        let got = net.joint_angles()[0];
+        assert!((got - want).abs() < 1e-15, "ỹ = {y}: {got} vs {want}");
+    }
+    // Mid-stance it is the stance bias (to 1e-8).
+    net.set_state(&[[0.0, -1.0]]).unwrap();
+    assert!((net.joint_angles()[0] - 0.6).abs() < 1e-8);
+}
+
+#[test]
+fn stance_starts_after_a_warped_y_of_exactly_zero() {
+    // φ = 0 starts the swing (ψ = 0, ỹ = ±0): not stance, whatever the duty.
+    let spec = trio(); // stance_of = [1, 2], duties 0.7 and 0.3
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    for y in [0.0, -0.0] {
+        net.set_state(&[[1.0, y], [1.0, y], [0.5, y]]).unwrap();
+        assert_eq!(net.warped(1)[1], 0.0);
+        assert_eq!(net.warped(2)[1], 0.0);
+        assert_eq!(net.stance(), vec![false, false], "y = {y}");
+    }
+    let mut single_net = HopfNetwork::new(single(1.0, 1.0, 1.0), Integrator::Rk4).unwrap();
+    single_net.set_state(&[[1.0, -0.0]]).unwrap();
+    assert_eq!(single_net.stance(), vec![false]);
+}
+
 /// Critically damped approach from rest: x(t) = x* + (x0 − x*)(1 + λt)e^{−λt}.
 fn damped(x0: f64, target: f64, lambda: f64, t: f64) -> f64 {
     target + (x0 - target) * (1.0 + lambda * t) * (-lambda * t).exp()
