@@ -265,3 +265,33 @@ fn the_reach_limits_themselves_are_reachable() {
         assert!(g.inverse(0, [0.125 + reach, 0.0, 0.0]).1, "{reach}");
     }
 }
+
+/// Leg 0 with lengths exact in binary, mounted at the origin with yaw `yaw`.
+fn exact_leg(yaw: f64) -> HexapodGeometry {
+    let mut g = HexapodGeometry::default();
+    (g.coxa, g.femur, g.tibia) = (0.125, 0.25, 0.5);
+    g.mounts[0] = [0.0, 0.0, 0.0];
+    g.mount_yaw[0] = yaw;
+    g
+}
+
+#[test]
+fn a_target_1e_minus_12_off_the_coxa_axis_keeps_the_mount_direction() {
+    // 1e-12 m horizontally from the coxa joint (1e-12² = 1e-24 and its root are
+    // exact) has no direction of its own: q1 = 0.
+    let g = exact_leg(1.0);
+    let (q, clamped) = g.inverse(0, [1e-12, 0.0, -0.4]);
+    assert_eq!(q[0], 0.0);
+    assert!(!clamped);
+}
+
+#[test]
+fn a_target_1e_minus_12_from_the_femur_joint_is_clamped_level_along_the_coxa() {
+    // The femur joint is at (0.125, 0, 0); 1e-12 m above it has no direction of
+    // its own, so it goes to the minimum reach 0.5 − 0.25 straight out and level.
+    let g = exact_leg(0.0);
+    let (q, clamped) = g.inverse(0, [0.125, 0.0, 1e-12]);
+    assert!(clamped);
+    let f = g.forward(0, q);
+    assert!(dist(f, [0.375, 0.0, 0.0]) < 1e-12, "{f:?}");
+}
