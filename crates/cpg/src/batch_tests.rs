@@ -295,3 +295,19 @@ fn a_target_1e_minus_12_from_the_femur_joint_is_clamped_level_along_the_coxa() {
     let f = g.forward(0, q);
     assert!(dist(f, [0.375, 0.0, 0.0]) < 1e-12, "{f:?}");
 }
+
+#[test]
+fn a_raised_mount_reaches_from_its_own_height() {
+    // Mount 0.25 m up: a target at that height 0.125 + 0.75 m out is the leg
+    // stretched level (q = 0), within reach.
+    let mut g = exact_leg(0.0);
+    g.mounts[0] = [0.0, 0.0, 0.25];
+    let (q, clamped) = g.inverse(0, [0.875, 0.0, 0.25]);
+    assert!(!clamped);
+    assert!(q.iter().all(|a| a.abs() < 1e-12), "{q:?}");
+    // Straight below the femur joint by the minimum reach 0.25 (the tibia folded
+    // back onto the femur), within reach too.
+    let (q, clamped) = g.inverse(0, [0.125, 0.0, 0.0]);
+    assert!(!clamped);
+    assert!(dist(g.forward(0, q), [0.125, 0.0, 0.0]) < 1e-12, "{q:?}");
+}
