@@ -147,6 +147,15 @@ fn angles_wrap_to_the_half_open_interval() {
 }
 
 #[test]
+fn angles_a_turn_below_the_interval_wrap_to_the_bit() {
+    // For a in [−5π/2, −4] each step of the wrap is exact in f64 (a + π, the turn
+    // that rem_euclid adds and the final − π), and so is a + 2π itself.
+    for a in [-7.8, -7.5, -6.7, -6.3, -5.7, -5.3, -4.9] {
+        assert_eq!(wrap_pi(a), a + 2.0 * PI, "{a}");
+    }
+}
+
+#[test]
 fn geometry_validation_names_the_field() {
     let bad = |f: &dyn Fn(&mut HexapodGeometry)| {
         let mut g = HexapodGeometry::default();
