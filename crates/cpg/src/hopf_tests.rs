@@ -1235,8 +1235,9 @@ fn seeded_starts_use_splitmix64() {
         0xe220_a839_7b1d_cdaf,
         0x6e78_9e6a_a1b9_65f4,
         0x06c4_5d18_8009_454f,
+        0xf88b_b8a8_724c_81ec,
     ];
-    assert_eq!([rng.next_u64(), rng.next_u64(), rng.next_u64()], want);
+    assert_eq!(want.map(|_| rng.next_u64()), want);
     // randomize: per oscillator a phase 2π·u and a radius (0.1 + 1.9·u')·√μ,
     // u = (next >> 11)·2⁻⁵³.
     let unit = |x: u64| (x >> 11) as f64 / (1u64 << 53) as f64;
@@ -1248,6 +1249,9 @@ fn seeded_starts_use_splitmix64() {
     let phi = TAU * unit(want[2]);
     let s = net.state()[1];
     assert!((s[1].atan2(s[0]).rem_euclid(TAU) - phi).abs() < 1e-12);
+    // Oscillator 1 has μ = 2: its radius scales with √2.
+    let r = (0.1 + 1.9 * unit(want[3])) * 2f64.sqrt();
+    assert!((s[0].hypot(s[1]) - r).abs() < 1e-15, "{s:?}");
 }
 
 #[test]
