@@ -147,6 +147,15 @@ fn angles_wrap_to_the_half_open_interval() {
 }
 
 #[test]
+fn angles_a_turn_below_the_interval_wrap_to_the_bit() {
+    // For a in [−5π/2, −4] each step of the wrap is exact in f64 (a + π, the turn
+    // that rem_euclid adds and the final − π), and so is a + 2π itself.
+    for a in [-7.8, -7.5, -6.7, -6.3, -5.7, -5.3, -4.9] {
+        assert_eq!(wrap_pi(a), a + 2.0 * PI, "{a}");
+    }
+}
+
+#[test]
 fn geometry_validation_names_the_field() {
     let bad = |f: &dyn Fn(&mut HexapodGeometry)| {
         let mut g = HexapodGeometry::default();
@@ -264,4 +273,50 @@ fn the_reach_limits_themselves_are_reachable() {
     for reach in [0.25 - 1e-9, 0.75 + 1e-9] {
         assert!(g.inverse(0, [0.125 + reach, 0.0, 0.0]).1, "{reach}");
     }
+}
+
+/// Leg 0 with lengths exact in binary, mounted at the origin with yaw `yaw`.
+fn exact_leg(yaw: f64) -> HexapodGeometry {
+    let mut g = HexapodGeometry::default();
+    (g.coxa, g.femur, g.tibia) = (0.125, 0.25, 0.5);
+    g.mounts[0] = [0.0, 0.0, 0.0];
+    g.mount_yaw[0] = yaw;
+    g
+}
+
+#[test]
+fn a_target_1e_minus_12_off_the_coxa_axis_keeps_the_mount_direction() {
+    // 1e-12 m horizontally from the coxa joint (1e-12² = 1e-24 and its root are
+    // exact) has no direction of its own: q1 = 0.
+    let g = exact_leg(1.0);
+    let (q, clamped) = g.inverse(0, [1e-12, 0.0, -0.4]);
+    assert_eq!(q[0], 0.0);
+    assert!(!clamped);
+}
+
+#[test]
+fn a_target_1e_minus_12_from_the_femur_joint_is_clamped_level_along_the_coxa() {
+    // The femur joint is at (0.125, 0, 0); 1e-12 m above it has no direction of
+    // its own, so it goes to the minimum reach 0.5 − 0.25 straight out and level.
+    let g = exact_leg(0.0);
+    let (q, clamped) = g.inverse(0, [0.125, 0.0, 1e-12]);
+    assert!(clamped);
+    let f = g.forward(0, q);
+    assert!(dist(f, [0.375, 0.0, 0.0]) < 1e-12, "{f:?}");
+}
+
+#[test]
+fn a_raised_mount_reaches_from_its_own_height() {
+    // Mount 0.25 m up: a target at that height 0.125 + 0.75 m out is the leg
+    // stretched level (q = 0), within reach.
+    let mut g = exact_leg(0.0);
+    g.mounts[0] = [0.0, 0.0, 0.25];
+    let (q, clamped) = g.inverse(0, [0.875, 0.0, 0.25]);
+    assert!(!clamped);
+    assert!(q.iter().all(|a| a.abs() < 1e-12), "{q:?}");
+    // Straight below the femur joint by the minimum reach 0.25 (the tibia folded
+    // back onto the femur), within reach too.
+    let (q, clamped) = g.inverse(0, [0.125, 0.0, 0.0]);
+    assert!(!clamped);
+    assert!(dist(g.forward(0, q), [0.125, 0.0, 0.0]) < 1e-12, "{q:?}");
 }

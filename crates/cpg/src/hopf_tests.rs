@@ -341,6 +341,50 @@ fn the_phase_warp_puts_stance_in_exactly_the_duty_fraction() {
 }
 
 #[test]
+fn the_warp_at_exactly_the_start_of_stance_is_psi_pi() {
+    // β = 0.542: there π·split/split rounds one ulp off π, the stance branch
+    // π + π·0/(2πβ) does not.
+    let beta = 0.542;
+    let mut spec = single(1.0, 1.0, 1.0);
+    spec.oscillators[0].duty = beta;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    let split = TAU * (1.0 - beta);
+    // A state whose angle is exactly 2π(1 − β): the nearest y that atan2 maps there.
+    let (x, y0) = (split.cos(), split.sin());
+    let y = (0..64i64)
+        .flat_map(|k| [k, -k])
+        .map(|k| f64::from_bits((y0.to_bits() as i64 + k) as u64))
+        .find(|y| y.atan2(x).rem_euclid(TAU) == split)
+        .expect("a y at the split angle");
+    net.set_state(&[[x, y]]).unwrap();
+    let r = (x * x + y * y).sqrt();
+    let w = net.warped(0);
+    assert_eq!(w, [r * PI.cos(), r * PI.sin()]);
+}
+
+#[test]
+fn an_oscillator_at_radius_1e_minus_12_counts_as_the_origin_for_the_coupling() {
+    // Two oscillators coupled both ways (K = 2, offsets 0); oscillator 0 at
+    // r² = 1e-24 exactly has no phase: it neither pulls oscillator 1 nor is pulled.
+    let mut spec = single(1.0, 3.0, 1.0);
+    spec.oscillators = vec![osc("a", 1.0, 0.5, 0.0), osc("b", 1.0, 0.5, 0.0)];
+    spec.coupling = vec![0.0, 2.0, 2.0, 0.0];
+    let mut net = HopfNetwork::new(spec, Integrator::Euler).unwrap();
+    let r0: f64 = 1e-12;
+    assert_eq!(r0 * r0, 1e-24);
+    net.set_state(&[[r0, 0.0], [0.0, 1.0]]).unwrap();
+    let dt = 1e-3;
+    net.step(dt).unwrap();
+    // One Euler step of the uncoupled field: oscillator 1 on its limit cycle only
+    // turns (ẋ = −ω), oscillator 0 grows at α(μ − r²) and turns at ω.
+    let omega = TAU;
+    assert_eq!(net.state()[1], [-omega * dt, 1.0]);
+    let [x, y] = net.state()[0];
+    assert!((x - r0 * (1.0 + 3.0 * dt)).abs() < 1e-27, "{x}");
+    assert!((y - r0 * omega * dt).abs() < 1e-27, "{y}");
+}
+
+#[test]
 fn joint_angles_follow_the_linear_and_the_blended_mappings() {
     let mut spec = trio();
     // Oscillator 1 has a separate stance mapping led by oscillator 2; 0 and 2 are linear.
@@ -383,6 +427,42 @@ fn joint_angles_follow_the_linear_and_the_blended_mappings() {
             assert!((got[i] - want).abs() < 1e-14, "{i}: {} vs {want}", got[i]);
         }
     }
+}
+
+#[test]
+fn a_stance_bias_alone_makes_a_joint_blended() {
+    // Stance gain 1 but stance bias 0.6 ≠ bias 0.1: the stance mapping still differs.
+    let mut spec = single(1.0, 1.0, 1.0);
+    spec.oscillators[0].stance_bias = 0.6;
+    let b = spec.switch_steepness;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    for y in [-1.0, 1.0] {
+        // x̃ = 0: the swing map gives the bias 0.1, the stance map the stance bias 0.6.
+        net.set_state(&[[0.0, y]]).unwrap();
+        let w = 1.0 / (1.0 + (-b * y).exp());
+        let want = w * 0.1 + (1.0 - w) * 0.6;
+        let got = net.joint_angles()[0];
+        assert!((got - want).abs() < 1e-15, "ỹ = {y}: {got} vs {want}");
+    }
+    // Mid-stance it is the stance bias (to 1e-8).
+    net.set_state(&[[0.0, -1.0]]).unwrap();
+    assert!((net.joint_angles()[0] - 0.6).abs() < 1e-8);
+}
+
+#[test]
+fn stance_starts_after_a_warped_y_of_exactly_zero() {
+    // φ = 0 starts the swing (ψ = 0, ỹ = ±0): not stance, whatever the duty.
+    let spec = trio(); // stance_of = [1, 2], duties 0.7 and 0.3
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    for y in [0.0, -0.0] {
+        net.set_state(&[[1.0, y], [1.0, y], [0.5, y]]).unwrap();
+        assert_eq!(net.warped(1)[1], 0.0);
+        assert_eq!(net.warped(2)[1], 0.0);
+        assert_eq!(net.stance(), vec![false, false], "y = {y}");
+    }
+    let mut single_net = HopfNetwork::new(single(1.0, 1.0, 1.0), Integrator::Rk4).unwrap();
+    single_net.set_state(&[[1.0, -0.0]]).unwrap();
+    assert_eq!(single_net.stance(), vec![false]);
 }
 
 /// Critically damped approach from rest: x(t) = x* + (x0 − x*)(1 + λt)e^{−λt}.
@@ -446,6 +526,49 @@ fn amplitudes_and_biases_follow_the_exact_critically_damped_filter() {
     let e = net.set_biases(&[f64::NAN, 0.0, 0.0]).unwrap_err();
     assert_eq!(e.to_string(), "biases: must be finite, got NaN");
     assert_eq!(net.target_amplitudes(), &a1);
+}
+
+#[test]
+fn retargeting_to_where_an_amplitude_is_lets_it_coast_on_its_velocity() {
+    let spec = single(1.0, 1.0, 1.0);
+    let lambda = spec.amplitude_rate;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    net.set_amplitudes(&[0.9]).unwrap();
+    for _ in 0..50 {
+        net.step(1e-3).unwrap();
+    }
+    // From rest at 0.5 towards 0.9 for t1 = 0.05 s: ẋ = (0.9 − 0.5)·λ²t1·e^{−λt1}.
+    let t1 = 0.05;
+    let v1 = 0.4 * lambda * lambda * t1 * (-lambda * t1).exp();
+    let x1 = net.amplitudes()[0];
+    assert!((x1 - damped(0.5, 0.9, lambda, t1)).abs() < 1e-13);
+    // The new target is where it is (an error of exactly 0) but it still moves:
+    // e(t) = v1·t·e^{−λt} past the target, then back.
+    net.set_amplitudes(&[x1]).unwrap();
+    let mut t = 0.0;
+    for _ in 0..10 {
+        net.step(1e-3).unwrap();
+        t += 1e-3;
+        let want = x1 + v1 * t * (-lambda * t).exp();
+        assert!((net.amplitudes()[0] - want).abs() < 1e-12, "at {t}");
+    }
+    assert!(net.amplitudes()[0] - x1 > 0.02);
+}
+
+#[test]
+fn a_target_a_hair_away_is_approached_not_snapped_to() {
+    // 1e-13 away: after one step the error is still ≈ 1e-13, far above the snap
+    // threshold 1e-15·(1 + |target|), although the rate is already below 1e-13.
+    let spec = single(1.0, 1.0, 1.0);
+    let lambda = spec.amplitude_rate;
+    let mut net = HopfNetwork::new(spec, Integrator::Rk4).unwrap();
+    let target = 0.5 + 1e-13;
+    net.set_amplitudes(&[target]).unwrap();
+    net.step(1e-3).unwrap();
+    let got = net.amplitudes()[0];
+    let want = damped(0.5, target, lambda, 1e-3);
+    assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+    assert!(target - got > 0.9e-13, "{got}");
 }
 
 #[test]
@@ -1112,8 +1235,9 @@ fn seeded_starts_use_splitmix64() {
         0xe220_a839_7b1d_cdaf,
         0x6e78_9e6a_a1b9_65f4,
         0x06c4_5d18_8009_454f,
+        0xf88b_b8a8_724c_81ec,
     ];
-    assert_eq!([rng.next_u64(), rng.next_u64(), rng.next_u64()], want);
+    assert_eq!(want.map(|_| rng.next_u64()), want);
     // randomize: per oscillator a phase 2π·u and a radius (0.1 + 1.9·u')·√μ,
     // u = (next >> 11)·2⁻⁵³.
     let unit = |x: u64| (x >> 11) as f64 / (1u64 << 53) as f64;
@@ -1125,6 +1249,9 @@ fn seeded_starts_use_splitmix64() {
     let phi = TAU * unit(want[2]);
     let s = net.state()[1];
     assert!((s[1].atan2(s[0]).rem_euclid(TAU) - phi).abs() < 1e-12);
+    // Oscillator 1 has μ = 2: its radius scales with √2.
+    let r = (0.1 + 1.9 * unit(want[3])) * 2f64.sqrt();
+    assert!((s[0].hypot(s[1]) - r).abs() < 1e-15, "{s:?}");
 }
 
 #[test]
