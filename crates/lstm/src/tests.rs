@@ -262,13 +262,42 @@ fn as_seqs<'a>(xs: &'a [Vec<f64>], ts: &'a [Vec<f64>]) -> Vec<Sequence<'a>> {
         .collect()
 }
 
+/// The worst error of `loss_and_grad`'s gradient against central differences of
+/// `loss` (relative, or absolute × 1e6 where both are tiny), at `m`'s parameters.
+fn worst_gradient_error(m: &mut Lstm, seqs: &[Sequence<'_>], loss: Loss) -> f64 {
+    let theta = m.parameters().to_vec();
+    let mut bptt = Bptt::new();
+    let mut grad = vec![0.0; m.shape().n_params()];
+    let l0 = bptt.loss_and_grad(m, seqs, loss, &mut grad, false).unwrap();
+    assert!((l0 - bptt.loss(m, seqs, loss, false).unwrap()).abs() < 1e-14);
+    let eps = 1e-6;
+    let mut worst = 0.0f64;
+    for p in 0..theta.len() {
+        let mut th = theta.clone();
+        th[p] = theta[p] + eps;
+        m.set_parameters(&th).unwrap();
+        let lp = bptt.loss(m, seqs, loss, false).unwrap();
+        th[p] = theta[p] - eps;
+        m.set_parameters(&th).unwrap();
+        let lm = bptt.loss(m, seqs, loss, false).unwrap();
+        let fd = (lp - lm) / (2.0 * eps);
+        let err = (fd - grad[p]).abs() / (1e-6 + fd.abs().max(grad[p].abs()));
+        worst = worst.max(err.min((fd - grad[p]).abs() * 1e6));
+    }
+    m.set_parameters(&theta).unwrap();
+    worst
+}
+
 #[test]
 fn gradient_matches_central_differences() {
+    // Hidden sizes below, at and above the backward pass's 4-lane blocks.
     let cases = [
         (HeadActivation::Sigmoid, Loss::Mse, 2, 6, 1),
         (HeadActivation::Identity, Loss::Mse, 3, 4, 2),
         (HeadActivation::Softmax, Loss::Mse, 2, 5, 3),
         (HeadActivation::Softmax, Loss::CrossEntropy, 2, 5, 3),
+        (HeadActivation::Identity, Loss::Mse, 2, 3, 2),
+        (HeadActivation::Sigmoid, Loss::Mse, 3, 1, 1),
     ];
     for (act, loss, ni, n, no) in cases {
         for isa in isas() {
@@ -278,33 +307,36 @@ fn gradient_matches_central_differences() {
             let theta: Vec<f64> = m.parameters().iter().map(|v| 3.0 * v).collect();
             m.set_parameters(&theta).unwrap();
             let (xs, ts) = seqs_for(&m, &[17, 9, 30], 21);
-            let seqs = as_seqs(&xs, &ts);
-            let mut bptt = Bptt::new();
-            let mut grad = vec![0.0; m.shape().n_params()];
-            let l0 = bptt
-                .loss_and_grad(&m, &seqs, loss, &mut grad, false)
-                .unwrap();
-            assert!((l0 - bptt.loss(&m, &seqs, loss, false).unwrap()).abs() < 1e-14);
-            let eps = 1e-6;
-            let mut worst = 0.0f64;
-            for p in 0..theta.len() {
-                let mut th = theta.clone();
-                th[p] = theta[p] + eps;
-                m.set_parameters(&th).unwrap();
-                let lp = bptt.loss(&m, &seqs, loss, false).unwrap();
-                th[p] = theta[p] - eps;
-                m.set_parameters(&th).unwrap();
-                let lm = bptt.loss(&m, &seqs, loss, false).unwrap();
-                let fd = (lp - lm) / (2.0 * eps);
-                let err = (fd - grad[p]).abs() / (1e-6 + fd.abs().max(grad[p].abs()));
-                worst = worst.max(err.min((fd - grad[p]).abs() * 1e6));
-            }
-            m.set_parameters(&theta).unwrap();
+            let worst = worst_gradient_error(&mut m, &as_seqs(&xs, &ts), loss);
             assert!(
                 worst < 1e-4,
-                "{act:?} {loss:?} {isa:?}: worst relative error {worst}"
+                "{act:?} {loss:?} n={n} {isa:?}: worst relative error {worst}"
             );
         }
+    }
+}
+
+#[test]
+fn cross_entropy_gradient_holds_for_weighted_targets() {
+    // Policy-gradient rows: a return G times a one-hot target on a window's last
+    // step and zero rows before it, so a row sums to G (negative, zero or > 1),
+    // not to 1.
+    for isa in isas() {
+        let mut m = Lstm::new(3, 5, 2, HeadActivation::Softmax, 9).unwrap();
+        m.set_isa(isa);
+        let theta: Vec<f64> = m.parameters().iter().map(|v| 3.0 * v).collect();
+        m.set_parameters(&theta).unwrap();
+        let xs: Vec<Vec<f64>> = (0..3).map(|k| values(4 * 3, 40 + k, -1.0, 1.0)).collect();
+        let ts: Vec<Vec<f64>> = [(2.5, 0), (-1.5, 1), (0.7, 1)]
+            .iter()
+            .map(|&(g, c)| {
+                let mut t = vec![0.0; 4 * 2];
+                t[3 * 2 + c] = g;
+                t
+            })
+            .collect();
+        let worst = worst_gradient_error(&mut m, &as_seqs(&xs, &ts), Loss::CrossEntropy);
+        assert!(worst < 1e-4, "{isa:?}: worst relative error {worst}");
     }
 }
 
