@@ -30,6 +30,7 @@ __all__ = [
     "add_box",
     "add_chair",
     "add_cylinder",
+    "add_flat_material",
     "add_material",
     "add_painted_material",
 ]
@@ -170,6 +171,14 @@ def add_material(
     # A carton's print is stretched once over each face; the rest repeats.
     mat.texrepeat = [1.0, 1.0] if kind in ("flat", "print") else [2.0, 2.0]
     mat.texuniform = kind == "checker"
+    return name
+
+
+def add_flat_material(spec: mujoco.MjSpec, name: str, rgb: Sequence[float]) -> str:
+    """A named untextured, opaque material of colour ``rgb`` (0–1 each)."""
+    mat = spec.add_material()
+    mat.name = name
+    mat.rgba = [*rgb, 1.0]
     return name
 
 

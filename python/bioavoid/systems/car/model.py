@@ -35,7 +35,7 @@ import math
 
 import mujoco
 
-from bioavoid.sim.arena import WORLD_CONAFFINITY, WORLD_CONTYPE, add_box
+from bioavoid.sim.arena import WORLD_CONAFFINITY, WORLD_CONTYPE, add_box, add_flat_material
 from bioavoid.systems.car.scenario import Rect, Scenario
 
 __all__ = [
@@ -50,6 +50,7 @@ __all__ = [
     "WHEEL_RADIUS_M",
     "ackermann_angles",
     "build_car_world",
+    "quat_yaw",
 ]
 
 WHEELBASE_M = 2.0
@@ -87,14 +88,8 @@ def ackermann_angles(phi: float) -> tuple[float, float]:
     return left, right
 
 
-def _material(spec: mujoco.MjSpec, name: str, rgba: tuple[float, float, float, float]) -> str:
-    mat = spec.add_material()
-    mat.name = name
-    mat.rgba = list(rgba)
-    return name
-
-
-def _quat_yaw(yaw: float) -> list[float]:
+def quat_yaw(yaw: float) -> list[float]:
+    """The quaternion (w, x, y, z) of a turn by ``yaw`` (rad) about z."""
     return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
 
 
@@ -147,7 +142,7 @@ def build_car_world(scenario: Scenario) -> mujoco.MjSpec:
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
     floor.pos = [cx, cy, 0.0]
     floor.size = [half_x + 5.0, half_y + 5.0, 1.0]
-    floor.material = _material(spec, "floor_mat", (0.42, 0.42, 0.40, 1.0))
+    floor.material = add_flat_material(spec, "floor_mat", (0.42, 0.42, 0.40))
     floor.contype, floor.conaffinity = WORLD_CONTYPE, WORLD_CONAFFINITY
     light = world.add_light()
     light.name = "sun"
@@ -157,8 +152,8 @@ def build_car_world(scenario: Scenario) -> mujoco.MjSpec:
     light.diffuse = [0.4, 0.4, 0.4]
     light.castshadow = False
 
-    wall_mat = _material(spec, "wall_mat", (0.75, 0.72, 0.66, 1.0))
-    mover_mat = _material(spec, "mover_mat", (0.85, 0.35, 0.2, 1.0))
+    wall_mat = add_flat_material(spec, "wall_mat", (0.75, 0.72, 0.66))
+    mover_mat = add_flat_material(spec, "mover_mat", (0.85, 0.35, 0.2))
     hz = OBSTACLE_HEIGHT_M / 2
     for k, rect in enumerate(scenario.obstacles):
         (ox, oy), (hx, hy) = _box_of(rect, scenario)
@@ -168,7 +163,7 @@ def build_car_world(scenario: Scenario) -> mujoco.MjSpec:
             body.name = f"mover{k}"
             body.mocap = True
             body.pos = [ox, oy, hz]
-            body.quat = _quat_yaw(yaw)
+            body.quat = quat_yaw(yaw)
             add_box(body, f"mover{k}_box", (0.0, 0.0, 0.0), (hx, hy, hz), mover_mat)
         else:
             add_box(world, f"obstacle{k}", (ox, oy, hz), (hx, hy, hz), wall_mat, yaw=yaw)
@@ -178,7 +173,7 @@ def build_car_world(scenario: Scenario) -> mujoco.MjSpec:
     goal.type = mujoco.mjtGeom.mjGEOM_CYLINDER
     goal.pos = [scenario.goal[0], scenario.goal[1], 0.01]
     goal.size = [2.0, 0.01, 0.0]  # the goal radius, spec 003 §4
-    goal.material = _material(spec, "goal_mat", (0.2, 0.75, 0.3, 1.0))
+    goal.material = add_flat_material(spec, "goal_mat", (0.2, 0.75, 0.3))
     goal.contype = goal.conaffinity = 0
 
     _add_car(spec)  # at the origin: the env writes the start pose on reset
@@ -204,7 +199,7 @@ def _add_car(spec: mujoco.MjSpec) -> None:
         j = car.add_joint()
         j.name, j.type, j.axis = name, kind, axis
     length, width, height = CHASSIS_M
-    body_mat = _material(spec, "car_mat", (0.15, 0.35, 0.8, 1.0))
+    body_mat = add_flat_material(spec, "car_mat", (0.15, 0.35, 0.8))
     chassis = car.add_geom()
     chassis.name = "chassis"
     chassis.type = mujoco.mjtGeom.mjGEOM_BOX
@@ -213,7 +208,7 @@ def _add_car(spec: mujoco.MjSpec) -> None:
     chassis.material = body_mat
     chassis.mass = 1200.0
     chassis.contype, chassis.conaffinity = _CAR_CONTYPE, _CAR_CONAFFINITY
-    tyre = _material(spec, "tyre_mat", (0.08, 0.08, 0.08, 1.0))
+    tyre = add_flat_material(spec, "tyre_mat", (0.08, 0.08, 0.08))
     for name, x, y, steered in (
         ("fl", WHEELBASE_M, TRACK_M / 2, True),
         ("fr", WHEELBASE_M, -TRACK_M / 2, True),

@@ -28,6 +28,7 @@ from bioavoid.systems.car.model import (
     WHEEL_RADIUS_M,
     ackermann_angles,
     build_car_world,
+    quat_yaw,
 )
 from bioavoid.systems.car.scenario import Scenario
 
@@ -116,6 +117,7 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
                 body = m.body(f"mover{k}")
                 offset = (body.pos[0] - rect.centroid_x, body.pos[1] - rect.centroid_y)
                 self._movers.append((k, int(m.body_mocapid[body.id]), offset))
+        self._dt = float(self.sim.params["dt"])
         self._roll = 0.0
         self._reset_contacts()
 
@@ -136,15 +138,14 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
         d.qpos[q["car_x"]], d.qpos[q["car_y"]], d.qpos[q["car_yaw"]] = x, y, theta
         d.qpos[q["steer_fl"]], d.qpos[q["steer_fr"]] = ackermann_angles(float(phi))
         if self._steps > 0:
-            self._roll += v * self.sim.params["dt"] / WHEEL_RADIUS_M
+            self._roll += v * self._dt / WHEEL_RADIUS_M
         d.qpos[self._spin] = math.fmod(self._roll, 2.0 * math.pi)
         now = self.sim.obstacles
         for k, mocap, (ox, oy) in self._movers:
             d.mocap_pos[mocap, :2] = (now[k, 0] + ox, now[k, 1] + oy)
-            yaw = now[k, 4]
-            d.mocap_quat[mocap] = (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+            d.mocap_quat[mocap] = quat_yaw(float(now[k, 4]))
         mujoco.mj_forward(m, d)
-        self._update_contact(float(self.sim.params["dt"]))
+        self._update_contact(self._dt)
         raw = d.sensordata[self._lidar]
         ranges: npt.NDArray[np.float64] = np.where(
             (raw < 0.0) | (raw > MAX_RANGE_M), MAX_RANGE_M, raw

@@ -35,7 +35,14 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from bioavoid.sim.arena import WORLD_CONAFFINITY, WORLD_CONTYPE, Arena, Obstacle, add_box
+from bioavoid.sim.arena import (
+    WORLD_CONAFFINITY,
+    WORLD_CONTYPE,
+    Arena,
+    Obstacle,
+    add_box,
+    add_flat_material,
+)
 
 __all__ = [
     "ARENA_M",
@@ -183,13 +190,6 @@ def _striped_material(spec: mujoco.MjSpec, name: str) -> str:
     return name
 
 
-def _flat_material(spec: mujoco.MjSpec, name: str, rgb: tuple[float, float, float]) -> str:
-    mat = spec.add_material()
-    mat.name = name
-    mat.rgba = [*rgb, 1.0]
-    return name
-
-
 def build_maze(seed: int = 0, look: str = "plain", *, robot: mujoco.MjSpec) -> Maze:
     """Maze ``seed`` (:func:`maze_layout`) painted as ``look`` (:data:`LOOKS`), with
     ``robot`` (an ``MjSpec`` holding the robot, which this adds the world to) at the
@@ -211,7 +211,7 @@ def build_maze(seed: int = 0, look: str = "plain", *, robot: mujoco.MjSpec) -> M
     wall_mat = (
         _striped_material(spec, "wall_mat")
         if look == "striped"
-        else _flat_material(spec, "wall_mat", _LIGHT)
+        else add_flat_material(spec, "wall_mat", _LIGHT)
     )
     hz = WALL_HEIGHT_M / 2
     t = WALL_THICK_M / 2
@@ -242,7 +242,7 @@ def build_maze(seed: int = 0, look: str = "plain", *, robot: mujoco.MjSpec) -> M
     floor.name = "floor"
     floor.type = mujoco.mjtGeom.mjGEOM_PLANE
     floor.size = [inner + 0.1, inner + 0.1, 0.5]
-    floor.material = _flat_material(spec, "floor_mat", (0.45, 0.42, 0.38))
+    floor.material = add_flat_material(spec, "floor_mat", (0.45, 0.42, 0.38))
     floor.contype, floor.conaffinity = WORLD_CONTYPE, WORLD_CONAFFINITY
     light = body.add_light()
     light.name = "lamp"
@@ -269,7 +269,7 @@ def _patches(spec: mujoco.MjSpec, maze: Maze, *, both_faces: bool) -> tuple[str,
     the face of each interior wall that looks towards the arena's middle (with
     ``both_faces``, on its other face too), and one in the middle of each outer
     wall's inner face."""
-    mat = _flat_material(spec, "patch_mat", (0.04, 0.04, 0.04))
+    mat = add_flat_material(spec, "patch_mat", (0.04, 0.04, 0.04))
     body = spec.worldbody
     inner = ARENA_M / 2
     hz = WALL_HEIGHT_M / 2
