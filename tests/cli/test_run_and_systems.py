@@ -8,6 +8,8 @@ import json
 import pytest
 from bioavoid.cli import main
 from bioavoid.evaluation.report import Figure, Report
+from bioavoid.systems.car import RunConfig as CarRunConfig
+from bioavoid.systems.car import protocol as car_protocol
 from bioavoid.systems.hexapod import RunConfig, protocol
 from bioavoid.systems.khepera_lgmd import RunConfig as KheperaRunConfig
 from bioavoid.systems.khepera_lgmd import protocol as khepera_protocol
@@ -18,7 +20,8 @@ from bioavoid.systems.khepera_q import protocol as khepera_q_protocol
 def test_systems_lists_every_system_and_its_paper(capsys):
     assert main(["systems"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("hexapod  [cizek2017]") and "bioavoid/HexapodArena-v0" in out
+    assert out.startswith("car  [sriharis2022]") and "bioavoid/CarArena-v0" in out
+    assert "\nhexapod  [cizek2017]" in out and "bioavoid/HexapodArena-v0" in out
     assert "\nkhepera-lgmd  [yue2009]" in out and "bioavoid/KheperaLgmd-v0" in out
     assert "\nkhepera-q  [ganapathy2008]" in out and "bioavoid/KheperaQ-v0" in out
 
@@ -40,6 +43,7 @@ def fake_run(monkeypatch):
 
         return run
 
+    monkeypatch.setattr(car_protocol, "run", faker("car", "sriharis2022"))
     monkeypatch.setattr(protocol, "run", faker("hexapod", "cizek2017"))
     monkeypatch.setattr(khepera_protocol, "run", faker("khepera-lgmd", "yue2009"))
     monkeypatch.setattr(khepera_q_protocol, "run", faker("khepera-q", "ganapathy2008"))
@@ -48,9 +52,9 @@ def fake_run(monkeypatch):
 
 def test_run_without_system_runs_every_system_and_writes_the_summary(tmp_path, fake_run, capsys):
     assert main(["run", "--out", str(tmp_path), "--no-progress"]) == 0
-    assert fake_run == [RunConfig(), KheperaRunConfig(), KheperaQRunConfig()]
+    assert fake_run == [CarRunConfig(), RunConfig(), KheperaRunConfig(), KheperaQRunConfig()]
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert list(summary["systems"]) == ["hexapod", "khepera-lgmd", "khepera-q"]
+    assert list(summary["systems"]) == ["car", "hexapod", "khepera-lgmd", "khepera-q"]
     assert summary["systems"]["khepera-lgmd"]["results"] == str(
         tmp_path / "khepera-lgmd" / "results.json"
     )
@@ -75,6 +79,7 @@ def test_config_file_then_options(tmp_path, fake_run):
 def test_an_option_applies_to_each_selected_system_that_has_it(tmp_path, fake_run):
     assert main(["run", "--trials", "3", "--kc", "5", "15", "--out", str(tmp_path)]) == 0
     assert fake_run == [
+        CarRunConfig(),
         RunConfig(trials=3),
         KheperaRunConfig(trials=3, kc=(5.0, 15.0)),
         KheperaQRunConfig(),
@@ -114,6 +119,7 @@ def test_a_bad_field_in_the_config_file_names_file_table_and_field(tmp_path, fak
 
 def test_every_command_has_help(capsys):
     for argv in (["systems"], ["run"], ["train"], ["train", "hexapod"], ["train", "khepera-q"],
+                 ["train", "car"], ["run", "car"],
                  ["train", "lstm"], ["lgmd"], ["gait", "hexapod"], ["pool"]):  # fmt: skip
         with pytest.raises(SystemExit) as exc:
             main([*argv, "--help"])

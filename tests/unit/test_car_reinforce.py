@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 from bioavoid import Lstm
 from bioavoid.systems.car.env import CarEnv
-from bioavoid.systems.car.scenario import random_scenario
-from bioavoid.systems.car.train import (
+from bioavoid.systems.car.reinforce import (
     ReinforceConfig,
     batched_rollout,
     discounted_returns,
@@ -18,6 +17,7 @@ from bioavoid.systems.car.train import (
     train_batched,
     train_reinforce,
 )
+from bioavoid.systems.car.scenario import random_scenario
 
 
 def test_discounted_returns_by_hand():

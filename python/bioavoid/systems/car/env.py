@@ -19,7 +19,7 @@ from gymnasium import spaces
 from gymnasium.error import ResetNeeded
 
 from bioavoid._core import CarSim
-from bioavoid.systems.car.scenario import Scenario, load_scenario
+from bioavoid.systems.car.scenario import CONDITIONS, Scenario, load_scenario, random_scenario
 
 __all__ = [
     "AUTHORS_SCENARIOS",
@@ -31,6 +31,7 @@ __all__ = [
     "TIMEOUT_REWARD",
     "CarEnv",
     "authors_scenario",
+    "make_car_env",
 ]
 
 #: The +10, −10 and −10 of spec 003 §4 (goal, collision, timeout).
@@ -110,11 +111,16 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     ## Info
     ``outcome`` ("goal", "collision", "timeout" or None while running), ``pose`` (x,
     y, θ), ``speed``, ``steer_rate`` (rad/s applied), ``min_range`` (m),
-    ``goal_distance`` (m, current pose), ``step``.
+    ``goal_distance`` (m, current pose), ``step``, ``scenario`` (its name: a random
+    one's is ``<condition>-<scenario seed>``).
 
     ## Arguments
-    - ``scenario``: a :class:`~bioavoid.systems.car.scenario.Scenario` or the name of
-      one of the authors' files (``"ex_static_no_obs_success"``, the report's Fig. 4).
+    - ``scenario``: a :class:`~bioavoid.systems.car.scenario.Scenario`, the name of
+      one of the authors' files (``"ex_static_no_obs_success"``, the report's Fig. 4),
+      or a condition, ``"open"``, ``"static"`` or ``"moving"``: each reset then draws
+      a random scenario of it (:func:`~bioavoid.systems.car.scenario.random_scenario`
+      with a scenario seed from the env's ``np_random``, so ``reset(seed=s)`` repeats
+      it).
     - ``preset``: ``"authors"`` (their code: speed rising 7 m/s² to 20 m/s, steering
       rate applied with dt twice) or ``"paper"`` (the report: constant speed, 50°/s;
       a car that starts at rest is given the report's speed, ``paper_speed``).
@@ -167,8 +173,26 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             raise ValueError(f"time_limit: expected an integer >= 1, got {time_limit!r}")
         if not (math.isfinite(paper_speed) and paper_speed > 0):
             raise ValueError(f"paper_speed: must be > 0, got {paper_speed}")
-        self.scenario = authors_scenario(scenario) if isinstance(scenario, str) else scenario
         self.preset, self.state_mode, self.time_limit = preset, state, time_limit
+        self._paper_speed = paper_speed
+        #: The condition a reset draws a random scenario of (None: a fixed scenario).
+        self.condition = scenario if isinstance(scenario, str) and scenario in CONDITIONS else None
+        if self.condition is not None:
+            first = random_scenario(self.condition, 0)
+        else:
+            first = authors_scenario(scenario) if isinstance(scenario, str) else scenario
+        if not isinstance(first, Scenario):
+            raise TypeError(
+                f"scenario: expected a Scenario or a name, got {type(scenario).__name__}"
+            )
+        self._load_scenario(first)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (23,), np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
+        self._steps = -1
+
+    def _load_scenario(self, scenario: Scenario) -> None:
+        """Build the kinematics (:class:`CarSim`) of ``scenario``."""
+        self.scenario = scenario
         s = self.scenario
         a = s.area
         obstacles = np.array(
@@ -176,23 +200,24 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
               o.velocity_y, o.acc_x, o.acc_y] for o in s.obstacles], dtype=np.float64,
         ).reshape(-1, 9)  # fmt: skip
         v0 = s.robot.velocity
-        if preset == "paper" and v0 == 0:
-            v0 = paper_speed  # "the robot is provided with a constant velocity"
+        if self.preset == "paper" and v0 == 0:
+            v0 = self._paper_speed  # "the robot is provided with a constant velocity"
         self._start = np.array(
             [s.robot.centroid_x, s.robot.centroid_y, math.radians(s.robot.orientation), v0]
         )
-        self.sim = CarSim(
+        self._sim_args: tuple[npt.NDArray[np.float64], dict[str, Any]] = (
             obstacles,
-            start=self._start,
-            preset="authors" if preset == "authors" else "paper",
-            arena=(a.x_min, a.x_max, a.y_min, a.y_max),
-            walls=False,  # the scenario lists its walls among the obstacles
+            {
+                "start": self._start,
+                "preset": self.preset,
+                "arena": (a.x_min, a.x_max, a.y_min, a.y_max),
+                "walls": False,  # the scenario lists its walls among the obstacles
+            },
         )
+        self.sim = CarSim(self._sim_args[0], **self._sim_args[1])
+        self._commands: list[float] = []
         self.goal = s.goal
         self._max_steer = float(self.sim.params["max_steer"])
-        self.observation_space = spaces.Box(-np.inf, np.inf, (23,), np.float32)
-        self.action_space = spaces.Box(-1.0, 1.0, (1,), np.float32)
-        self._steps = -1
         self._ranges = self.sim.ranges.copy()
 
     def _scan(self) -> npt.NDArray[np.float64]:
@@ -227,7 +252,12 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         super().reset(seed=seed)
         if options:
             raise ValueError(f"options: unknown keys {sorted(options)}")
+        if self.condition is not None:
+            self._load_scenario(
+                random_scenario(self.condition, int(self.np_random.integers(0, 2**31)))
+            )
         self.sim.reset()
+        self._commands = []
         # The authors' reset: one car update with no steering and no acceleration, the
         # saved "old" state being the start (spec 003 §2).
         self._old = self.sim.state.copy()
@@ -248,6 +278,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         old_ranges = self._ranges
         alpha_old = self._goal_terms(self._old if self.state_mode == "authors" else old_pose)[1]
         rate = self.sim.step(float(a[0]))
+        self._commands.append(float(a[0]))
         self._old = old_pose
         self._steps += 1
         st = self.sim.state
@@ -276,6 +307,25 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             self._info(outcome, rate),
         )
 
+    # -- pickling ----------------------------------------------------------------
+    # A CarSim does not pickle: the copy builds its own from the scenario and drives
+    # it through the episode's commands again, which the kinematics repeat exactly.
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["sim"] = None
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._rebuild_sim()
+
+    def _rebuild_sim(self) -> None:
+        self.sim = CarSim(self._sim_args[0], **self._sim_args[1])
+        if self._steps >= 0:
+            self.sim.update_car(0.0, 0.0)
+            for command in self._commands:
+                self.sim.step(command)
+
     def _info(self, outcome: str | None, rate: float) -> dict[str, Any]:
         st = self.sim.state
         return {
@@ -286,4 +336,24 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
             "min_range": float(self._ranges.min()),
             "goal_distance": math.hypot(self.goal[0] - st[0], self.goal[1] - st[1]),
             "step": self._steps,
+            "scenario": self.scenario.name,
         }
+
+
+#: The engines :func:`make_car_env` builds on.
+ENGINES = ("kinematic", "mujoco")
+
+
+def make_car_env(
+    render_mode: str | None = None, *, engine: str = "kinematic", **kwargs: Any
+) -> CarEnv:
+    """``bioavoid/CarArena-v0``'s entry point: a :class:`CarEnv` (``engine=
+    "kinematic"``) or a :class:`~bioavoid.systems.car.mujoco_env.CarMujocoEnv`
+    (``"mujoco"``, which renders), with the env's other arguments."""
+    if engine not in ENGINES:
+        raise ValueError(f"engine: expected one of {ENGINES}, got {engine!r}")
+    if engine == "mujoco":
+        from bioavoid.systems.car.mujoco_env import CarMujocoEnv
+
+        return CarMujocoEnv(render_mode, **kwargs)
+    return CarEnv(render_mode, **kwargs)

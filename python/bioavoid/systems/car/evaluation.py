@@ -78,7 +78,7 @@ def evaluate_policy(
     (``"kinematic"`` or ``"mujoco"``); the counts of :func:`count_outcomes` and the
     episodes' last infos."""
     from bioavoid.systems.car.env import CarEnv
-    from bioavoid.systems.car.train import batched_rollout
+    from bioavoid.systems.car.reinforce import batched_rollout
 
     if condition not in CONDITIONS:
         raise ValueError(f"condition: expected one of {CONDITIONS}, got {condition!r}")

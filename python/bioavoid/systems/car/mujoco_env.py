@@ -93,6 +93,14 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
             raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self._setup_task(scenario, preset, state, time_limit, paper_speed, reward)
+        self._dt = float(self.sim.params["dt"])
+        self._roll = 0.0
+        self._reset_contacts()
+
+    def _load_scenario(self, scenario: Scenario) -> None:
+        """The kinematics of ``scenario`` and its MuJoCo model (built anew: the
+        obstacles are part of the model)."""
+        super()._load_scenario(scenario)
         model = build_car_world(self.scenario).compile()
         self._attach_model(
             model,
@@ -117,9 +125,6 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
                 body = m.body(f"mover{k}")
                 offset = (body.pos[0] - rect.centroid_x, body.pos[1] - rect.centroid_y)
                 self._movers.append((k, int(m.body_mocapid[body.id]), offset))
-        self._dt = float(self.sim.params["dt"])
-        self._roll = 0.0
-        self._reset_contacts()
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -151,6 +156,15 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
             (raw < 0.0) | (raw > MAX_RANGE_M), MAX_RANGE_M, raw
         )
         return ranges
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = ArenaEnv.__getstate__(self)
+        state["sim"] = None  # rebuilt as CarEnv's (its pickling note)
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        ArenaEnv.__setstate__(self, state)
+        self._rebuild_sim()
 
     def _info(self, outcome: str | None, rate: float) -> dict[str, Any]:
         info = super()._info(outcome, rate)

@@ -1,346 +1,279 @@
-"""REINFORCE for seed 003's LSTM policy (spec 003 §5), on :class:`bioavoid.Lstm`'s BPTT.
+"""``bioavoid train car``: seed 003's REINFORCE (:mod:`bioavoid.systems.car.reinforce`)
+from several seeds, the learning curves, and the policies ``bioavoid run car``
+evaluates.
 
-An episode is a rollout of the stochastic policy: at each step the class c ∈ {L, R}
-is drawn from (P(L), P(R)) and the steering is sign(c)·|P(L) − P(R)| (the authors'
-training-time action, spec 003 §3). The returns are the discounted rewards-to-go
-G_t = Σ_j γ^j r_{t+j}. The policy gradient of step t is −G_t·∇log π(c_t | window_t),
-which is :meth:`bioavoid.Lstm.loss_and_grad`'s cross-entropy gradient for the
-window with the target row G_t·onehot(c_t) on its last step and zero rows before it
-(the loss is a mean over the rows, so the gradient is scaled back by their count).
+:class:`TrainConfig` is the recipe (a TOML table ``[car]``; ``recipes/authors.toml``
+is the authors' code's settings, ``recipes/bioavoid.toml`` bioavoid's own, which made
+the shipped policies). :func:`train` runs one job per seed on a process pool and
+writes, into ``out`` (or ``weights``):
 
-Updates (``update``):
+- ``car_<name>_s<seed>.npz``: the policies (:meth:`bioavoid.Lstm.save` files of the
+  23-36-2 softmax LSTM, reading the raw state vector), each with its model card
+  (``.md``);
+- ``car_<name>_manifest.json``: the recipe, and for each policy its wall time, its
+  greedy outcome on the training scenario (``scenario``, the authors' Fig. 4 file
+  with their recipe) and its learning curve;
+- ``car_<name>_learning_curves.csv`` and ``.png``: return and goal share per
+  :data:`CURVE_EPISODES` episodes, each seed and their spread.
 
-- ``"per-step"`` (the authors' code): one Adam step per time step, each window
-  evaluated with the weights the previous step left;
-- ``"per-episode"``: the steps' gradients averaged, one Adam step an episode.
-
-``baseline`` subtracts the episode's mean return from G_t and ``normalize`` divides
-by its spread: standard variance reductions the authors' code does not have.
-
-``"batch"`` (bioavoid's own preset, :func:`train_batched`): ``batch`` episodes run
-side by side, each in its own seeded random scenario of ``conditions``
-(:func:`~bioavoid.systems.car.scenario.random_scenario`), the policy evaluated on
-all their windows at once; the returns normalised over the batch's steps (mean 0,
-spread 1: a baseline and a scale); one Adam step a batch on the mean of the steps'
-gradients. The state entries are multiplied by ``input_scale`` before the network
-(folded into the input weights of the policy it returns, which therefore reads the
-raw state vector).
-
-Deviation from the authors' code, whatever the settings: their loss applies
-PyTorch's ``CrossEntropyLoss`` (a log-softmax) to the softmax *probabilities*, a
-double softmax whose gradient is compressed and fades as p saturates (spec 003 §5);
-here the loss is the proper −log π.
+This module imports nothing heavy at import time.
 """
 
 from __future__ import annotations
 
-import math
-from collections import deque
-from collections.abc import Callable
+import json
+import os
+import time
+from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
-import numpy as np
-import numpy.typing as npt
-
-from bioavoid._lstm import Lstm
-from bioavoid.learning.bptt import adam_step
-from bioavoid.systems.car.env import CarEnv
-from bioavoid.systems.car.policy import STATE_SIZE, WINDOW
-from bioavoid.systems.car.scenario import CONDITIONS, random_scenario
+from bioavoid.config import config_to_mapping, option
+from bioavoid.errors import ConfigError
 
 __all__ = [
-    "UPDATES",
-    "ReinforceConfig",
-    "discounted_returns",
-    "fold_input_scale",
-    "rollout",
-    "train_batched",
-    "train_reinforce",
+    "CURVE_EPISODES",
+    "TrainConfig",
+    "manifest_name",
+    "policy_name",
+    "reinforce_config",
+    "train",
+    "train_one",
 ]
 
-#: The update schemes of :class:`ReinforceConfig` (module docstring).
-UPDATES = ("per-step", "per-episode", "batch")
-#: The exploration schemes of :class:`ReinforceConfig`.
-EXPLORATIONS = ("class", "gaussian")
+#: Episodes per point of the learning curves.
+CURVE_EPISODES = 100
+#: The recipes shipped in ``recipes/`` (``<name>.toml``).
+RECIPES = ("authors", "bioavoid")
+
+
+def policy_name(name: str, seed: int) -> str:
+    """File name of recipe ``name``'s policy learnt with ``seed``."""
+    return f"car_{name}_s{seed}.npz"
+
+
+def manifest_name(name: str) -> str:
+    """File name of recipe ``name``'s manifest."""
+    return f"car_{name}_manifest.json"
+
+
+def _check(name: str, ok: bool, message: str) -> None:
+    if not ok:
+        raise ConfigError(name, message)
 
 
 @dataclass(frozen=True)
-class ReinforceConfig:
-    """The training settings; the defaults are the authors' (spec 003 §5)."""
+class TrainConfig:
+    """Seed 003's REINFORCE (spec 003 §5) for ``seeds`` seeds (0 … seeds−1): each an
+    LSTM policy from its own random initialisation, trained for ``episodes`` episodes
+    on ``scenario`` (``update`` per-step or per-episode, the authors') or on seeded
+    random scenarios of ``conditions`` (``update = "batch"``); the defaults are the
+    authors' code's settings (``recipes/authors.toml``)."""
 
-    scenario: str = "ex_static_no_obs_success"
-    preset: str = "authors"
-    episodes: int = 8000
-    time_limit: int = 250
-    gamma: float = 0.95
-    lr: float = 1e-5
-    update: str = "per-step"
-    baseline: bool = False
-    normalize: bool = False
-    hidden: int = 36
-    seed: int = 0
-    #: The env's state mode and shaping term (None: the preset's state mode).
-    state: str | None = None
-    reward: str = "heading"
-    #: Random scenarios of these conditions, one drawn per episode (``"batch"`` only;
-    #: empty: ``scenario`` every episode).
-    conditions: tuple[str, ...] = ()
-    #: Episodes per update (``"batch"``).
-    batch: int = 1
-    #: Per-entry factors of the state vector (``"batch"``); empty: all ones.
-    input_scale: tuple[float, ...] = ()
-    #: How a training step explores (``"batch"``): ``"class"`` (the authors': a class
-    #: drawn from (P(L), P(R)), steering ±|P(L) − P(R)|) or ``"gaussian"`` (the
-    #: steering P(L) − P(R) plus N(0, ``sigma``²) noise, clipped to [−1, 1]).
-    exploration: str = "class"
-    sigma: float = 0.3
+    name: str = option("authors", "recipe name: the policies' file names", metavar="NAME")
+    seeds: int = option(5, "policies to train (seeds 0..N-1)", metavar="N")
+    scenario: str = option(
+        "ex_static_no_obs_success", "authors' scenario to train on (per-step / per-episode)"
+    )
+    preset: str = option("authors", "kinematics", choices=("authors", "paper"))
+    state: str | None = option(
+        None, "state vector (default: the preset's)", choices=("authors", "clean", "steering")
+    )
+    reward: str = option("heading", "goal term of the reward", choices=("heading", "distance"))
+    episodes: int = option(8000, "episodes per policy", metavar="N")
+    time_limit: int = option(250, "steps before the timeout", metavar="N")
+    gamma: float = option(0.95, "discount of the returns")
+    lr: float = option(1e-5, "Adam learning rate")
+    lr_end: float | None = option(None, "learning rate at the end, reached linearly (batch)")
+    loss: str = option(
+        "log-prob", "per-step loss: -log pi, or the authors' code's (per-step, per-episode)",
+        choices=("log-prob", "authors"),
+    )  # fmt: skip
+    update: str = option("per-step", "update scheme", choices=("per-step", "per-episode", "batch"))
+    baseline: bool = option(False, "subtract the episode's mean return (per-step, per-episode)")
+    normalize: bool = option(False, "divide by the returns' spread (per-step, per-episode)")
+    hidden: int = option(36, "LSTM hidden units", metavar="N")
+    conditions: tuple[str, ...] = option(
+        (), "random scenarios of these conditions (batch)", choices=("open", "static", "moving"),
+        metavar="C",
+    )  # fmt: skip
+    warmup: int = option(0, "first episodes drawing the first condition only (batch)", metavar="N")
+    batch: int = option(1, "episodes per update (batch)", metavar="N")
+    input_scale: tuple[float, ...] = option(
+        (), "23 factors of the state vector before the network (batch)", metavar="X", cli=False
+    )
+    exploration: str = option(
+        "class", "how a training step explores (batch)", choices=("class", "gaussian")
+    )
+    sigma: float = option(0.3, "spread of the Gaussian exploration")
+    entropy: float = option(0.0, "weight of the entropy bonus (batch)")
+    advantage: str = option(
+        "normalized", "advantages: returns less their mean, or less a linear value baseline "
+        "(batch)", choices=("normalized", "linear"),
+    )  # fmt: skip
+    check_steps: int = option(
+        1000, "steps of the greedy check on the training scenario", metavar="N"
+    )
 
     def __post_init__(self) -> None:
-        if self.update not in UPDATES:
-            raise ValueError(f"update: expected one of {UPDATES}, got {self.update!r}")
-        for c in self.conditions:
-            if c not in CONDITIONS:
-                raise ValueError(f"conditions: expected names from {CONDITIONS}, got {c!r}")
-        if self.input_scale and (
-            len(self.input_scale) != STATE_SIZE
-            or not all(math.isfinite(x) for x in self.input_scale)
-        ):
-            raise ValueError(
-                f"input_scale: expected {STATE_SIZE} finite factors, got {self.input_scale!r}"
-            )
-        if self.exploration not in EXPLORATIONS:
-            raise ValueError(
-                f"exploration: expected one of {EXPLORATIONS}, got {self.exploration!r}"
-            )
-        if not (math.isfinite(self.sigma) and self.sigma > 0):
-            raise ValueError(f"sigma: must be > 0, got {self.sigma}")
-        if self.update != "batch" and (self.conditions or self.input_scale or self.batch != 1):
-            raise ValueError(
-                "conditions, input_scale and batch: only with update='batch', "
-                f"got update={self.update!r}"
-            )
-        if not 0.0 <= self.gamma <= 1.0:
-            raise ValueError(f"gamma: must be in [0, 1], got {self.gamma}")
-        if not self.lr > 0:
-            raise ValueError(f"lr: must be > 0, got {self.lr}")
-        for name in ("episodes", "time_limit", "hidden", "batch"):
-            if getattr(self, name) < 1:
-                raise ValueError(f"{name}: must be >= 1, got {getattr(self, name)}")
+        _check("name", self.name.isidentifier(), f"expected a plain word, got {self.name!r}")
+        _check("seeds", 1 <= self.seeds <= 100, f"must be in 1..100, got {self.seeds}")
+        _check("check_steps", self.check_steps >= 1, f"must be >= 1, got {self.check_steps}")
+        try:
+            reinforce_config(self, 0)
+        except ValueError as exc:
+            field, _, reason = str(exc).partition(": ")
+            raise ConfigError(field, reason) from None
 
 
-def discounted_returns(rewards: npt.ArrayLike, gamma: float) -> npt.NDArray[np.float64]:
-    """G_t = Σ_j γ^j r_{t+j}, to the episode's end."""
-    r = np.asarray(rewards, dtype=np.float64)
-    out = np.empty_like(r)
-    acc = 0.0
-    for t in range(len(r) - 1, -1, -1):
-        acc = r[t] + gamma * acc
-        out[t] = acc
-    return out
+def reinforce_config(config: TrainConfig, seed: int) -> Any:
+    """The :class:`~bioavoid.systems.car.reinforce.ReinforceConfig` of seed ``seed``."""
+    from bioavoid.systems.car.reinforce import ReinforceConfig
+
+    m = config_to_mapping(config)
+    for k in ("name", "seeds", "check_steps"):
+        m.pop(k)
+    for k in ("conditions", "input_scale"):
+        m[k] = tuple(m.get(k, ()))
+    return ReinforceConfig(seed=seed, **m)
 
 
-def rollout(
-    env: CarEnv, lstm: Lstm, rng: np.random.Generator | None
-) -> tuple[list[npt.NDArray[np.float64]], list[int], list[float], dict[str, Any]]:
-    """One episode: the windows the policy saw, the classes drawn (0 = L, 1 = R; the
-    argmax when ``rng`` is None, with the deterministic steering P(L) − P(R)), the
-    rewards and the last info."""
-    obs, info = env.reset()
-    states: deque[npt.NDArray[np.float64]] = deque(maxlen=WINDOW)
-    windows, actions, rewards = [], [], []
-    while True:
-        states.append(np.asarray(obs, dtype=np.float64))
-        window = np.array(states).reshape(-1, STATE_SIZE)
-        p = lstm.forward_batch(window[None])[0, -1]
-        gap = float(p[0] - p[1])
-        if rng is None:
-            c, steer = (0 if gap >= 0 else 1), gap
-        else:
-            c = 0 if rng.random() < p[0] else 1
-            steer = abs(gap) if c == 0 else -abs(gap)
-        obs, r, terminated, truncated, info = env.step(np.array([steer], np.float32))
-        windows.append(window)
-        actions.append(c)
-        rewards.append(float(r))
-        if terminated or truncated:
-            return windows, actions, rewards, info
-
-
-def train_reinforce(
-    config: ReinforceConfig, *, progress: Callable[[int, dict[str, Any]], None] | None = None
-) -> tuple[Lstm, list[dict[str, Any]]]:
-    """Train a fresh 23-``hidden``-2 softmax LSTM from ``config.seed``; returns it and
-    one record per episode (return, steps, outcome)."""
-    rng = np.random.default_rng(config.seed)
-    env = CarEnv(scenario=config.scenario, preset=config.preset, time_limit=config.time_limit)
-    lstm = Lstm(STATE_SIZE, config.hidden, 2, head_activation="softmax", seed=config.seed)
-    theta = lstm.parameters()
-    m, v = np.zeros_like(theta), np.zeros_like(theta)
-    k = 0
-    history = []
-    for episode in range(config.episodes):
-        windows, actions, rewards, info = rollout(env, lstm, rng)
-        g = discounted_returns(rewards, config.gamma)
-        if config.baseline:
-            g = g - g.mean()
-        if config.normalize and g.std() > 0:
-            g = g / g.std()
-        targets = []
-        for window, c, gt in zip(windows, actions, g, strict=True):
-            y = np.zeros((len(window), 2))
-            y[-1, c] = gt
-            targets.append(y)
-        if config.update == "per-step":
-            for window, y in zip(windows, targets, strict=True):
-                _, grad = lstm.loss_and_grad([window], [y], loss="cross_entropy", parallel=False)
-                k += 1
-                adam_step(theta, grad * len(window), m, v, k, config.lr)
-                lstm.set_parameters(theta)
-        else:
-            _, grad = lstm.loss_and_grad(windows, targets, loss="cross_entropy", parallel=False)
-            rows = sum(len(w) for w in windows)
-            k += 1
-            adam_step(theta, grad * rows / len(windows), m, v, k, config.lr)
-            lstm.set_parameters(theta)
-        record = {"episode": episode, "return": float(sum(rewards)), "steps": len(rewards),
-                  "outcome": info["outcome"]}  # fmt: skip
-        history.append(record)
-        if progress is not None:
-            progress(episode, record)
-    return lstm, history
-
-
-def fold_input_scale(lstm: Lstm, scale: npt.ArrayLike) -> Lstm:
-    """A copy of ``lstm`` that reads the raw state: the input weights' columns times
-    ``scale`` (an LSTM's input enters only through W_ih·x)."""
-    state = lstm.state_dict()
-    state["weight_ih_l0"] = np.asarray(state["weight_ih_l0"]) * np.asarray(scale)[None, :]
-    return Lstm.from_state_dict(state, lstm.head_activation)
-
-
-def _envs(config: ReinforceConfig, first: int) -> list[CarEnv]:
-    """The batch's envs: episode ``first + k``'s seeded random scenario, its condition
-    cycling through ``conditions`` (``scenario`` every time when there are none)."""
+def _curve(history: list[dict[str, Any]]) -> list[list[float]]:
+    """Per block of :data:`CURVE_EPISODES` episodes: [first episode, mean return,
+    goal share]."""
     out = []
-    for k in range(config.batch):
-        e = first + k
-        if config.conditions:
-            condition = config.conditions[e % len(config.conditions)]
-            scenario: Any = random_scenario(condition, config.seed * 1_000_003 + e)
-        else:
-            scenario = config.scenario
-        out.append(CarEnv(scenario=scenario, preset=config.preset, state=config.state,
-                          time_limit=config.time_limit, reward=config.reward))  # fmt: skip
+    for start in range(0, len(history), CURVE_EPISODES):
+        block = history[start : start + CURVE_EPISODES]
+        ret = sum(r["return"] for r in block) / len(block)
+        goal = sum(r["outcome"] == "goal" for r in block) / len(block)
+        out.append([start, round(ret, 4), round(goal, 4)])
     return out
 
 
-_Rollouts = tuple[
-    list[list[npt.NDArray[np.float64]]], list[list[int]], list[list[float]], list[dict[str, Any]]
-]
+def train_one(job: tuple[TrainConfig, int], progress: Any = None) -> dict[str, Any]:
+    """One (config, seed) job: the policy's state_dict, its learning curve and its
+    greedy check on the training scenario (a pool worker's function)."""
+    from bioavoid.systems.car.env import CarEnv
+    from bioavoid.systems.car.reinforce import rollout, train_batched, train_reinforce
+
+    config, seed = job
+    rc = reinforce_config(config, seed)
+    t = time.perf_counter()
+    fn = train_batched if rc.update == "batch" else train_reinforce
+    lstm, history = fn(rc, progress=progress)
+    seconds = time.perf_counter() - t
+    env = CarEnv(scenario=config.scenario, preset=config.preset, state=config.state,
+                 reward=config.reward, time_limit=config.check_steps)  # fmt: skip
+    _, _, rewards, info = rollout(env, lstm, None)
+    return {
+        "seed": seed,
+        "state_dict": {k: v.tolist() for k, v in lstm.state_dict().items()},
+        "seconds": round(seconds, 2),
+        "episodes": len(history),
+        "check": {"scenario": config.scenario, "outcome": info["outcome"], "steps": len(rewards)},
+        "curve": _curve(history),
+    }
 
 
-def batched_rollout(
-    envs: list[CarEnv],
-    lstm: Lstm,
-    rng: np.random.Generator | None,
-    scale: npt.NDArray[np.float64],
-    sigma: float | None = None,
-) -> _Rollouts:
-    """One episode in each env side by side, the policy evaluated on every running
-    env's window at once; per env the (scaled) windows, the actions, rewards and last
-    info, as :func:`rollout`, the info with ``path``: the (steps + 1, 3) poses x, y, θ
-    from the reset on. The action of a step is its class (0 = L, 1 = R) or,
-    with ``sigma`` (Gaussian exploration), the policy-gradient target row's weight
-    for P(L) − P(R): (a − μ)/σ²·2·P(L)·P(R), a the noisy steering, μ = P(L) − P(R)."""
-    n = len(envs)
-    states: list[deque[npt.NDArray[np.float64]]] = [deque(maxlen=WINDOW) for _ in range(n)]
-    windows: list[list[npt.NDArray[np.float64]]] = [[] for _ in range(n)]
-    actions: list[list[int]] = [[] for _ in range(n)]
-    rewards: list[list[float]] = [[] for _ in range(n)]
-    infos: list[dict[str, Any]] = [{} for _ in range(n)]
-    obs = []
-    paths: list[list[npt.NDArray[np.float64]]] = []
-    for env in envs:
-        o, info = env.reset()
-        obs.append(o)
-        paths.append([info["pose"]])
-    running = list(range(n))
-    while running:
-        for k in running:
-            states[k].append(np.asarray(obs[k], dtype=np.float64) * scale)
-        batch = np.array([np.array(states[k]) for k in running])  # all one length
-        p = lstm.forward_batch(batch)[:, -1]
-        still = []
-        for j, k in enumerate(running):
-            gap = float(p[j, 0] - p[j, 1])
-            if rng is None:
-                c, steer = (0 if gap >= 0 else 1), gap
-            elif sigma is not None:
-                noisy = gap + sigma * float(rng.standard_normal())
-                steer = min(1.0, max(-1.0, noisy))
-                c = (noisy - gap) / sigma**2 * 2.0 * float(p[j, 0] * p[j, 1])  # type: ignore[assignment]
-            else:
-                c = 0 if rng.random() < p[j, 0] else 1
-                steer = abs(gap) if c == 0 else -abs(gap)
-            obs[k], r, terminated, truncated, info = envs[k].step(np.array([steer], np.float32))
-            windows[k].append(batch[j])
-            actions[k].append(c)
-            rewards[k].append(float(r))
-            paths[k].append(info["pose"])
-            if terminated or truncated:
-                infos[k] = {**info, "path": np.array(paths[k])}
-            else:
-                still.append(k)
-        running = still
-    return windows, actions, rewards, infos
+def model_card(record: dict[str, Any], config: TrainConfig) -> str:
+    """The model card (Markdown) of one policy of the manifest."""
+    c = record["check"]
+    state = config.state or ("authors" if config.preset == "authors" else "clean")
+    return (
+        f"# `{record['file']}` — seed 003's car policy, recipe `{config.name}`, seed "
+        f"{record['seed']}\n\n"
+        "**What it is.** A `bioavoid.Lstm` (23 inputs, 36 hidden, a 2-way softmax head: "
+        "P(L), P(R)) run on the last 5 states from the zero state each step; it reads "
+        f'the raw state vector `state="{state}"` '
+        f"of `bioavoid/CarArena-v0` with preset `{config.preset}` and steers by "
+        "P(L) − P(R). Trained by REINFORCE (sriharis2022, seed 003; spec 003 §5) for "
+        f"{record['episodes']} episodes in {record['seconds']:.0f} s on one core. Greedy "
+        f"on `{c['scenario']}` it ends in `{c['outcome']}` after {c['steps']} steps.\n\n"
+        f"**Recipe.** `recipes/{config.name}.toml`, seed {record['seed']}; the manifest "
+        f"`{manifest_name(config.name)}` holds its learning curve:\n\n"
+        "```bash\n"
+        f"bioavoid train car --config python/bioavoid/systems/car/recipes/{config.name}.toml "
+        f"--seeds {record['seed'] + 1} --out DIR --weights DIR\n"
+        "```\n"
+    )
 
 
-def train_batched(
-    config: ReinforceConfig, *, progress: Callable[[int, dict[str, Any]], None] | None = None
-) -> tuple[Lstm, list[dict[str, Any]]]:
-    """REINFORCE with ``update="batch"`` (module docstring) from ``config.seed``;
-    returns the policy (reading the raw state) and one record per episode (return,
-    steps, outcome, condition)."""
-    if config.update != "batch":
-        raise ValueError(f"update: train_batched needs 'batch', got {config.update!r}")
-    rng = np.random.default_rng(config.seed)
-    scale = np.asarray(config.input_scale or np.ones(STATE_SIZE), dtype=np.float64)
-    lstm = Lstm(STATE_SIZE, config.hidden, 2, head_activation="softmax", seed=config.seed)
-    theta = lstm.parameters()
-    m, v = np.zeros_like(theta), np.zeros_like(theta)
-    history: list[dict[str, Any]] = []
-    k = 0
-    for first in range(0, config.episodes, config.batch):
-        envs = _envs(config, first)
-        sigma = config.sigma if config.exploration == "gaussian" else None
-        windows, actions, rewards, infos = batched_rollout(envs, lstm, rng, scale, sigma)
-        returns = [discounted_returns(r, config.gamma) for r in rewards]
-        flat = np.concatenate(returns)
-        spread = flat.std()
-        inputs, targets = [], []
-        for ws, cs, gs in zip(windows, actions, returns, strict=True):
-            for w, c, g in zip(ws, cs, gs, strict=True):
-                y = np.zeros((len(w), 2))
-                advantage = (g - flat.mean()) / spread if spread > 0 else 0.0
-                if sigma is None:
-                    y[-1, c] = advantage
-                else:
-                    # −A·∇ log N(a; μ, σ²) through μ = P(L) − P(R): the cross-entropy
-                    # gradient (Σy)·p − y with the zero-sum row y = A·c·(1, −1).
-                    y[-1] = (advantage * c, -advantage * c)
-                inputs.append(w)
-                targets.append(y)
-        _, grad = lstm.loss_and_grad(inputs, targets, loss="cross_entropy", parallel=False)
-        rows = sum(len(w) for w in inputs)
-        k += 1
-        adam_step(theta, grad * rows / len(inputs), m, v, k, config.lr)
-        lstm.set_parameters(theta)
-        for j, (r, info) in enumerate(zip(rewards, infos, strict=True)):
-            record = {"episode": first + j, "return": float(sum(r)), "steps": len(r),
-                      "outcome": info["outcome"],
-                      "condition": envs[j].scenario.name.split("-")[0]}  # fmt: skip
-            history.append(record)
-            if progress is not None:
-                progress(first + j, record)
-    return fold_input_scale(lstm, scale), history
+def write_curves_csv(records: list[dict[str, Any]], path: Path) -> None:
+    """The learning curves, a row per (seed, block): seed, first episode, mean
+    return, goal share."""
+    lines = ["seed,episode,return,goal_share"]
+    for r in records:
+        lines += [f"{r['seed']},{e},{ret},{g}" for e, ret, g in r["curve"]]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def train(
+    config: TrainConfig,
+    out: Path,
+    *,
+    workers: int | None = None,
+    progress: bool = True,
+    weights: str | Path | None = None,
+) -> dict[str, Any]:
+    """Train every seed of ``config``; write the policies, the manifest and the
+    learning curves into ``weights`` (a folder; default ``out``), the plot into
+    ``out``."""
+    import numpy as np
+    from tqdm import tqdm
+
+    from bioavoid._lstm import Lstm
+    from bioavoid.evaluation.parallel import imap_unordered
+    from bioavoid.systems.car.plots import plot_learning_curves
+
+    out = Path(out)
+    folder = Path(weights) if weights is not None else out
+    out.mkdir(parents=True, exist_ok=True)
+    folder.mkdir(parents=True, exist_ok=True)
+    jobs = [(config, s) for s in range(config.seeds)]
+    n_workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
+    bar = tqdm(total=config.episodes * len(jobs), desc=f"train car {config.name}",
+               unit="episode", disable=not progress)  # fmt: skip
+    started = time.perf_counter()
+    records: list[dict[str, Any]] = []
+    results: Iterator[dict[str, Any]]
+    if n_workers == 1:
+        # In this process: the bar moves episode by episode.
+        results = (train_one(job, lambda e, r: bar.update(1)) for job in jobs)
+    else:
+        results = imap_unordered(train_one, jobs, n_workers)
+    for rec in results:
+        if n_workers > 1:
+            bar.update(rec["episodes"])
+        state = {k: np.asarray(v) for k, v in rec.pop("state_dict").items()}
+        path = folder / policy_name(config.name, rec["seed"])
+        Lstm.from_state_dict(state, "softmax").save(path)
+        rec["file"] = path.name
+        path.with_suffix(".md").write_text(model_card(rec, config))
+        records.append(rec)
+    bar.close()
+    records.sort(key=lambda r: r["seed"])
+    manifest = {
+        "recipe": config_to_mapping(config),
+        "command": f"bioavoid train car --config recipes/{config.name}.toml --out DIR",
+        "wall_s": round(time.perf_counter() - started, 1),
+        "curve_fields": ["episode", "return", "goal_share"],
+        "policies": records,
+    }
+    with open(folder / manifest_name(config.name), "w") as fh:
+        json.dump(manifest, fh, separators=(",", ":"))
+    csv = out / f"car_{config.name}_learning_curves.csv"
+    write_curves_csv(records, csv)
+    png = out / f"car_{config.name}_learning_curves.png"
+    plot_learning_curves(records, png, title=f"car, recipe {config.name}")
+    lines = [
+        f"seed {r['seed']}: {r['episodes']} episodes in {r['seconds']:.0f} s; greedy on "
+        f"{r['check']['scenario']}: {r['check']['outcome']} after {r['check']['steps']} steps"
+        for r in records
+    ]
+    lines.append(
+        f"wrote {len(records)} policies and {manifest_name(config.name)} to {folder}, "
+        f"{csv.name} and {png.name} to {out}"
+    )
+    return {"summary": "\n".join(lines), "manifest": str(folder / manifest_name(config.name)),
+            "learning_curves": str(png), **manifest}  # fmt: skip
