@@ -10,6 +10,8 @@ and an 18-beam scan.
 * ``CarSim.run`` over a whole command sequence (one call, GIL released);
 * ``CarSimBatch.step`` of 64 cars at once, reading ``states`` and ``ranges`` after
   each (vectorised rollouts); env steps counted per car;
+* ``bioavoid/CarArena-v0``'s ``step`` on each engine (observation, reward and
+  outcome included; the MuJoCo engine poses the model and reads 18 rangefinders);
 * the NumPy reference of ``tests/unit/car_reference.py`` (scalar kinematics, all
   beams against all segments at once), one step at a time.
 
@@ -30,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 from bioavoid import CarSim, CarSimBatch
+from bioavoid.systems.car.env import make_car_env
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "unit"))
 import car_reference as ref  # noqa: E402
@@ -102,6 +105,19 @@ def main() -> None:
                 batch.reset(int(k))
         return (n // cars) * cars
 
+    def env_steps(engine: str, count: int) -> Callable[[], int]:
+        def run() -> int:
+            env = make_car_env(engine=engine, scenario="static_obstacle", time_limit=250)
+            env.reset()
+            for u in steer_list[:count]:
+                _, _, terminated, truncated, _ = env.step(np.array([u], np.float32))
+                if terminated or truncated:
+                    env.reset()
+            env.close()
+            return count
+
+        return run
+
     m = max(n // 20, 1000)
 
     def numpy_step() -> int:
@@ -118,6 +134,8 @@ def main() -> None:
         ("bioavoid CarSim.step + state + ranges", rust_step),
         ("bioavoid CarSim.run (50-step blocks)", rust_run),
         ("bioavoid CarSimBatch.step, 64 cars", rust_batch),
+        ("bioavoid/CarArena-v0 kinematic env.step", env_steps("kinematic", n // 4)),
+        ("bioavoid/CarArena-v0 mujoco env.step", env_steps("mujoco", m)),
         ("NumPy reference, per step", numpy_step),
     ]:
         t, steps = best_of(fn, args.repeat)

@@ -146,3 +146,35 @@ def test_the_steering_state_replaces_the_pose_with_phi_and_the_goal_angles_sine_
         cobs, *_ = clean.step(np.array([1.0], np.float32))
     np.testing.assert_array_equal(cobs[:20], obs[:20])
     assert (cobs[20], cobs[21]) == pytest.approx((x, y))
+
+
+def test_the_clearance_penalty_grows_inside_the_clearance_and_never_changes_the_outcome():
+    from bioavoid.systems.car.env import CLEARANCE_PENALTY, clearance_shortfall
+
+    assert clearance_shortfall(6.0, 5.0) == 0.0
+    assert clearance_shortfall(5.0, 5.0) == 0.0
+    assert clearance_shortfall(3.5, 5.0) == pytest.approx(0.5)
+    assert clearance_shortfall(2.0, 5.0) == 1.0
+    assert clearance_shortfall(1.0, 5.0) == 1.0
+    # Towards the south wall (y = 0) from y = 10: the nearest range falls every step.
+    kw = {"scenario": "static_90", "preset": "paper", "reward": "distance"}
+    near = CarEnv(clearance_m=9.0, **kw)
+    plain = CarEnv(**kw)
+    near.reset()
+    plain.reset()
+    near.sim.set_state([80.0, 10.0, 1.5 * math.pi, 0.0, 5.0])
+    plain.sim.set_state([80.0, 10.0, 1.5 * math.pi, 0.0, 5.0])
+    penalties = []
+    while True:
+        _, r1, t1, _, i1 = near.step(np.zeros(1, np.float32))
+        _, r2, t2, _, i2 = plain.step(np.zeros(1, np.float32))
+        assert (t1, i1["outcome"]) == (t2, i2["outcome"])
+        if t1:
+            break
+        expected = CLEARANCE_PENALTY * clearance_shortfall(i1["min_range"], 9.0)
+        assert r2 - r1 == pytest.approx(expected, abs=1e-12)
+        penalties.append(r2 - r1)
+    assert penalties[0] == 0.0 and penalties[-1] > 0.08 and i1["outcome"] == "collision"
+    assert all(b >= a for a, b in zip(penalties, penalties[1:], strict=False))
+    with pytest.raises(ValueError, match="clearance_m"):
+        CarEnv(clearance_m=1.5)

@@ -61,7 +61,7 @@ def test_training_writes_policies_manifest_and_learning_curves(trained):
 def test_the_run_replays_evaluates_and_writes_the_results(trained, tmp_path):
     folder, _ = trained
     out = tmp_path / "run"
-    config = RunConfig(starts=3, time_limit=40, weights=str(folder))
+    config = RunConfig(starts=3, time_limit=40, weights=str(folder), video=True)
     results = run_experiment(config, out, workers=1, progress=False)
     # Acceptance 1: the authors' weights replay their figure scenarios as listed.
     assert list(results["replay"]) == list(REPLAYS)
@@ -88,6 +88,11 @@ def test_the_run_replays_evaluates_and_writes_the_results(trained, tmp_path):
     for png in ("replay.png", "trajectories.png", "trajectories_mujoco.png",
                 "learning_curves_bioavoid.png", "learning_curves_authors.png"):  # fmt: skip
         assert (out / png).stat().st_size > 5000, png
+    import cv2
+
+    video = cv2.VideoCapture(str(out / "car_static.mp4"))
+    assert video.isOpened() and 2 <= video.get(cv2.CAP_PROP_FRAME_COUNT) <= 42
+    video.release()
     table = format_table(results)
     assert "ex_static_obs_success" in table and "bioavoid" in table
     keys = [f.key for f in figures(results)]

@@ -29,6 +29,8 @@ __all__ = [
     "REWARDS",
     "STATES",
     "TIMEOUT_REWARD",
+    "CLEARANCE_PENALTY",
+    "clearance_shortfall",
     "CarEnv",
     "authors_scenario",
     "make_car_env",
@@ -42,6 +44,18 @@ TIMEOUT_REWARD = -10.0
 #: "scaled value of change in distance from goal", spec 003 §4 term 3; the scale is
 #: unstated): a 50 m approach earns +10, as much as the goal itself.
 DISTANCE_SCALE = 0.2
+#: The clearance penalty per step at the collision range (``clearance_m``).
+CLEARANCE_PENALTY = 0.1
+
+
+def clearance_shortfall(min_range: float, clearance_m: float) -> float:
+    """How far inside ``clearance_m`` the nearest range is, as a share of the band
+    between ``clearance_m`` and the collision range: 0 outside, 1 at the collision
+    range."""
+    band = clearance_m - CarSim.COLLISION_RANGE
+    return min(1.0, max(0.0, (clearance_m - min_range) / band))
+
+
 #: Scale of the LIDAR entries of the state (ranges / 15 m, spec 003 §2).
 _RANGE = 15.0
 
@@ -101,7 +115,10 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     ``reward="heading"`` the code's (+0.01·|φ̇| when turning towards the goal,
     −0.03·|φ̇| away, :meth:`bioavoid.CarSim.heading_term`); with ``"distance"`` the
     report's, :data:`DISTANCE_SCALE` times the step's decrease of the goal distance
-    (m, from the current poses: no lag).
+    (m, from the current poses: no lag). With ``clearance_m`` (bioavoid's, not the
+    report's) a step whose nearest range is inside ``clearance_m`` also costs up to
+    :data:`CLEARANCE_PENALTY`, in proportion to :func:`clearance_shortfall`: a
+    signal before the collision's −10 that the car is cutting it close.
 
     ## Episode End
     Terminated at the goal or a collision; truncated after ``time_limit`` steps (the
@@ -127,6 +144,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
     - ``state``: ``"authors"``, ``"clean"`` or ``"steering"`` (Observation Space);
       default ``"authors"`` with the ``authors`` preset, ``"clean"`` with ``paper``.
     - ``reward``: ``"heading"`` (the code's, default) or ``"distance"`` (Rewards).
+    - ``clearance_m``: None (no clearance penalty) or a range in metres above 2.
     - ``time_limit``: 250.
     """
 
@@ -142,13 +160,14 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         time_limit: int = 250,
         paper_speed: float = 5.0,
         reward: str = "heading",
+        clearance_m: float | None = None,
     ) -> None:
         if render_mode is not None:
             raise ValueError(
                 f"render_mode: the kinematic engine renders nothing, got {render_mode!r}"
             )
         self.render_mode = None
-        self._setup_task(scenario, preset, state, time_limit, paper_speed, reward)
+        self._setup_task(scenario, preset, state, time_limit, paper_speed, reward, clearance_m)
 
     def _setup_task(
         self,
@@ -158,12 +177,21 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         time_limit: int,
         paper_speed: float,
         reward: str = "heading",
+        clearance_m: float | None = None,
     ) -> None:
         """Check the task's arguments and build the kinematics (:class:`CarSim`): the
         car and the obstacles' motion of both engines."""
         if reward not in REWARDS:
             raise ValueError(f"reward: expected one of {REWARDS}, got {reward!r}")
         self.reward_mode = reward
+        if clearance_m is not None and not (
+            math.isfinite(clearance_m) and clearance_m > CarSim.COLLISION_RANGE
+        ):
+            raise ValueError(
+                f"clearance_m: must be > {CarSim.COLLISION_RANGE} m (the collision range), "
+                f"got {clearance_m}"
+            )
+        self.clearance_m = clearance_m
         if preset not in ("authors", "paper"):
             raise ValueError(f"preset: expected 'authors' or 'paper', got {preset!r}")
         state = ("authors" if preset == "authors" else "clean") if state is None else state
@@ -296,6 +324,10 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
                 old_distance = math.hypot(self.goal[0] - old_pose[0], self.goal[1] - old_pose[1])
                 goal_term = DISTANCE_SCALE * (old_distance - goal_distance)
             reward = goal_term + CarSim.obstacle_term(old_ranges, ranges)
+            if self.clearance_m is not None:
+                reward -= CLEARANCE_PENALTY * clearance_shortfall(
+                    float(ranges.min()), self.clearance_m
+                )
         truncated = outcome is None and self._steps >= self.time_limit
         if truncated:
             reward, outcome = TIMEOUT_REWARD, "timeout"

@@ -73,7 +73,7 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
     ## Arguments
     ``render_mode`` (None or ``"rgb_array"``: the overview camera above the arena),
     and :class:`CarEnv`'s ``scenario``, ``preset``, ``state``, ``time_limit``,
-    ``paper_speed``, ``reward``.
+    ``paper_speed``, ``reward``, ``clearance_m``.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "render_fps": 10}
@@ -88,11 +88,12 @@ class CarMujocoEnv(ArenaEnv[npt.NDArray[np.float32], npt.NDArray[np.float32]], C
         time_limit: int = 250,
         paper_speed: float = 5.0,
         reward: str = "heading",
+        clearance_m: float | None = None,
     ) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
-        self._setup_task(scenario, preset, state, time_limit, paper_speed, reward)
+        self._setup_task(scenario, preset, state, time_limit, paper_speed, reward, clearance_m)
         self._dt = float(self.sim.params["dt"])
         self._roll = 0.0
         self._reset_contacts()

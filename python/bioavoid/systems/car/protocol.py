@@ -43,6 +43,9 @@ REPLAYS: dict[str, tuple[str, str, int | None, int]] = {
     "ex_dynamic_obstacle_success": ("dynamic_obs", "goal", 43, 2),
     "ex_dynamic_obstacle_fail": ("dynamic_obs", "not goal", None, 0),
 }
+#: The policies of the summary table: bioavoid's, the authors' recipe trained here,
+#: and the authors' own weights for the no-obstacle and static figures.
+HEADLINE = ("bioavoid", "authors", "authors_static_starting")
 #: bioavoid's own targets: the goal share on random starts, per condition.
 TARGETS = {"open": 0.9, "static": 0.8, "moving": 0.7}
 
@@ -69,6 +72,9 @@ class RunConfig:
         metavar="DIR",
     )  # fmt: skip
     plots: bool = option(True, "skip the PNG plots")
+    video: bool = option(
+        False, "write car_static.mp4: bioavoid's policy on the first static start, MuJoCo"
+    )
 
     def __post_init__(self) -> None:
         _check("seed", 0 <= self.seed < 1000, f"expected 0 ≤ seed < 1000, got {self.seed}")
@@ -102,6 +108,8 @@ def figures(results: dict[str, Any]) -> list[Figure]:
             PAPER["open"], "consistently",
         ))  # fmt: skip
     for preset, blocks in results["policies"].items():
+        if preset not in HEADLINE:
+            continue  # in results.json and the system's table
         for condition, block in blocks.items():
             target = TARGETS[condition] if preset == "bioavoid" else None
             out.append(Figure(

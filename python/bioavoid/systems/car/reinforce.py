@@ -94,6 +94,8 @@ class ReinforceConfig:
     #: The env's state mode and shaping term (None: the preset's state mode).
     state: str | None = None
     reward: str = "heading"
+    #: The env's clearance penalty (None: none; :class:`CarEnv`'s Rewards).
+    clearance_m: float | None = None
     #: Random scenarios of these conditions, one drawn per episode (``"batch"`` only;
     #: empty: ``scenario`` every episode).
     conditions: tuple[str, ...] = ()
@@ -166,6 +168,10 @@ class ReinforceConfig:
             raise ValueError(f"advantage: expected one of {ADVANTAGES}, got {self.advantage!r}")
         if self.lr_end is not None and not (math.isfinite(self.lr_end) and self.lr_end > 0):
             raise ValueError(f"lr_end: must be > 0, got {self.lr_end}")
+        if self.clearance_m is not None and not (
+            math.isfinite(self.clearance_m) and self.clearance_m > 2.0
+        ):
+            raise ValueError(f"clearance_m: must be > 2 m, got {self.clearance_m}")
         if self.warmup < 0:
             raise ValueError(f"warmup: must be >= 0, got {self.warmup}")
         for name in ("episodes", "time_limit", "hidden", "batch"):
@@ -232,7 +238,9 @@ def train_reinforce(
     """Train a fresh 23-``hidden``-2 softmax LSTM from ``config.seed``; returns it and
     one record per episode (return, steps, outcome)."""
     rng = np.random.default_rng(config.seed)
-    env = CarEnv(scenario=config.scenario, preset=config.preset, time_limit=config.time_limit)
+    env = CarEnv(scenario=config.scenario, preset=config.preset, state=config.state,
+                 time_limit=config.time_limit, reward=config.reward,
+                 clearance_m=config.clearance_m)  # fmt: skip
     lstm = Lstm(STATE_SIZE, config.hidden, 2, head_activation="softmax", seed=config.seed)
     theta = lstm.parameters()
     m, v = np.zeros_like(theta), np.zeros_like(theta)
@@ -299,7 +307,8 @@ def _envs(config: ReinforceConfig, first: int) -> list[CarEnv]:
         else:
             scenario = config.scenario
         out.append(CarEnv(scenario=scenario, preset=config.preset, state=config.state,
-                          time_limit=config.time_limit, reward=config.reward))  # fmt: skip
+                          time_limit=config.time_limit, reward=config.reward,
+                          clearance_m=config.clearance_m))  # fmt: skip
     return out
 
 

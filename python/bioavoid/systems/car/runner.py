@@ -14,7 +14,8 @@
 
 Writes ``results.json``, ``outcomes.csv`` (one row an episode), ``replay.png``
 (Figs. 4–7), ``trajectories.png`` and ``trajectories_mujoco.png`` (the first starts
-of each condition) and ``learning_curves.png`` (from the manifests).
+of each condition), ``learning_curves_<recipe>.png`` (from the manifests) and, with
+``video``, ``car_static.mp4``.
 """
 
 from __future__ import annotations
@@ -297,6 +298,11 @@ def run_experiment(
                 writer.writerow([*head, e["start"], e["outcome"], e["steps"],
                                  int(e["circling"]), e["contacts"]])  # fmt: skip
     files["outcomes.csv"] = str(csv_path)
+    if config.video and manifests["bioavoid"] is not None:
+        video = out / "car_static.mp4"
+        record = manifests["bioavoid"]["policies"][0]
+        _video(_policy_state(folder, record), config, video)
+        files["car_static.mp4"] = str(video)
     if config.plots:
         files.update(_plots(config, out, replay, perpendicular, results_list, manifests))
     wall = time.perf_counter() - started
@@ -364,6 +370,41 @@ def _plots(config: RunConfig, out: Path, replay: dict[str, Any], perpendicular: 
                              f"(return and goal share per 100 episodes)")  # fmt: skip
         files[png.name] = str(png)
     return files
+
+
+def _video(state: dict[str, Any], config: RunConfig, path: Path) -> None:
+    """The greedy policy on the first static start on the MuJoCo engine, the overview
+    camera at the control rate (10 fps, real time) as an mp4."""
+    import cv2
+
+    from bioavoid._lstm import Lstm
+    from bioavoid.systems.car.evaluation import EVALUATION_SEED0
+    from bioavoid.systems.car.mujoco_env import CarMujocoEnv
+    from bioavoid.systems.car.policy import WindowPolicy
+    from bioavoid.systems.car.scenario import random_scenario
+
+    scenario = random_scenario("static", EVALUATION_SEED0 + 1000 * config.seed)
+    env = CarMujocoEnv("rgb_array", scenario=scenario, time_limit=config.time_limit,
+                       **RECIPE_ENV["bioavoid"])  # fmt: skip
+    policy = WindowPolicy(Lstm.from_state_dict(state, "softmax"))
+    obs, _ = env.reset()
+    frame = env.render()
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"),  # type: ignore[attr-defined]
+                             10.0, (frame.shape[1], frame.shape[0]))  # fmt: skip
+    if not writer.isOpened():
+        raise OSError(f"{path}: cannot open an mp4v video writer")
+    try:
+        while True:
+            writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
+            p_left, p_right = policy.step(obs)
+            obs, _, terminated, truncated, _ = env.step(np.array([p_left - p_right], np.float32))
+            frame = env.render()
+            if terminated or truncated:
+                writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
+                break
+    finally:
+        writer.release()
+        env.close()
 
 
 def _json(value: Any) -> Any:

@@ -81,6 +81,9 @@ class TrainConfig:
         None, "state vector (default: the preset's)", choices=("authors", "clean", "steering")
     )
     reward: str = option("heading", "goal term of the reward", choices=("heading", "distance"))
+    clearance_m: float | None = option(
+        None, "clearance penalty inside this range (m; bioavoid's shaping)"
+    )
     episodes: int = option(8000, "episodes per policy", metavar="N")
     time_limit: int = option(250, "steps before the timeout", metavar="N")
     gamma: float = option(0.95, "discount of the returns")
@@ -164,7 +167,8 @@ def train_one(job: tuple[TrainConfig, int], progress: Any = None) -> dict[str, A
     lstm, history = fn(rc, progress=progress)
     seconds = time.perf_counter() - t
     env = CarEnv(scenario=config.scenario, preset=config.preset, state=config.state,
-                 reward=config.reward, time_limit=config.check_steps)  # fmt: skip
+                 reward=config.reward, clearance_m=config.clearance_m,
+                 time_limit=config.check_steps)  # fmt: skip
     _, _, rewards, info = rollout(env, lstm, None)
     return {
         "seed": seed,
