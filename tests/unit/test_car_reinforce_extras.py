@@ -195,3 +195,43 @@ def test_the_shipped_recipes_load(name):
     config = load_config(TrainConfig, str(path), "car")
     assert config.name == name
     reinforce_config(config, 0)
+
+
+def test_training_returns_the_policy_of_the_best_validation_check(monkeypatch):
+    import bioavoid.systems.car.reinforce as reinforce
+
+    kw = {"update": "batch", "conditions": ("open",), "batch": 2, "time_limit": 20,
+          "exploration": "gaussian", "seed": 2}  # fmt: skip
+    first_half, _ = reinforce.train_batched(ReinforceConfig(episodes=4, **kw))
+    last, _ = reinforce.train_batched(ReinforceConfig(episodes=8, **kw))
+    goals = iter([5, 3])  # the check after 4 episodes beats the one after 8
+
+    def fake(config, policy, episodes):
+        return {"episodes": episodes, "goals": next(goals), "by_condition": {}}
+
+    monkeypatch.setattr(reinforce, "_validate", fake)
+    picked, history = reinforce.train_batched(ReinforceConfig(episodes=8, validate_every=4, **kw))
+    np.testing.assert_array_equal(picked.parameters(), first_half.parameters())
+    assert not np.array_equal(picked.parameters(), last.parameters())
+    checks = [r["validation"] for r in history if "validation" in r]
+    assert [c["episodes"] for c in checks] == [4, 8]
+    assert [c["chosen_so_far"] for c in checks] == [4, 4]
+    assert history[3]["validation"]["goals"] == 5 and "validation" not in history[4]
+
+
+def test_a_validation_check_counts_greedy_goals_on_its_own_scenarios():
+    from bioavoid.systems.car.evaluation import VALIDATION_SEED0, evaluate_policy
+    from bioavoid.systems.car.reinforce import _validate
+
+    lstm = Lstm(23, 36, 2, head_activation="softmax", seed=1)
+    config = ReinforceConfig(update="batch", conditions=("open", "static", "open"),
+                             validate_every=10, validate_starts=3, time_limit=30,
+                             preset="paper", seed=4)  # fmt: skip
+    check = _validate(config, lstm, 10)
+    assert list(check["by_condition"]) == ["open", "static"]
+    env = {"preset": "paper", "state": None, "reward": "heading", "time_limit": 30}
+    expected = evaluate_policy(lstm, "static", n=3, seed=4, env_kwargs=env, seed0=VALIDATION_SEED0)
+    assert check["by_condition"]["static"] == expected[0]["goal"]
+    assert check["goals"] == sum(check["by_condition"].values())
+    with pytest.raises(ValueError, match="validate_every"):
+        ReinforceConfig(update="batch", validate_every=5)

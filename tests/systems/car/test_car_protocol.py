@@ -30,7 +30,9 @@ TINY_AUTHORS = TrainConfig(seeds=2, episodes=2, time_limit=15, loss="authors", c
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory):
     folder = tmp_path_factory.mktemp("car_weights")
-    reports = [train(c, folder, workers=1, progress=False) for c in (TINY_OWN, TINY_AUTHORS)]
+    # The authors' two seeds on a pool of two (progress through a queue), ours in-process.
+    reports = [train(TINY_OWN, folder, workers=1, progress=False),
+               train(TINY_AUTHORS, folder, workers=2, progress=True)]  # fmt: skip
     return folder, reports
 
 

@@ -21,6 +21,8 @@ from bioavoid.systems.car.scenario import CONDITIONS, random_scenario
 __all__ = [
     "CIRCLING_DISTANCE_M",
     "CIRCLING_STEPS",
+    "EVALUATION_SEED0",
+    "VALIDATION_SEED0",
     "OUTCOMES",
     "count_outcomes",
     "evaluate_policy",
@@ -33,6 +35,9 @@ OUTCOMES = ("goal", "collision", "timeout")
 #: Offset of the evaluation's scenario seeds: above any the training draws
 #: (``seed · 1 000 003 + episode``), so that no evaluation scenario was trained on.
 EVALUATION_SEED0 = 2**40
+#: Offset of the scenario seeds of the validation checks that pick a policy while it
+#: trains (``ReinforceConfig.validate_every``): apart from training and evaluation.
+VALIDATION_SEED0 = 2**39
 
 
 def is_circling(path: npt.ArrayLike) -> bool:
@@ -72,9 +77,10 @@ def evaluate_policy(
     engine: str = "kinematic",
     env_kwargs: dict[str, Any] | None = None,
     batch: int = 50,
+    seed0: int = EVALUATION_SEED0,
 ) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     """The greedy policy (steering P(L) − P(R)) on ``n`` seeded random scenarios of
-    ``condition`` (scenario seeds EVALUATION_SEED0 + 1000·seed + k), on ``engine``
+    ``condition`` (scenario seeds ``seed0`` + 1000·seed + k), on ``engine``
     (``"kinematic"`` or ``"mujoco"``); the counts of :func:`count_outcomes` and the
     episodes' last infos."""
     from bioavoid.systems.car.env import CarEnv
@@ -93,7 +99,7 @@ def evaluate_policy(
     infos: list[dict[str, Any]] = []
     for start in range(0, n, batch):
         envs = [
-            cls(scenario=random_scenario(condition, EVALUATION_SEED0 + 1000 * seed + k), **kwargs)
+            cls(scenario=random_scenario(condition, seed0 + 1000 * seed + k), **kwargs)
             for k in range(start, min(n, start + batch))
         ]
         *_, got = batched_rollout(envs, lstm, None, np.ones(lstm.input_size))

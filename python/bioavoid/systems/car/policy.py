@@ -32,6 +32,8 @@ __all__ = [
     "WindowPolicy",
     "authors_policy",
     "from_authors_state_dict",
+    "shipped_folder",
+    "shipped_policy",
 ]
 
 #: The state vector's length (18 LIDAR ranges, goal distance and angle, x, y, θ).
@@ -69,6 +71,23 @@ def authors_policy(name: str) -> Lstm:
         raise ValueError(f"name: expected one of {AUTHORS_POLICIES}, got {name!r}")
     path = Path(str(resources.files("bioavoid") / "systems" / "car" / "authors" / f"{name}.npz"))
     return load_authors_file(path)
+
+
+def shipped_folder() -> Path:
+    """The folder of the shipped policies (``weights/``) and their manifests."""
+    return Path(str(resources.files("bioavoid") / "systems" / "car" / "weights"))
+
+
+def shipped_policy(recipe: str = "bioavoid", seed: int = 0) -> Lstm:
+    """A policy ``bioavoid train car`` made with a shipped recipe (``"bioavoid"``,
+    which reads ``state="steering"`` on the ``paper`` preset, or ``"authors"``) from
+    ``seed``; its model card is the ``.md`` beside it."""
+    if recipe not in ("bioavoid", "authors"):
+        raise ValueError(f"recipe: expected 'bioavoid' or 'authors', got {recipe!r}")
+    path = shipped_folder() / f"car_{recipe}_s{seed}.npz"
+    if not path.is_file():
+        raise ValueError(f"seed: no shipped {recipe} policy of seed {seed} ({path.name})")
+    return Lstm.load(path)
 
 
 def load_authors_file(path: str | os.PathLike[str]) -> Lstm:

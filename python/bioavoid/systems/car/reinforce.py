@@ -102,6 +102,13 @@ class ReinforceConfig:
     #: Episodes at the start that draw ``conditions[0]`` only (``"batch"``): a
     #: curriculum, the goal first and the obstacles after.
     warmup: int = 0
+    #: Episodes between greedy validation checks (``"batch"``; 0: none): each check
+    #: runs the policy on ``validate_starts`` seeded scenarios of each condition
+    #: (seeds from :data:`~bioavoid.systems.car.evaluation.VALIDATION_SEED0`, apart
+    #: from training and evaluation), and training returns the policy of the check
+    #: with the most goals (the last of equals) instead of the last one.
+    validate_every: int = 0
+    validate_starts: int = 30
     #: Episodes per update (``"batch"``).
     batch: int = 1
     #: Per-entry factors of the state vector (``"batch"``); empty: all ones.
@@ -150,10 +157,11 @@ class ReinforceConfig:
             or self.entropy
             or self.lr_end is not None
             or self.warmup
+            or self.validate_every
         ):
             raise ValueError(
-                "conditions, input_scale, batch, entropy, lr_end and warmup: only with "
-                "update='batch', "
+                "conditions, input_scale, batch, entropy, lr_end, warmup and validate_every: "
+                "only with update='batch', "
                 f"got update={self.update!r}"
             )
         if not 0.0 <= self.gamma <= 1.0:
@@ -172,6 +180,13 @@ class ReinforceConfig:
             math.isfinite(self.clearance_m) and self.clearance_m > 2.0
         ):
             raise ValueError(f"clearance_m: must be > 2 m, got {self.clearance_m}")
+        if self.validate_every and not self.conditions:
+            raise ValueError("validate_every: needs conditions to draw validation scenarios of")
+        if self.validate_every < 0 or self.validate_starts < 1:
+            raise ValueError(
+                "validate_every, validate_starts: must be >= 0 and >= 1, got "
+                f"{self.validate_every} and {self.validate_starts}"
+            )
         if self.warmup < 0:
             raise ValueError(f"warmup: must be >= 0, got {self.warmup}")
         for name in ("episodes", "time_limit", "hidden", "batch"):
@@ -440,6 +455,7 @@ def train_batched(
     theta = lstm.parameters()
     m, v = np.zeros_like(theta), np.zeros_like(theta)
     history: list[dict[str, Any]] = []
+    best: tuple[int, npt.NDArray[np.float64], int] | None = None
     k = 0
     for first in range(0, config.episodes, config.batch):
         envs = _envs(config, first)
@@ -469,11 +485,40 @@ def train_batched(
         k += 1
         adam_step(theta, grad * rows / len(inputs), m, v, k, _lr(config, first))
         lstm.set_parameters(theta)
+        done = min(first + config.batch, config.episodes)
+        check = None
+        if config.validate_every and (
+            done // config.validate_every > first // config.validate_every
+            or done == config.episodes
+        ):
+            check = _validate(config, fold_input_scale(lstm, scale), done)
+            if best is None or check["goals"] >= best[0]:
+                best = (check["goals"], theta.copy(), done)
+            check["chosen_so_far"] = best[2]
         for j, (r, info) in enumerate(zip(rewards, infos, strict=True)):
             record = {"episode": first + j, "return": float(sum(r)), "steps": len(r),
                       "outcome": info["outcome"],
                       "condition": envs[j].scenario.name.split("-")[0]}  # fmt: skip
+            if check is not None and j == len(rewards) - 1:
+                record["validation"] = check
             history.append(record)
             if progress is not None:
                 progress(first + j, record)
+    if best is not None:
+        lstm.set_parameters(best[1])
     return fold_input_scale(lstm, scale), history
+
+
+def _validate(config: ReinforceConfig, policy: Lstm, episodes: int) -> dict[str, Any]:
+    """A greedy validation check after ``episodes`` episodes: the goals on
+    ``validate_starts`` validation scenarios of each condition."""
+    from bioavoid.systems.car.evaluation import VALIDATION_SEED0, evaluate_policy
+
+    env = {"preset": config.preset, "state": config.state, "reward": config.reward,
+           "time_limit": config.time_limit}  # fmt: skip
+    goals = {}
+    for c in dict.fromkeys(config.conditions):
+        counts, _ = evaluate_policy(policy, c, n=config.validate_starts, seed=config.seed,
+                                    env_kwargs=env, seed0=VALIDATION_SEED0)  # fmt: skip
+        goals[c] = counts["goal"]
+    return {"episodes": episodes, "goals": sum(goals.values()), "by_condition": goals}

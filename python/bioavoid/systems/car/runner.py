@@ -29,11 +29,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from bioavoid.systems.car.protocol import PAPER, REPLAYS, TARGETS, RunConfig
 from bioavoid.systems.car.train import manifest_name
 
-__all__ = ["RECIPE_ENV", "format_table", "run_experiment", "shipped_folder"]
+__all__ = ["RECIPE_ENV", "format_table", "run_experiment"]
 
 #: The env settings a recipe's policies were trained with (and are evaluated in).
 RECIPE_ENV: dict[str, dict[str, Any]] = {
@@ -47,13 +48,6 @@ AUTHORS_WEIGHTS = ("static_starting", "dynamic_obs")
 PLOTTED = 4
 #: The perpendicular start of spec 003 §6 (circles until the timeout).
 PERPENDICULAR = "static_180_goal_right"
-
-
-def shipped_folder() -> Path:
-    """The folder of the shipped policies and their manifests (in the package)."""
-    from importlib import resources
-
-    return Path(str(resources.files("bioavoid") / "systems" / "car" / "weights"))
 
 
 @dataclass(frozen=True)
@@ -211,6 +205,8 @@ def run_experiment(
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
+    from bioavoid.systems.car.policy import shipped_folder
+
     folder = Path(config.weights) if config.weights else shipped_folder()
     manifests = {r: _load_manifest(folder, r) for r in RECIPES}
     if all(m is None for m in manifests.values()):
@@ -388,7 +384,14 @@ def _video(state: dict[str, Any], config: RunConfig, path: Path) -> None:
                        **RECIPE_ENV["bioavoid"])  # fmt: skip
     policy = WindowPolicy(Lstm.from_state_dict(state, "softmax"))
     obs, _ = env.reset()
-    frame = env.render()
+
+    def render() -> npt.NDArray[np.uint8]:
+        frame = env.render()
+        if frame is None:  # render_mode is "rgb_array"
+            raise RuntimeError("render: the MuJoCo engine returned no frame")
+        return frame
+
+    frame = render()
     writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"),  # type: ignore[attr-defined]
                              10.0, (frame.shape[1], frame.shape[0]))  # fmt: skip
     if not writer.isOpened():
@@ -398,7 +401,7 @@ def _video(state: dict[str, Any], config: RunConfig, path: Path) -> None:
             writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
             p_left, p_right = policy.step(obs)
             obs, _, terminated, truncated, _ = env.step(np.array([p_left - p_right], np.float32))
-            frame = env.render()
+            frame = render()
             if terminated or truncated:
                 writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))
                 break

@@ -22,7 +22,9 @@ This module imports nothing heavy at import time.
 from __future__ import annotations
 
 import json
+import multiprocessing as mp
 import os
+import threading
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -103,6 +105,11 @@ class TrainConfig:
     )  # fmt: skip
     warmup: int = option(0, "first episodes drawing the first condition only (batch)", metavar="N")
     batch: int = option(1, "episodes per update (batch)", metavar="N")
+    validate_every: int = option(
+        0, "episodes between greedy validation checks; keep the best (batch; 0: none)",
+        metavar="N",
+    )  # fmt: skip
+    validate_starts: int = option(30, "validation starts a condition", metavar="N")
     input_scale: tuple[float, ...] = option(
         (), "23 factors of the state vector before the network (batch)", metavar="X", cli=False
     )
@@ -154,13 +161,25 @@ def _curve(history: list[dict[str, Any]]) -> list[list[float]]:
     return out
 
 
-def train_one(job: tuple[TrainConfig, int], progress: Any = None) -> dict[str, Any]:
-    """One (config, seed) job: the policy's state_dict, its learning curve and its
-    greedy check on the training scenario (a pool worker's function)."""
+#: Episodes a pool worker trains between two progress reports.
+PROGRESS_EVERY = 100
+
+
+def train_one(job: tuple[Any, ...], progress: Any = None) -> dict[str, Any]:
+    """One (config, seed[, queue]) job: the policy's state_dict, its learning curve
+    and its greedy check on the training scenario (a pool worker's function: with a
+    queue it puts the episodes done there every :data:`PROGRESS_EVERY`)."""
     from bioavoid.systems.car.env import CarEnv
     from bioavoid.systems.car.reinforce import rollout, train_batched, train_reinforce
 
-    config, seed = job
+    config, seed = job[0], job[1]
+    if len(job) > 2 and progress is None:
+        queue = job[2]
+
+        def progress(episode: int, record: dict[str, Any]) -> None:
+            if (episode + 1) % PROGRESS_EVERY == 0:
+                queue.put(PROGRESS_EVERY)
+
     rc = reinforce_config(config, seed)
     t = time.perf_counter()
     fn = train_batched if rc.update == "batch" else train_reinforce
@@ -170,11 +189,16 @@ def train_one(job: tuple[TrainConfig, int], progress: Any = None) -> dict[str, A
                  reward=config.reward, clearance_m=config.clearance_m,
                  time_limit=config.check_steps)  # fmt: skip
     _, _, rewards, info = rollout(env, lstm, None)
+    checks = [r["validation"] for r in history if "validation" in r]
     return {
         "seed": seed,
         "state_dict": {k: v.tolist() for k, v in lstm.state_dict().items()},
         "seconds": round(seconds, 2),
         "episodes": len(history),
+        # The validation checks (episodes, goals, goals by condition) and the one whose
+        # policy this is (None: no checks, the last policy).
+        "validation": [[c["episodes"], c["goals"], c["by_condition"]] for c in checks],
+        "chosen_episode": checks[-1]["chosen_so_far"] if checks else None,
         "check": {"scenario": config.scenario, "outcome": info["outcome"], "steps": len(rewards)},
         "curve": _curve(history),
     }
@@ -192,7 +216,14 @@ def model_card(record: dict[str, Any], config: TrainConfig) -> str:
         f'the raw state vector `state="{state}"` '
         f"of `bioavoid/CarArena-v0` with preset `{config.preset}` and steers by "
         "P(L) − P(R). Trained by REINFORCE (sriharis2022, seed 003; spec 003 §5) for "
-        f"{record['episodes']} episodes in {record['seconds']:.0f} s on one core. Greedy "
+        f"{record['episodes']} episodes in {record['seconds']:.0f} s on one core"
+        + (
+            f"; it is the policy of the validation check after {record['chosen_episode']} "
+            "episodes, the one with the most goals on the validation starts"
+            if record.get("chosen_episode") is not None
+            else ""
+        )
+        + ". Greedy "
         f"on `{c['scenario']}` it ends in `{c['outcome']}` after {c['steps']} steps.\n\n"
         f"**Recipe.** `recipes/{config.name}.toml`, seed {record['seed']}; the manifest "
         f"`{manifest_name(config.name)}` holds its learning curve:\n\n"
@@ -234,27 +265,48 @@ def train(
     folder = Path(weights) if weights is not None else out
     out.mkdir(parents=True, exist_ok=True)
     folder.mkdir(parents=True, exist_ok=True)
-    jobs = [(config, s) for s in range(config.seeds)]
-    n_workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
-    bar = tqdm(total=config.episodes * len(jobs), desc=f"train car {config.name}",
+    n_workers = max(1, min(workers or os.cpu_count() or 1, config.seeds))
+    bar = tqdm(total=config.episodes * config.seeds, desc=f"train car {config.name}",
                unit="episode", disable=not progress)  # fmt: skip
     started = time.perf_counter()
     records: list[dict[str, Any]] = []
     results: Iterator[dict[str, Any]]
+    reported = {"episodes": 0}
     if n_workers == 1:
         # In this process: the bar moves episode by episode.
+        jobs: list[tuple[Any, ...]] = [(config, s) for s in range(config.seeds)]
         results = (train_one(job, lambda e, r: bar.update(1)) for job in jobs)
     else:
+        # Workers report their episodes through a queue; a thread moves the bar.
+        manager = mp.get_context("spawn").Manager()
+        queue = manager.Queue()
+        jobs = [(config, s, queue) for s in range(config.seeds)]
+        stop = threading.Event()
+
+        def pump() -> None:
+            while not stop.is_set():
+                try:
+                    n = queue.get(timeout=0.2)
+                except Exception:  # queue.Empty, or the manager gone at the end
+                    continue
+                reported["episodes"] += n
+                bar.update(n)
+
+        thread = threading.Thread(target=pump, daemon=True)
+        thread.start()
         results = imap_unordered(train_one, jobs, n_workers)
     for rec in results:
-        if n_workers > 1:
-            bar.update(rec["episodes"])
         state = {k: np.asarray(v) for k, v in rec.pop("state_dict").items()}
         path = folder / policy_name(config.name, rec["seed"])
         Lstm.from_state_dict(state, "softmax").save(path)
         rec["file"] = path.name
         path.with_suffix(".md").write_text(model_card(rec, config))
         records.append(rec)
+    if n_workers > 1:
+        stop.set()
+        thread.join()
+        manager.shutdown()
+        bar.update(config.episodes * config.seeds - reported["episodes"])
     bar.close()
     records.sort(key=lambda r: r["seed"])
     manifest = {
