@@ -9,6 +9,7 @@ Variants (each the shipped recipe ``recipes/bioavoid.toml`` with one change):
   baseline;
 - ``no_clearance``: without the clearance penalty;
 - ``sigma_0.3``: Gaussian exploration of spread 0.3 instead of 0.5;
+- ``no_entropy``: without the entropy bonus;
 - ``no_validation``: the last policy instead of the best validation check's;
 - ``warmup``: the first 4000 episodes in the open arena only (a curriculum);
 - ``more_static``: the static condition drawn twice as often;
@@ -48,6 +49,7 @@ VARIANTS: dict[str, dict[str, Any]] = {
     "mean_baseline": {"advantage": "normalized"},
     "no_clearance": {"clearance_m": None},
     "sigma_0.3": {"sigma": 0.3},
+    "no_entropy": {"entropy": 0.0},
     "no_validation": {"validate_every": 0},
     "warmup": {"warmup": 4000},
     "more_static": {"conditions": ("open", "static", "static", "moving")},
