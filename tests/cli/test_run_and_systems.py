@@ -20,8 +20,8 @@ from bioavoid.systems.khepera_q import protocol as khepera_q_protocol
 def test_systems_lists_every_system_and_its_paper(capsys):
     assert main(["systems"]) == 0
     out = capsys.readouterr().out
-    assert out.startswith("car  [sriharis2022]") and "bioavoid/CarArena-v0" in out
-    assert "\nhexapod  [cizek2017]" in out and "bioavoid/HexapodArena-v0" in out
+    assert out.startswith("hexapod  [cizek2017]") and "bioavoid/HexapodArena-v0" in out
+    assert "\ncar  [sriharis2022]" in out and "bioavoid/CarArena-v0" in out
     assert "\nkhepera-lgmd  [yue2009]" in out and "bioavoid/KheperaLgmd-v0" in out
     assert "\nkhepera-q  [ganapathy2008]" in out and "bioavoid/KheperaQ-v0" in out
 
@@ -52,9 +52,9 @@ def fake_run(monkeypatch):
 
 def test_run_without_system_runs_every_system_and_writes_the_summary(tmp_path, fake_run, capsys):
     assert main(["run", "--out", str(tmp_path), "--no-progress"]) == 0
-    assert fake_run == [CarRunConfig(), RunConfig(), KheperaRunConfig(), KheperaQRunConfig()]
+    assert fake_run == [RunConfig(), KheperaRunConfig(), KheperaQRunConfig(), CarRunConfig()]
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert list(summary["systems"]) == ["car", "hexapod", "khepera-lgmd", "khepera-q"]
+    assert list(summary["systems"]) == ["hexapod", "khepera-lgmd", "khepera-q", "car"]
     assert summary["systems"]["khepera-lgmd"]["results"] == str(
         tmp_path / "khepera-lgmd" / "results.json"
     )
@@ -79,10 +79,10 @@ def test_config_file_then_options(tmp_path, fake_run):
 def test_an_option_applies_to_each_selected_system_that_has_it(tmp_path, fake_run):
     assert main(["run", "--trials", "3", "--kc", "5", "15", "--out", str(tmp_path)]) == 0
     assert fake_run == [
-        CarRunConfig(),
         RunConfig(trials=3),
         KheperaRunConfig(trials=3, kc=(5.0, 15.0)),
         KheperaQRunConfig(),
+        CarRunConfig(),
     ]
 
 

@@ -140,9 +140,10 @@ def _discover() -> None:
 
 
 def systems() -> dict[str, System]:
-    """Every registered system, by name (sorted)."""
+    """Every registered system, in the order of their seed files (the papers' order:
+    seed 000 first), then by name."""
     _discover()
-    return dict(sorted(_REGISTRY.items()))
+    return dict(sorted(_REGISTRY.items(), key=lambda kv: (kv[1].paper.seed_file, kv[0])))
 
 
 def get(name: str) -> System:

@@ -191,3 +191,16 @@ def test_the_model_compiles_with_mujocos_own_checks():
     assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, "overview") >= 0
     moving = CarMujocoEnv(scenario="ex_dynamic_obstacle_success")
     assert moving.model.nmocap == 1
+
+
+def test_the_shipped_car_xml_is_the_car_the_envs_build():
+    from bioavoid.systems.car.model import CAR_XML, car_spec
+
+    shipped = mujoco.MjModel.from_xml_path(str(CAR_XML))
+    built = car_spec().compile()
+    for field in ("nbody", "njnt", "ngeom", "nsensor", "nsite", "ncam"):
+        assert getattr(shipped, field) == getattr(built, field), field
+    for field in ("geom_size", "geom_pos", "body_pos", "jnt_axis", "site_pos", "body_mass"):
+        np.testing.assert_allclose(getattr(shipped, field), getattr(built, field), atol=1e-6)
+    names = [shipped.body(i).name for i in range(shipped.nbody)]
+    assert "car" in names and "wheel_fl" in names

@@ -63,7 +63,7 @@ def test_training_writes_policies_manifest_and_learning_curves(trained):
 def test_the_run_replays_evaluates_and_writes_the_results(trained, tmp_path):
     folder, _ = trained
     out = tmp_path / "run"
-    config = RunConfig(starts=3, time_limit=40, weights=str(folder), video=True)
+    config = RunConfig(starts=3, time_limit=40, policies=str(folder), video=True)
     results = run_experiment(config, out, workers=1, progress=False)
     # Acceptance 1: the authors' weights replay their figure scenarios as listed.
     assert list(results["replay"]) == list(REPLAYS)
@@ -102,8 +102,8 @@ def test_the_run_replays_evaluates_and_writes_the_results(trained, tmp_path):
 
 
 def test_the_run_names_missing_weights_and_bad_options(tmp_path):
-    with pytest.raises(FileNotFoundError, match="weights"):
-        run_experiment(RunConfig(weights=str(tmp_path)), tmp_path / "o", progress=False)
+    with pytest.raises(FileNotFoundError, match="policies"):
+        run_experiment(RunConfig(policies=str(tmp_path)), tmp_path / "o", progress=False)
     for kwargs, field in (({"starts": 0}, "starts"), ({"seed": -1}, "seed"),
                           ({"time_limit": 0}, "time_limit")):  # fmt: skip
         with pytest.raises(ConfigError) as info:

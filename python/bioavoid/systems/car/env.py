@@ -389,3 +389,14 @@ def make_car_env(
 
         return CarMujocoEnv(render_mode, **kwargs)
     return CarEnv(render_mode, **kwargs)
+
+
+# The registered id's documentation is the env's, with the engine among its arguments.
+make_car_env.__doc__ = (
+    (make_car_env.__doc__ or "")
+    + "\n\n    "
+    + (CarEnv.__doc__ or "").replace(
+        "    ## Arguments\n",
+        "    ## Arguments\n    - ``engine``: ``\"kinematic\"`` (:class:`CarEnv`) or ``\"mujoco\"``.\n",
+    )
+)

@@ -32,6 +32,7 @@ disc that takes no part in contacts.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import mujoco
 
@@ -40,6 +41,7 @@ from bioavoid.systems.car.scenario import Rect, Scenario
 
 __all__ = [
     "BEAMS",
+    "CAR_XML",
     "CHASSIS_M",
     "LIDAR_HEIGHT_M",
     "MAX_RANGE_M",
@@ -50,6 +52,7 @@ __all__ = [
     "WHEEL_RADIUS_M",
     "ackermann_angles",
     "build_car_world",
+    "car_spec",
     "quat_yaw",
 ]
 
@@ -187,6 +190,30 @@ def build_car_world(scenario: Scenario) -> mujoco.MjSpec:
     return spec
 
 
+#: The car alone as MJCF, for viewers and other simulators (``python -m
+#: bioavoid.systems.car.model`` writes it from :func:`car_spec`; the envs build the
+#: car in code, and a test keeps the file equal to it).
+CAR_XML = Path(__file__).resolve().parent / "assets" / "car.xml"
+
+
+def car_spec() -> mujoco.MjSpec:
+    """The car of :func:`build_car_world` alone, at the origin on a 20 m floor."""
+    spec = mujoco.MjSpec()
+    spec.modelname = "car"
+    floor = spec.worldbody.add_geom()
+    floor.name = "floor"
+    floor.type = mujoco.mjtGeom.mjGEOM_PLANE
+    floor.size = [10.0, 10.0, 1.0]
+    floor.contype, floor.conaffinity = WORLD_CONTYPE, WORLD_CONAFFINITY
+    light = spec.worldbody.add_light()
+    light.name = "sun"
+    light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+    light.pos = [0.0, 0.0, 20.0]
+    light.dir = [0.3, 0.2, -1.0]
+    _add_car(spec)
+    return spec
+
+
 def _add_car(spec: mujoco.MjSpec) -> None:
     car = spec.worldbody.add_body()
     car.name = "car"
@@ -255,3 +282,9 @@ def _add_car(spec: mujoco.MjSpec) -> None:
     chase.alt.type = mujoco.mjtOrientation.mjORIENTATION_XYAXES
     chase.alt.xyaxes = [0.0, -1.0, 0.0, 0.5, 0.0, 1.0]  # looking ahead and down
     chase.fovy = 50.0
+
+
+if __name__ == "__main__":
+    CAR_XML.parent.mkdir(exist_ok=True)
+    CAR_XML.write_text(car_spec().to_xml())
+    print(f"wrote {CAR_XML}")

@@ -61,13 +61,13 @@ class RunConfig:
     bioavoid's policy, the policies trained from scratch with the authors' recipe and
     the authors' own weights, greedy, on ``starts`` seeded random scenarios of each
     condition (no obstacle, static, moving) on the kinematic engine, and bioavoid's
-    policy on the MuJoCo engine too; the shipped policies unless ``weights``."""
+    policy on the MuJoCo engine too; the shipped policies unless ``policies``."""
 
     seed: int = option(0, "evaluation seed (the random scenarios drawn), 0-999")
     starts: int = option(100, "random starts per condition", metavar="N")
     time_limit: int = option(400, "steps before a random start times out", metavar="N")
     mujoco: bool = option(True, "skip the MuJoCo engine's evaluation")
-    weights: str | None = option(
+    policies: str | None = option(
         None, "folder of car_<recipe>_s<seed>.npz policies and manifests (default: shipped)",
         metavar="DIR",
     )  # fmt: skip

@@ -143,7 +143,7 @@ def _policy_state(folder: Path, record: dict[str, Any]) -> dict[str, Any]:
     path = folder / record["file"]
     if not path.is_file():
         raise FileNotFoundError(
-            f"weights: {path} is listed in the manifest but missing; regenerate it with "
+            f"policies: {path} is listed in the manifest but missing; regenerate it with "
             "`bioavoid train car --config recipes/<recipe>.toml --out DIR --weights DIR`"
         )
     return {k: np.asarray(v) for k, v in Lstm.load(path).state_dict().items()}
@@ -207,11 +207,11 @@ def run_experiment(
     started = time.perf_counter()
     from bioavoid.systems.car.policy import shipped_folder
 
-    folder = Path(config.weights) if config.weights else shipped_folder()
+    folder = Path(config.policies) if config.policies else shipped_folder()
     manifests = {r: _load_manifest(folder, r) for r in RECIPES}
     if all(m is None for m in manifests.values()):
         raise FileNotFoundError(
-            f"weights: no {manifest_name('<recipe>')} in {folder}; train policies with "
+            f"policies: no {manifest_name('<recipe>')} in {folder}; train policies with "
             "`bioavoid train car --config recipes/bioavoid.toml --out DIR --weights DIR`"
         )
     jobs: list[Job] = []
@@ -308,7 +308,7 @@ def run_experiment(
         "paper": PAPER,
         "targets": TARGETS,
         "config": {k: getattr(config, k) for k in config.__dataclass_fields__},
-        "weights": "shipped" if config.weights is None else str(folder),
+        "policies": "shipped" if config.policies is None else str(folder),
         "replay": slim,
         "perpendicular": {PERPENDICULAR: {f: v for f, v in perpendicular.items()
                                           if f not in ("path", "obstacles", "scenario")}},
