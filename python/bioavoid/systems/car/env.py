@@ -397,6 +397,6 @@ make_car_env.__doc__ = (
     + "\n\n    "
     + (CarEnv.__doc__ or "").replace(
         "    ## Arguments\n",
-        "    ## Arguments\n    - ``engine``: ``\"kinematic\"`` (:class:`CarEnv`) or ``\"mujoco\"``.\n",
+        '    ## Arguments\n    - ``engine``: ``"kinematic"`` (:class:`CarEnv`) or ``"mujoco"``.\n',
     )
 )

@@ -308,7 +308,7 @@ def run_experiment(
         "paper": PAPER,
         "targets": TARGETS,
         "config": {k: getattr(config, k) for k in config.__dataclass_fields__},
-        "policies": "shipped" if config.policies is None else str(folder),
+        "policy_folder": "shipped" if config.policies is None else str(folder),
         "replay": slim,
         "perpendicular": {PERPENDICULAR: {f: v for f, v in perpendicular.items()
                                           if f not in ("path", "obstacles", "scenario")}},
