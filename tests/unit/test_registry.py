@@ -15,7 +15,10 @@ from bioavoid.systems.hexapod import RunConfig, TrainConfig
 
 def test_hexapod_is_registered_with_its_paper_envs_and_configs():
     known = systems()
-    assert "hexapod" in known and list(known) == sorted(known)
+    # In the order of the seeds (the papers' order), not of the names.
+    assert "hexapod" in known
+    assert list(known) == sorted(known, key=lambda n: known[n].paper.seed_file)
+    assert list(known)[0] == "hexapod" and list(known).index("car") > list(known).index("khepera-q")
     hexapod = get("hexapod")
     assert hexapod.paper.citation == "cizek2017"
     assert hexapod.paper.seed_file.startswith("000_")
