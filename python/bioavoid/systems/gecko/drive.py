@@ -1,0 +1,171 @@
+"""Seed 004's CPG driving the gecko's servos: :class:`GeckoDrive` steps
+:meth:`bioavoid.HopfNetwork.gecko` (eqs. (5)–(7)) at the model's 1 ms and turns its 11
+joint angles into the 17 servo targets, each rate-limited to the servo's
+:data:`~bioavoid.systems.gecko.config.SERVO_RATE_DEG_S`; :func:`crawl` runs it open
+loop on flat ground and measures the path.
+
+The maps (choices where seed 004 is silent, spec 004 §2 and Q3):
+
+- **knee**: θ = 30° − θ_CPG. The network's knee angle runs 0–30° in swing and
+  40–60° in support (its two-map reading of "swing phase at 0 to 30 degrees and the
+  support phase at 40 to 60 degrees"); turned about 30° it gives the foot forward
+  (+30°) at touch-down and back (−30°) at lift-off, so that the support phase pushes
+  the body forward. The rate limit caps the map's fastest stretch (the network's
+  1567°/s at the swing/support switch) at the servo's 600°/s.
+- **shoulder**: the network's angle (0–60°, positive lifts) in swing, held at 0 in
+  support, so that a supporting foot stays on the floor;
+- **spine yaw** 1–3: the network's angles (±15°, ±10°, ±8°); **spine pitch** and the
+  **ankles**: held at 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from bioavoid._core import HopfNetwork
+from bioavoid.systems.gecko.config import LEGS, SERVO_RATE_DEG_S
+from bioavoid.systems.gecko.robot import gecko_spec
+
+__all__ = ["KNEE_OFFSET_DEG", "CrawlResult", "GeckoDrive", "crawl"]
+
+#: The knee map's turning point: θ_knee = KNEE_OFFSET_DEG − θ_CPG (degrees).
+KNEE_OFFSET_DEG = 30.0
+#: One gait cycle at the network's 1 Hz (s).
+CYCLE_S = 1.0
+#: Seconds the network runs before it drives the servos (its start-up transient).
+SETTLE_S = 3.0
+
+
+class GeckoDrive:
+    """The CPG and the servo targets of one gecko model (module docstring).
+
+    ``targets`` are the maps' angles, ``commands`` the rate-limited ones sent to the
+    position servos (``data.ctrl``), both (nu,) in the model's actuator order (rad).
+    ``step()`` advances the network by the model's timestep and moves the commands.
+    """
+
+    def __init__(self, model: mujoco.MjModel, *, settle_s: float = SETTLE_S) -> None:
+        if not (math.isfinite(settle_s) and settle_s >= 0):
+            raise ValueError(f"settle_s: must be >= 0, got {settle_s}")
+        self.model = model
+        self.dt = float(model.opt.timestep)
+        self.network = HopfNetwork.gecko()
+        steps = round(settle_s / self.dt)
+        if steps:
+            self.network.run(steps, self.dt)
+        index = {model.actuator(i).name: i for i in range(model.nu)}
+        self._shoulder = np.array([index[f"{leg}_shoulder"] for leg in LEGS])
+        self._knee = np.array([index[f"{leg}_knee"] for leg in LEGS])
+        self._spine_yaw = np.array([index[f"spine_yaw{k}"] for k in (1, 2, 3)])
+        self._max_step = math.radians(SERVO_RATE_DEG_S) * self.dt
+        self.targets = np.zeros(model.nu)
+        self._map()
+        # The servos start at the first targets (the robot is posed there).
+        self.commands = self.targets.copy()
+
+    def _map(self) -> None:
+        a = self.network.joint_angles()
+        stance = self.network.stance()
+        shoulders, knees = a[0:8:2], a[1:8:2]
+        self.targets[self._shoulder] = np.where(stance, 0.0, shoulders)
+        self.targets[self._knee] = math.radians(KNEE_OFFSET_DEG) - knees
+        self.targets[self._spine_yaw] = a[8:11]
+
+    def step(self) -> npt.NDArray[np.float64]:
+        """One timestep: the network, the targets, and the commands moved towards
+        them by at most the servo's rate; returns the commands."""
+        self.network.step(self.dt)
+        self._map()
+        self.commands += np.clip(self.targets - self.commands, -self._max_step, self._max_step)
+        return self.commands
+
+
+@dataclass(frozen=True)
+class CrawlResult:
+    """An open-loop crawl: ``path`` (T, 3) of the shoulder girdle's x, y, z every
+    ``sample_s``, ``yaw`` (T,) its heading (rad, unwrapped), ``commands`` and
+    ``joints`` (T, nu) the servo commands and the joint angles reached, ``contacts``
+    (T, 4) whether each foot (LF, RF, LH, RH) touches the floor, and ``wall_s``."""
+
+    path: npt.NDArray[np.float64]
+    yaw: npt.NDArray[np.float64]
+    commands: npt.NDArray[np.float64]
+    joints: npt.NDArray[np.float64]
+    contacts: npt.NDArray[np.bool_]
+    sample_s: float
+    duration_s: float
+    wall_s: float
+
+    def summary(self) -> dict[str, Any]:
+        """Distance (m, start to end), speed (m/s), heading drift (° per m: the mean
+        heading over the last gait cycle less that over the first, the spine's sway
+        averaged out), lateral drift (the end's offset from the first cycle's heading
+        line, as a share of the distance), the lowest trunk height (m), and the
+        real-time factor."""
+        start, end = self.path[0, :2], self.path[-1, :2]
+        distance = float(np.hypot(*(end - start)))
+        cycle = max(1, min(len(self.yaw), round(CYCLE_S / self.sample_s)))
+        h = float(self.yaw[:cycle].mean())
+        lateral = float(-(end - start)[0] * math.sin(h) + (end - start)[1] * math.cos(h))
+        drift = math.degrees(float(self.yaw[-cycle:].mean()) - h)
+        return {
+            "duration_s": self.duration_s,
+            "distance_m": distance,
+            "speed_m_s": distance / self.duration_s,
+            "heading_drift_deg_per_m": abs(drift) / distance if distance > 0 else math.inf,
+            "lateral_drift_share": abs(lateral) / distance if distance > 0 else math.inf,
+            "min_height_m": float(self.path[:, 2].min()),
+            "real_time_factor": self.duration_s / self.wall_s if self.wall_s > 0 else math.inf,
+        }
+
+
+def _yaw(quat: npt.NDArray[np.float64]) -> float:
+    w, x, y, z = quat
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def crawl(duration_s: float, *, sample_s: float = 0.01) -> CrawlResult:
+    """The gecko crawling open loop on flat ground for ``duration_s`` seconds
+    (after the network's settling), sampled every ``sample_s``."""
+    import time
+
+    if not (math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"duration_s: must be > 0, got {duration_s}")
+    model = gecko_spec().compile()
+    data = mujoco.MjData(model)
+    drive = GeckoDrive(model)
+    joint_qpos = np.array([model.jnt_qposadr[model.actuator_trnid[i, 0]] for i in range(model.nu)])
+    data.qpos[joint_qpos] = drive.commands
+    data.ctrl[:] = drive.commands
+    mujoco.mj_forward(model, data)
+    floor = model.geom("floor").id
+    feet = [model.geom(f"{leg}_foot").id for leg in LEGS]
+    every = max(1, round(sample_s / drive.dt))
+    steps = round(duration_s / drive.dt)
+    path, yaw, commands, joints, contacts = [], [], [], [], []
+    t0 = time.perf_counter()
+    for k in range(steps + 1):
+        if k % every == 0:
+            path.append(data.qpos[:3].copy())
+            yaw.append(_yaw(data.qpos[3:7]))
+            commands.append(drive.commands.copy())
+            joints.append(data.qpos[joint_qpos].copy())
+            touching: set[int] = set()
+            for c in data.contact[: data.ncon]:
+                if floor in (c.geom1, c.geom2):
+                    touching.update((c.geom1, c.geom2))
+            contacts.append([f in touching for f in feet])
+        if k == steps:
+            break
+        data.ctrl[:] = drive.step()
+        mujoco.mj_step(model, data)
+    wall = time.perf_counter() - t0
+    return CrawlResult(np.array(path), np.unwrap(np.array(yaw)), np.array(commands),
+                       np.array(joints), np.array(contacts, dtype=bool), every * drive.dt,
+                       steps * drive.dt, wall)  # fmt: skip
