@@ -65,3 +65,20 @@ def test_a_short_crawl_moves_forward_upright_and_straight(five_seconds):
     assert np.all((duty > 0.4) & (duty < 0.8)), duty
     with pytest.raises(ValueError, match="duration_s"):
         crawl(0.0)
+
+
+def test_configure_reaches_the_network_before_it_settles():
+    model = gecko_spec().compile()
+    seen = []
+
+    def slow(network):
+        seen.append(network.time)
+        network.set_frequency(0.5)
+
+    drive = GeckoDrive(model, configure=slow)
+    assert seen == [0.0] and drive.network.frequency == 0.5
+    names = [model.actuator(i).name for i in range(model.nu)]
+    knee = np.array([drive.step()[names.index("LF_knee")] for _ in range(8000)])
+    spectrum = np.abs(np.fft.rfft(knee - knee.mean()))
+    freqs = np.fft.rfftfreq(len(knee), drive.dt)
+    assert freqs[spectrum.argmax()] == pytest.approx(0.5, abs=0.125)  # 8 s: 0.125 Hz bins

@@ -21,6 +21,7 @@ The maps (choices where seed 004 is silent, spec 004 §2 and Q3):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -48,14 +49,24 @@ class GeckoDrive:
     ``targets`` are the maps' angles, ``commands`` the rate-limited ones sent to the
     position servos (``data.ctrl``), both (nu,) in the model's actuator order (rad).
     ``step()`` advances the network by the model's timestep and moves the commands.
+    ``configure`` is called with the network before it settles (a modulation of
+    eqs. (8)–(10), a frequency, amplitudes or biases).
     """
 
-    def __init__(self, model: mujoco.MjModel, *, settle_s: float = SETTLE_S) -> None:
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        *,
+        settle_s: float = SETTLE_S,
+        configure: Callable[[HopfNetwork], None] | None = None,
+    ) -> None:
         if not (math.isfinite(settle_s) and settle_s >= 0):
             raise ValueError(f"settle_s: must be >= 0, got {settle_s}")
         self.model = model
         self.dt = float(model.opt.timestep)
         self.network = HopfNetwork.gecko()
+        if configure is not None:
+            configure(self.network)  # e.g. modulate(...), before the settling
         steps = round(settle_s / self.dt)
         if steps:
             self.network.run(steps, self.dt)
@@ -120,6 +131,7 @@ class CrawlResult:
             "speed_m_s": distance / self.duration_s,
             "heading_drift_deg_per_m": abs(drift) / distance if distance > 0 else math.inf,
             "lateral_drift_share": abs(lateral) / distance if distance > 0 else math.inf,
+            "yaw_rate_deg_s": drift / self.duration_s,
             "min_height_m": float(self.path[:, 2].min()),
             "real_time_factor": self.duration_s / self.wall_s if self.wall_s > 0 else math.inf,
         }
@@ -130,16 +142,22 @@ def _yaw(quat: npt.NDArray[np.float64]) -> float:
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
-def crawl(duration_s: float, *, sample_s: float = 0.01) -> CrawlResult:
+def crawl(
+    duration_s: float,
+    *,
+    sample_s: float = 0.01,
+    configure: Callable[[HopfNetwork], None] | None = None,
+) -> CrawlResult:
     """The gecko crawling open loop on flat ground for ``duration_s`` seconds
-    (after the network's settling), sampled every ``sample_s``."""
+    (after the network's settling), sampled every ``sample_s``; ``configure`` as
+    :class:`GeckoDrive`'s."""
     import time
 
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"duration_s: must be > 0, got {duration_s}")
     model = gecko_spec().compile()
     data = mujoco.MjData(model)
-    drive = GeckoDrive(model)
+    drive = GeckoDrive(model, configure=configure)
     joint_qpos = np.array([model.jnt_qposadr[model.actuator_trnid[i, 0]] for i in range(model.nu)])
     data.qpos[joint_qpos] = drive.commands
     data.ctrl[:] = drive.commands
