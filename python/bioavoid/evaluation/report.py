@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Figure", "Report"]
+__all__ = ["Figure", "Report", "json_default"]
 
 
 @dataclass(frozen=True)
@@ -70,3 +70,17 @@ class Report:
             "wall_s": round(self.wall_s, 1),
             "results": str(self.out / "results.json"),
         }
+
+
+def json_default(value: Any) -> Any:
+    """``json.dump``'s ``default`` for results: NumPy scalars and arrays as Python
+    numbers and lists, tuples as lists; anything else is a TypeError."""
+    import numpy as np
+
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, tuple):
+        return list(value)
+    raise TypeError(f"not JSON-serialisable: {type(value).__name__}")

@@ -242,7 +242,7 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
                 "walls": False,  # the scenario lists its walls among the obstacles
             },
         )
-        self.sim = CarSim(self._sim_args[0], **self._sim_args[1])
+        self.sim = self._new_sim()
         self._commands: list[float] = []
         self.goal = s.goal
         self._max_steer = float(self.sim.params["max_steer"])
@@ -351,8 +351,11 @@ class CarEnv(gym.Env[npt.NDArray[np.float32], npt.NDArray[np.float32]]):
         self.__dict__.update(state)
         self._rebuild_sim()
 
+    def _new_sim(self) -> CarSim:
+        return CarSim(self._sim_args[0], **self._sim_args[1])
+
     def _rebuild_sim(self) -> None:
-        self.sim = CarSim(self._sim_args[0], **self._sim_args[1])
+        self.sim = self._new_sim()
         if self._steps >= 0:
             self.sim.update_car(0.0, 0.0)
             for command in self._commands:

@@ -59,9 +59,9 @@ def _arena(ax: Any, scenario: Scenario, end: npt.NDArray[np.float64] | None) -> 
 
 
 def plot_trajectories(panels: Sequence[dict[str, Any]], path: Path, *, columns: int = 3) -> None:
-    """One panel a dict: ``title``, ``scenario`` (drawn from its first path's
-    scenario), ``runs``: a list of (poses (T, 3), outcome, obstacles at the end or
-    None, scenario); each run's start a dot, its path coloured by outcome."""
+    """One panel a dict: ``title`` and ``runs``, a list of (poses (T, 3), outcome,
+    obstacles at the end or None, scenario); the first run's arena is drawn, each
+    run's start a dot, its path coloured by outcome."""
     plt = _pyplot()
     rows = max(1, math.ceil(len(panels) / columns))
     cols = min(columns, max(1, len(panels)))
@@ -69,11 +69,9 @@ def plot_trajectories(panels: Sequence[dict[str, Any]], path: Path, *, columns: 
     for ax in axes.flat[len(panels) :]:
         ax.axis("off")
     for ax, panel in zip(axes.flat, panels, strict=False):
-        drawn = False
-        for poses, outcome, end, scenario in panel["runs"]:
-            if not drawn or len(panel["runs"]) == 1:
-                _arena(ax, scenario, end)
-                drawn = True
+        _, _, end, scenario = panel["runs"][0]
+        _arena(ax, scenario, end)
+        for poses, outcome, _, _ in panel["runs"]:
             p = np.asarray(poses)
             colour = OUTCOME_COLOURS.get(outcome, "k")
             ax.plot(p[:, 0], p[:, 1], color=colour, lw=1.1)

@@ -24,13 +24,14 @@ import csv
 import json
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from bioavoid.evaluation.report import json_default
 from bioavoid.systems.car.protocol import PAPER, REPLAYS, TARGETS, RunConfig
 from bioavoid.systems.car.train import manifest_name
 
@@ -64,7 +65,6 @@ class Job:
     starts: int
     eval_seed: int
     kept: int = PLOTTED
-    extra: dict[str, Any] = field(default_factory=dict)
 
 
 def run_job(job: Job) -> dict[str, Any]:
@@ -322,7 +322,7 @@ def run_experiment(
     path = out / "results.json"
     files["results.json"] = str(path)
     with open(path, "w") as fh:
-        json.dump(results, fh, indent=1, default=_json)
+        json.dump(results, fh, indent=1, default=json_default)
     return results
 
 
@@ -408,16 +408,6 @@ def _video(state: dict[str, Any], config: RunConfig, path: Path) -> None:
     finally:
         writer.release()
         env.close()
-
-
-def _json(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, tuple):
-        return list(value)
-    raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
 
 
 def _pct(block: dict[str, Any]) -> str:

@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from bioavoid.evaluation.report import json_default
 from bioavoid.systems.khepera_q.config import CONTROL_PERIOD_S
 from bioavoid.systems.khepera_q.protocol import PAPER, RunConfig
 from bioavoid.systems.khepera_q.train import MANIFEST, TrainConfig, network_name
@@ -249,16 +250,8 @@ def run_experiment(
     files["results.json"] = str(path)
     slim = [{k: v for k, v in r.items() if k not in ("path", "segments", "maze")} for r in runs]
     with open(path, "w") as fh:
-        json.dump({**results, "runs": slim}, fh, indent=1, default=_json)
+        json.dump({**results, "runs": slim}, fh, indent=1, default=json_default)
     return results
-
-
-def _json(value: Any) -> Any:
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, tuple):
-        return list(value)
-    raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
 
 
 def format_table(results: dict[str, Any]) -> str:
