@@ -224,6 +224,8 @@ def _train_system(args: argparse.Namespace) -> int:
         )
     except ConfigError as exc:
         raise config_error(exc) from None
+    except ImportError as exc:  # a trainer that is an optional extra
+        raise CliError(str(exc)) from None
     except OSError as exc:
         raise CliError(
             f"--out/--weights: {exc.filename or args.out}: {exc.strerror or exc}"

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import cv2
 import mujoco
 import numpy as np
 import pytest
@@ -79,9 +80,19 @@ def test_a_short_run_with_the_loop_writes_its_trials_and_plots(tmp_path):
     from bioavoid.systems.gecko import runner
     from bioavoid.systems.gecko.protocol import RunConfig
 
-    config = RunConfig(crawl_s=3.0, calibration=False, trials=1, variant_trials=1)
+    config = RunConfig(crawl_s=3.0, calibration=False, trials=1, variant_trials=1,
+                       detector_images=25, video=True)  # fmt: skip
     results = runner.run_experiment(config, tmp_path, workers=2, progress=False)
     assert set(results["loop"]) == {c[0] for c in runner.LOOP_CONDITIONS}
+    learned = results["loop"]["paper/learned-single"]
+    assert 0.0 <= learned["detector"]["precision"] <= 1.0 and learned["detector"]["true_boxes"] > 0
+    d = results["detector"]
+    assert d["images"] == 25 and d["model"] == "gecko_detector.onnx"
+    assert 0.0 <= d["map50_95"] <= d["map50"] <= 1.0 and 0.0 < d["best_f1_conf"] < 1.0
+    assert d["latency_ms"] > 0 and set(d["ap50"]) == set(CLASSES)
+    cap = cv2.VideoCapture(str(tmp_path / "gecko_loop_video.mp4"))
+    ok, frame = cap.read()
+    assert ok and frame.shape == (200, 320, 3)
     assert all(b["n"] == 1 for b in results["loop"].values())
     assert results["loop_setup"]["t_max_s"] == 2 * results["loop_setup"]["nominal_time_s"]
     assert results["loop"]["open/single"]["collisions"] == 1

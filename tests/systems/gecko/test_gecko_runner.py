@@ -73,13 +73,28 @@ def test_bad_run_options_are_named():
     for name in ("trials", "variant_trials"):
         with pytest.raises(ConfigError, match=name):
             RunConfig(**{name: 0})
+    with pytest.raises(ConfigError, match="detector_images"):
+        RunConfig(detector_images=-1)
+
+
+def test_a_missing_detector_model_is_named(tmp_path):
+    config = RunConfig(crawl_s=2.0, calibration=False, loop=False,
+                       detector_model=str(tmp_path / "none.onnx"))  # fmt: skip
+    with pytest.raises(FileNotFoundError, match="detector_model"):
+        runner.run_experiment(config, tmp_path, workers=1, progress=False)
 
 
 def test_the_loop_conditions_their_trials_and_blocks():
-    jobs = runner.loop_jobs(3, 2, 60.0)
+    jobs = runner.loop_jobs(3, 2, 60.0, model="m.onnx", video="v.mp4")
     labels = [j.label for j in jobs]
     assert labels.count("open/single") == 3 and labels.count("paper/gt-single") == 3
-    assert labels.count("paper/gt-moving") == 2 and len(jobs) == 3 + 3 + 5 * 2
+    assert labels.count("paper/learned-single") == 3
+    assert labels.count("paper/gt-moving") == 2 and len(jobs) == 3 * 3 + 5 * 2
+    learned = [j.trial for j in jobs if j.label == "paper/learned-single"]
+    assert all(t.detector == "onnx" and t.model == "m.onnx" for t in learned)
+    assert [t.video for t in learned] == ["v.mp4", None, None]
+    assert all(j.trial.detector == "ground_truth" and j.trial.video is None
+               for j in jobs if "learned" not in j.label)  # fmt: skip
     noisy = [j.trial for j in jobs if j.label == "paper/noisy-gt-single"]
     assert noisy and all(t.noise is not None for t in noisy)
     assert all(j.trial.noise is None for j in jobs if "noisy" not in j.label)
@@ -103,7 +118,7 @@ def test_the_loop_conditions_their_trials_and_blocks():
 
 
 def test_a_short_run_writes_the_results_the_issue_lists(tmp_path):
-    config = RunConfig(crawl_s=4.0, calibration_s=2.0, loop=False)
+    config = RunConfig(crawl_s=4.0, calibration_s=2.0, loop=False, detector_images=0)
     results = runner.run_experiment(config, tmp_path, workers=2, progress=False)
     assert "loop" not in results and not (tmp_path / "trials.csv").exists()
     on_disk = json.loads((tmp_path / "results.json").read_text())

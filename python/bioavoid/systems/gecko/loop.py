@@ -9,6 +9,14 @@ line, the trunk tilts past 45° (a fall), or ``t_max_s`` passes. ``mode`` is
 ``"open"`` (no modulation: the paper's demonstrated capability) or one of
 :data:`~bioavoid.systems.gecko.avoidance.MODES`.
 
+The detector is ``"ground_truth"`` (boxes from the segmentation render, through a
+:class:`~bioavoid.perception.detector.NoiseModel` if ``noise``) or ``"onnx"`` (a YOLO
+ONNX model on the RGB render: ``model``, default the shipped
+``weights/gecko_detector.onnx``); either way, ρ comes from the depth render. With a
+noise model or the learned detector, the kept boxes are matched to the ground truth
+of every frame (IoU ≥ 0.5) for the detector's precision and recall in the trial.
+``video`` writes the head camera's frames with the kept boxes drawn on them.
+
 Success: the goal line within ``t_max_s`` without touching an obstacle. Measured
 besides: collisions (a new one after 0.5 s without contact), contact samples (every
 5 ms) with obstacles and with the walls, the minimum clearance between the robot's
@@ -37,7 +45,10 @@ from bioavoid.systems.gecko.avoidance import Avoidance, AvoidanceConfig
 from bioavoid.systems.gecko.course import GOAL_X_M, WALL_Y_M, build_course
 from bioavoid.systems.gecko.drive import FALL_TILT_DEG, GeckoDrive
 
-__all__ = ["CAMERA_HZ", "CAMERA_SIZE", "TrialConfig", "run_trial"]
+__all__ = ["CAMERA_HZ", "CAMERA_SIZE", "DETECTORS", "TrialConfig", "run_trial", "shipped_model"]
+
+#: The trial's detectors.
+DETECTORS = ("ground_truth", "onnx")
 
 #: The head camera's frames (height, width) and rate (Hz): 16:10 at the model's 58°
 #: vertical field of view, 82° horizontal (the D405's depth field is 87° × 58°).
@@ -59,20 +70,52 @@ _OUTLINE = (("gecko", (0.15, 0.0)), ("gecko", (0.0, 0.16)), ("gecko", (0.0, -0.1
 class TrialConfig:
     """A trial: the course (``seed``, ``layout``), the controller (``mode``, its
     ``avoidance`` parameters), the detector (``"ground_truth"``, with ``noise`` or
-    not), the time limit, whether to keep the time series (``record``), and whether
-    the trial ends at its first collision (``stop_at_collision``: its outcome is then
-    known; the contact counts of such trials stop there)."""
+    not; or ``"onnx"``, the YOLO file ``model``, default :func:`shipped_model`), the
+    time limit, whether to keep the time series (``record``), whether the trial ends
+    at its first collision (``stop_at_collision``: its outcome is then known; the
+    contact counts of such trials stop there), and an MP4 file to write the head
+    camera's frames to, boxes drawn (``video``)."""
 
     seed: int
     layout: str = "single"
     mode: str = "paper"
     detector: str = "ground_truth"
     noise: NoiseModel | None = None
+    model: str | None = None
     t_max_s: float = 70.0
     wall_y: float = WALL_Y_M
     avoidance: AvoidanceConfig = field(default_factory=AvoidanceConfig)
     record: bool = False
     stop_at_collision: bool = False
+    video: str | None = None
+
+
+def shipped_model() -> str:
+    """The shipped detector, ``bioavoid/systems/gecko/weights/gecko_detector.onnx``."""
+    from pathlib import Path
+
+    return str(Path(__file__).with_name("weights") / "gecko_detector.onnx")
+
+
+#: Box colours of the video, BGR, a class each.
+_COLOURS = ((40, 40, 230), (230, 120, 30), (40, 180, 40), (0, 200, 230), (200, 40, 200),
+            (230, 230, 40), (120, 60, 200), (30, 130, 255))  # fmt: skip
+
+
+def _overlay(rgb: np.ndarray, boxes: list[Any], classes: tuple[str, ...], text: str) -> np.ndarray:
+    """A BGR copy of ``rgb`` with ``boxes`` (class and confidence) and ``text`` drawn."""
+    import cv2
+
+    img = np.ascontiguousarray(rgb[:, :, ::-1])
+    for b in boxes:
+        colour = _COLOURS[classes.index(b.cls) % len(_COLOURS)] if b.cls in classes else (255,) * 3
+        cv2.rectangle(img, (round(b.x0), round(b.y0)), (round(b.x1) - 1, round(b.y1) - 1),
+                      colour, 1)  # fmt: skip
+        cv2.putText(img, f"{b.cls} {b.confidence:.2f}", (round(b.x0) + 2, max(10, round(b.y0) - 3)),
+                    cv2.FONT_HERSHEY_SIMPLEX, 0.35, colour, 1, cv2.LINE_AA)  # fmt: skip
+    cv2.putText(img, text, (4, img.shape[0] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.35,
+                (255, 255, 255), 1, cv2.LINE_AA)  # fmt: skip
+    return img
 
 
 def _yaw(q: np.ndarray) -> float:
@@ -117,8 +160,10 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
     """Run one trial (module docstring); its outcome and measurements."""
     if config.mode != "open":
         AvoidanceConfig(**{**asdict(config.avoidance), "mode": config.mode})  # validates
-    if config.detector != "ground_truth":
-        raise ValueError(f"detector: expected 'ground_truth', got {config.detector!r}")
+    if config.detector not in DETECTORS:
+        raise ValueError(f"detector: expected one of {DETECTORS}, got {config.detector!r}")
+    if config.detector == "onnx" and config.noise is not None:
+        raise ValueError("noise: applies to the ground-truth detector only")
     if not (config.t_max_s > 0 and math.isfinite(config.t_max_s)):
         raise ValueError(f"t_max_s: must be > 0, got {config.t_max_s}")
     course = build_course(config.seed, config.layout, wall_y=config.wall_y)
@@ -145,7 +190,16 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
         mover = int(model.body_mocapid[model.body(course.props[0].body).id])
     outline = [(model.body(b).id, np.array([dx, dy, 0.0])) for b, (dx, dy) in _OUTLINE]
     closed = config.mode != "open"
-    detector = GroundTruthDetector(labels, noise=config.noise, seed=config.seed)
+    truth = GroundTruthDetector(labels)
+    detector: Any = GroundTruthDetector(labels, noise=config.noise, seed=config.seed)
+    learned = config.detector == "onnx"
+    if learned and closed:
+        from bioavoid.perception.detector import OnnxDetector
+        from bioavoid.systems.gecko.props import CLASSES
+
+        detector = OnnxDetector(config.model or shipped_model(), CLASSES)
+    scored = learned or config.noise is not None
+    writer = None
     renderer = None
     avoid = None
     if closed:
@@ -177,6 +231,10 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
         if closed and k % every == 0:
             t0 = time.perf_counter()
             assert renderer is not None and avoid is not None
+            rgb = None
+            if learned or config.video:
+                renderer.update_scene(data, "head")
+                rgb = renderer.render().copy()
             renderer.enable_segmentation_rendering()
             renderer.update_scene(data, "head")
             seg = renderer.render().copy()
@@ -185,7 +243,7 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
             renderer.update_scene(data, "head")
             depth = renderer.render().copy()
             renderer.disable_depth_rendering()
-            frame = Frame(None, depth, seg)
+            frame = Frame(rgb, depth, seg)
             boxes = detector.detect(frame)
             d = avoid.update(boxes, depth)
             net = drive.network
@@ -202,10 +260,26 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
             frames_turn.append(d.turn or "")
             frames_amp.append((float(net.amplitudes[8]), float(net.target_amplitudes[8])))
             perception_s.append(time.perf_counter() - t0)
-            if config.noise is not None:
+            if scored or config.video:
                 kept = [b for b in boxes if b.confidence >= avoid.config.threshold]
-                hit, miss_fp, miss_fn = match_boxes(kept, detector.true_boxes(frame))
+            if scored:
+                hit, miss_fp, miss_fn = match_boxes(kept, truth.true_boxes(frame))
                 tp, fp, fn = tp + hit, fp + miss_fp, fn + miss_fn
+            if config.video:
+                import cv2
+
+                from bioavoid.systems.gecko.props import CLASSES
+
+                if writer is None:
+                    fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]
+                    writer = cv2.VideoWriter(config.video, fourcc, CAMERA_HZ,
+                                             (CAMERA_SIZE[1], CAMERA_SIZE[0]))  # fmt: skip
+                    if not writer.isOpened():
+                        raise OSError(f"video: cannot open an mp4v writer for {config.video}")
+                side = f", turn {d.turn}" if d.turn else ""
+                text = (f"t {data.time:4.1f} s  f(rho) {d.f:.2f}  "
+                        f"{net.frequency:.2f} Hz{side}")  # fmt: skip
+                writer.write(_overlay(np.asarray(rgb), kept, CLASSES, text))
             if config.record:
                 series["f"].append(d.f)
                 series["rho"].append(d.rho)
@@ -254,6 +328,8 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
                 break
     if renderer is not None:
         renderer.close()
+    if writer is not None:
+        writer.release()
     result: dict[str, Any] = {
         "seed": config.seed,
         "layout": config.layout,
@@ -274,7 +350,7 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
     }
     result["modulation"] = _modulation_checks(frames_f, frames_cmd, frames_measured,
                                               frames_turn, frames_amp)  # fmt: skip
-    if config.noise is not None:
+    if scored:
         result["detector"] = {"true_positive": tp, "false_positive": fp, "false_negative": fn}
     if config.record:
         result["series"] = series

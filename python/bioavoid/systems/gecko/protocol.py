@@ -58,8 +58,9 @@ class RunConfig:
     (Δφ of eq. (10), knee asymmetry, spine bias) and the frequencies 0.5–1.0 Hz
     (eq. (9)), or every combination of the three inputs with ``full_grid``; then the
     closed loop on the obstacle course (``loop``): ``trials`` seeded trials of the
-    open loop and of the loop with the ground-truth detector, ``variant_trials`` of
-    each variant and ablation."""
+    open loop and of the loop with the ground-truth and with the learned detector
+    (``detector_model``), ``variant_trials`` of each variant and ablation; and the
+    learned detector measured on ``detector_images`` images of its held-out split."""
 
     crawl_s: float = option(60.0, "length of the open-loop crawl (s)", metavar="S")
     calibration_s: float = option(20.0, "length of each calibration crawl (s)", metavar="S")
@@ -78,9 +79,22 @@ class RunConfig:
         "a moving one; spine bend; frequency only)",
         metavar="N",
     )
+    detector_model: str | None = option(
+        None, "YOLO ONNX file of the learned-detector loop (default: the shipped one)",
+        metavar="FILE",
+    )  # fmt: skip
+    detector_images: int = option(
+        200, "held-out test images to measure the detector on (0: none)", metavar="N"
+    )
+    video: bool = option(
+        False, "write gecko_loop_video.mp4: the head camera with the learned detector's boxes"
+    )
     plots: bool = option(True, "skip the PNG plots")
 
     def __post_init__(self) -> None:
+        _check("detector_images", isinstance(self.detector_images, int)
+               and 0 <= self.detector_images <= 100_000,
+               f"must be in 0..100000, got {self.detector_images!r}")  # fmt: skip
         for name in ("trials", "variant_trials"):
             value = getattr(self, name)
             _check(name, isinstance(value, int) and 1 <= value <= 1000,
@@ -131,14 +145,28 @@ def figures(results: dict[str, Any]) -> list[Figure]:
         ))  # fmt: skip
     for label, b in results.get("loop", {}).items():
         lo, hi = b["success_ci95"]
-        target = "≥ 80 % success, ≤ 10 % collisions" if label == "paper/gt-single" else (
-            "≥ 80 % collide" if label == "open/single" else "—")  # fmt: skip
+        target = {
+            "paper/gt-single": "≥ 80 % success, ≤ 10 % collisions",
+            "open/single": "≥ 80 % collide",
+            "paper/learned-single": "within 10 points of paper/gt-single",
+        }.get(label, "—")
         out.append(Figure(
             f"loop_{label}", f"loop {label}",
             {k: b[k] for k in ("n", "successes", "success_ci95", "collisions", "falls")},
             f"{b['successes']}/{b['n']} success [{100 * lo:.0f}–{100 * hi:.0f} %], "
             f"{b['collisions']} collided",
             "proposed only (the loop was never run)", target,
+        ))  # fmt: skip
+    if "detector" in results:
+        d = results["detector"]
+        out.append(Figure(
+            "detector", f"learned detector on {d['images']} held-out images",
+            {k: d[k] for k in ("map50", "map50_95", "best_f1", "best_f1_conf", "latency_ms")},
+            f"mAP@0.5 {d['map50']:.3f}, mAP@0.5:0.95 {d['map50_95']:.3f}, "
+            f"{d['latency_ms']:.1f} ms/frame",
+            {"map50": 0.979, "best_f1": 0.97, "best_f1_conf": 0.573,
+             "v5n": {"map50": 0.96, "map50_95": 0.78}},
+            "v5l 0.979 (max F1 0.97 at 0.573); v5n 0.96 / 0.78; gate ≥ 0.95 / ≥ 0.75, ≤ 10 ms",
         ))  # fmt: skip
     if "speed_fit" in results:
         dev = results["speed_fit"]["max_deviation"]

@@ -67,7 +67,9 @@ CPG_HZ = 1.0
 class Job:
     """One crawl: ``kind`` ("crawl" keeps the traces, "calibration" and "frequency"
     only the summary), its length and the steering inputs; or a closed-loop trial
-    (``kind`` "trial", its ``trial`` config and the condition's ``label``)."""
+    (``kind`` "trial", its ``trial`` config and the condition's ``label``); or the
+    detector's measurement on test images (``kind`` "detector", the model file as
+    ``label``, the dataset's image numbers and seed)."""
 
     kind: str
     duration_s: float
@@ -77,6 +79,8 @@ class Job:
     frequency_hz: float = CPG_HZ
     trial: TrialConfig | None = None
     label: str = ""
+    images: tuple[int, ...] = ()
+    dataset_seed: int = 0
 
 
 def _configure(job: Job) -> Any:
@@ -101,6 +105,8 @@ def run_job(job: Job) -> dict[str, Any]:
     if job.kind == "trial":
         assert job.trial is not None
         return {"job": {"kind": "trial", "label": job.label}, "trial": run_trial(job.trial)}
+    if job.kind == "detector":
+        return _run_detector_job(job)
 
     result = crawl(job.duration_s, configure=_configure(job), knee_asymmetry=job.knee_asym,
                    spine_bias_deg=job.spine_bias_deg)  # fmt: skip
@@ -132,11 +138,13 @@ def calibration_jobs(duration_s: float, full_grid: bool) -> list[Job]:
 #: The loop's trials use course seeds from here on; seeds below it were used to choose
 #: the controller's parameters (box distance, knee gain, side rule).
 EVAL_SEED0 = 1000
-#: The conditions: (label, mode, layout); the first two run ``trials`` times, the
-#: rest ``variant_trials`` times.
+#: The conditions: (label, mode, layout); the first three run ``trials`` times, the
+#: rest ``variant_trials`` times. "learned" runs the YOLO ONNX detector, the others
+#: the ground truth.
 LOOP_CONDITIONS = (
     ("open/single", "open", "single"),
     ("paper/gt-single", "paper", "single"),
+    ("paper/learned-single", "paper", "single"),
     ("paper/gt-two", "paper", "two"),
     ("paper/gt-moving", "paper", "moving"),
     ("paper/noisy-gt-single", "paper", "single"),
@@ -145,27 +153,106 @@ LOOP_CONDITIONS = (
 )
 
 
-def loop_jobs(trials: int, variant_trials: int, t_max_s: float) -> list[Job]:
+def loop_jobs(
+    trials: int,
+    variant_trials: int,
+    t_max_s: float,
+    *,
+    model: str | None = None,
+    video: str | None = None,
+) -> list[Job]:
     """The closed loop's trials: every condition of :data:`LOOP_CONDITIONS` on course
     seeds ``EVAL_SEED0``…; the open loop and the frequency-only ablation end at their
     first collision (they do not turn away). The "noisy" ground truth misses and adds
     boxes at the paper's operating point (:class:`NoiseModel`'s defaults: recall 0.96,
-    precision 0.93, 2 % corner jitter)."""
+    precision 0.93, 2 % corner jitter); "learned" runs the ONNX ``model`` (default
+    the shipped one). ``video``: the file the first learned trial writes its head
+    camera's frames to."""
     jobs = []
     for i, (label, mode, layout) in enumerate(LOOP_CONDITIONS):
-        n = trials if i < 2 else variant_trials
+        n = trials if i < 3 else variant_trials
+        learned = "learned" in label
         for k in range(n):
             cfg = TrialConfig(
                 seed=EVAL_SEED0 + k,
                 layout=layout,
                 mode=mode,
+                detector="onnx" if learned else "ground_truth",
+                model=model if learned else None,
                 t_max_s=t_max_s,
                 noise=NoiseModel() if "noisy" in label else None,
                 record=True,
                 stop_at_collision=mode in ("open", "frequency"),
+                video=video if learned and k == 0 else None,
             )
             jobs.append(Job("trial", t_max_s, trial=cfg, label=label))
     return jobs
+
+
+#: Test-split images a detector-measuring job renders and runs.
+DETECTOR_CHUNK = 25
+
+
+def detector_jobs(model: str, images: int, dataset_seed: int, limit: int) -> list[Job]:
+    """Jobs that measure ``model`` on the first ``limit`` images of the held-out test
+    split of the ``images``-image dataset of ``dataset_seed``
+    (:func:`bioavoid.systems.gecko.dataset.split_indices`), rendered anew."""
+    from bioavoid.systems.gecko.dataset import split_indices
+
+    test = split_indices(images, dataset_seed)["test"][:limit]
+    chunks = [tuple(test[k : k + DETECTOR_CHUNK]) for k in range(0, len(test), DETECTOR_CHUNK)]
+    return [Job("detector", 0.0, label=model, images=c, dataset_seed=dataset_seed) for c in chunks]
+
+
+def _run_detector_job(job: Job) -> dict[str, Any]:
+    """Render the job's test images, run the model on them (at the evaluation's
+    threshold, and timed at the loop's), and return boxes as tuples."""
+    from bioavoid.perception.detector import Frame, OnnxDetector
+    from bioavoid.systems.gecko.dataset import IMAGE_SIZE, render_sample, scene_seed
+    from bioavoid.systems.gecko.props import CLASSES
+    from bioavoid.systems.gecko.train import EVAL_CONFIDENCE, EVAL_IOU
+
+    full = OnnxDetector(job.label, CLASSES, confidence=EVAL_CONFIDENCE, iou=EVAL_IOU)
+    operating = OnnxDetector(job.label, CLASSES, confidence=AvoidanceConfig().threshold)
+    h, w = IMAGE_SIZE
+    dets, truths, seconds = [], [], []
+    for k in job.images:
+        rgb, labels = render_sample(scene_seed(k, job.dataset_seed))
+        frame = Frame(rgb)
+        dets.append([(b.cls, b.confidence, b.x0, b.y0, b.x1, b.y1) for b in full.detect(frame)])
+        t = time.perf_counter()
+        operating.detect(frame)
+        seconds.append(time.perf_counter() - t)
+        truths.append([(CLASSES[c], 1.0, (xc - bw / 2) * w, (yc - bh / 2) * h, (xc + bw / 2) * w,
+                        (yc + bh / 2) * h) for c, xc, yc, bw, bh in labels])  # fmt: skip
+    return {"job": {"kind": "detector"}, "images": list(job.images), "detections": dets,
+            "truths": truths, "seconds": seconds, "backend": operating.backend}  # fmt: skip
+
+
+def detector_block(runs: list[dict[str, Any]], model: str) -> dict[str, Any]:
+    """The detector's metrics over its jobs' images, its median latency per frame
+    (letterbox, inference and NMS at the loop's threshold, one thread), and what its
+    manifest (beside the model) says was measured at training."""
+    from bioavoid.perception.detection_metrics import evaluate_detections
+    from bioavoid.perception.detector import Box
+    from bioavoid.systems.gecko.props import CLASSES
+
+    runs = sorted(runs, key=lambda r: r["images"][0])
+    dets = [[Box(*b) for b in image] for r in runs for image in r["detections"]]
+    truths = [[Box(*b) for b in image] for r in runs for image in r["truths"]]
+    block = evaluate_detections(dets, truths, CLASSES).to_dict()
+    block["latency_ms"] = round(1000 * float(np.median([s for r in runs for s in r["seconds"]])), 2)
+    block["backend"] = runs[0]["backend"]
+    block["model"] = Path(model).name
+    block["bytes"] = Path(model).stat().st_size
+    manifest = Path(model).with_suffix(".json")
+    if manifest.is_file():
+        with open(manifest) as fh:
+            m = json.load(fh)
+        block["at_training"] = {k: m["test"][k] for k in ("map50", "map50_95", "best_f1",
+                                                          "best_f1_conf", "images")}  # fmt: skip
+        block["recipe"] = m["recipe"]
+    return block
 
 
 def loop_block(trials: list[dict[str, Any]]) -> dict[str, Any]:
@@ -378,8 +465,12 @@ def run_experiment(
     from tqdm import tqdm
 
     from bioavoid.evaluation.parallel import imap_unordered
+    from bioavoid.systems.gecko.loop import shipped_model
 
     out = Path(out)
+    model = config.detector_model or shipped_model()
+    if (config.loop or config.detector_images) and not Path(model).is_file():
+        raise FileNotFoundError(f"detector_model: no such file {model}")
     out.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()
     jobs = [Job("crawl", float(config.crawl_s))]
@@ -393,15 +484,21 @@ def run_experiment(
         nominal = run_trial(TrialConfig(seed=EVAL_SEED0, layout="open", mode="open",
                                         t_max_s=300.0))  # fmt: skip
         t_max = 2.0 * float(nominal["time_to_goal_s"])
-        jobs = loop_jobs(config.trials, config.variant_trials, t_max) + jobs
+        video = str(out / "gecko_loop_video.mp4") if config.video else None
+        jobs = loop_jobs(config.trials, config.variant_trials, t_max, model=model,
+                         video=video) + jobs  # fmt: skip
+    if config.detector_images:
+        jobs = detector_jobs(model, *_dataset_of(model), config.detector_images) + jobs
     n_workers = max(1, min(workers or os.cpu_count() or 1, len(jobs)))
     done: list[dict[str, Any]] = []
     with tqdm(total=len(jobs), desc="gecko", unit="crawl", disable=not progress) as bar:
         for r in imap_unordered(run_job, jobs, n_workers):
             done.append(r)
             bar.update(1)
+    files: dict[str, str] = {}
     trial_runs = [r for r in done if r["job"]["kind"] == "trial"]
-    done = [r for r in done if r["job"]["kind"] != "trial"]
+    detector_runs = [r for r in done if r["job"]["kind"] == "detector"]
+    done = [r for r in done if r["job"]["kind"] not in ("trial", "detector")]
     crawl_run = next(r for r in done if r["job"]["kind"] == "crawl")
     result: CrawlResult = crawl_run["result"]
     summary = crawl_run["summary"]
@@ -457,6 +554,8 @@ def run_experiment(
         "calibration": calibration,
         "real_time_factor": summary["real_time_factor"],
     }
+    if detector_runs:
+        results["detector"] = detector_block(detector_runs, model)
     if config.calibration:
         base = next((r for r in calibration if not any(r[k] for k in key[:3])), None)
         zero = base["yaw_rate_deg_s"] if base else summary["yaw_rate_deg_s"]
@@ -492,8 +591,10 @@ def run_experiment(
             "camera": {"size": list(CAMERA_SIZE), "hz": CAMERA_HZ},
             "avoidance": asdict(AvoidanceConfig()),
             "wall_y_m": WALL_Y_M,
+            "detector_model": Path(model).name,
         }
-    files: dict[str, str] = {}
+        if config.video:
+            files["gecko_loop_video.mp4"] = str(out / "gecko_loop_video.mp4")
     if nominal is not None:
         path = out / "trials.csv"
         with open(path, "w", newline="") as fh:
@@ -584,6 +685,17 @@ def run_experiment(
     return results
 
 
+def _dataset_of(model: str) -> tuple[int, int]:
+    """(images, dataset seed) of the dataset ``model`` was trained on, from its
+    manifest beside it (default: the recipe's 2000 images of seed 0)."""
+    manifest = Path(model).with_suffix(".json")
+    if manifest.is_file():
+        with open(manifest) as fh:
+            recipe = json.load(fh).get("recipe", {})
+        return int(recipe.get("images", 2000)), int(recipe.get("dataset_seed", 0))
+    return 2000, 0
+
+
 def format_table(results: dict[str, Any]) -> str:
     """This run's numbers: the crawl, the CPG signals, the calibration."""
     c = results["crawl"]
@@ -647,6 +759,12 @@ def format_table(results: dict[str, Any]) -> str:
         if "detector" in b:
             lines.append(f"  boxes on its frames: precision {b['detector']['precision']:.3f}, "
                          f"recall {b['detector']['recall']:.3f}")  # fmt: skip
+    if "detector" in results:
+        d = results["detector"]
+        lines.append(f"detector {d['model']} on {d['images']} held-out images: mAP@0.5 "
+                     f"{d['map50']:.3f}, mAP@0.5:0.95 {d['map50_95']:.3f}, best F1 "
+                     f"{d['best_f1']:.3f} at {d['best_f1_conf']:.3f}; {d['latency_ms']:.1f} "
+                     f"ms/frame ({d['backend']}, 1 thread)")  # fmt: skip
     if "modulation" in results:
         m = results["modulation"]
         lines.append(f"eq. (9) near obstacles: frequency within "

@@ -4,6 +4,7 @@ importing it loads no MuJoCo (the run is named by an entry point)."""
 from __future__ import annotations
 
 from bioavoid.systems.gecko.protocol import CITATION, RunConfig
+from bioavoid.systems.gecko.train import TrainConfig
 from bioavoid.systems.registry import EnvSpec, Paper, System, register
 
 __all__ = ["SYSTEM"]
@@ -30,5 +31,7 @@ SYSTEM = register(
         ),
         config=RunConfig,
         run_entry="bioavoid.systems.gecko.protocol:run",
+        train_config=TrainConfig,
+        train_entry="bioavoid.systems.gecko.train:train",
     )
 )
