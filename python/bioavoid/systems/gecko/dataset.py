@@ -26,6 +26,7 @@ import numpy as np
 
 from bioavoid.perception.detector import Frame, GroundTruthDetector, labels_from_bodies
 from bioavoid.sim.arena import WORLD_CONAFFINITY, WORLD_CONTYPE, add_material
+from bioavoid.sim.base import new_renderer
 from bioavoid.systems.gecko.props import CLASS_SHARES, CLASSES, Prop, add_prop
 
 __all__ = ["IMAGE_SIZE", "SPLITS", "export", "render_sample", "scene_seed", "split_indices"]
@@ -119,7 +120,7 @@ def render_sample(seed: int) -> tuple[np.ndarray, list[tuple[int, float, float, 
     model = spec.compile()
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    renderer = mujoco.Renderer(model, *IMAGE_SIZE)
+    renderer = new_renderer(model, *IMAGE_SIZE)
     try:
         renderer.update_scene(data, "cam")
         rgb = renderer.render().copy()

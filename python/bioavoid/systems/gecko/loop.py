@@ -41,6 +41,7 @@ from bioavoid.perception.detector import (
     labels_from_bodies,
     match_boxes,
 )
+from bioavoid.sim.base import new_renderer
 from bioavoid.systems.gecko.avoidance import Avoidance, AvoidanceConfig
 from bioavoid.systems.gecko.course import GOAL_X_M, WALL_Y_M, build_course
 from bioavoid.systems.gecko.drive import FALL_TILT_DEG, GeckoDrive
@@ -203,7 +204,7 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
     renderer = None
     avoid = None
     if closed:
-        renderer = mujoco.Renderer(model, *CAMERA_SIZE)
+        renderer = new_renderer(model, *CAMERA_SIZE)
         half_v = math.radians(float(model.cam_fovy[model.camera("head").id])) / 2
         hfov = 2 * math.degrees(math.atan(math.tan(half_v) * CAMERA_SIZE[1] / CAMERA_SIZE[0]))
         avoid = Avoidance(AvoidanceConfig(**{**asdict(config.avoidance), "mode": config.mode}),
