@@ -124,23 +124,30 @@ class GeckoDrive:
         self._shoulder_bias = self.network.biases[0:8:2].copy()
         self._swing_edge = np.cos(math.pi * (1.0 - self.network.duty[1:8:2]))
         self._knee_offset = math.radians(KNEE_OFFSET_DEG)
+        # Per leg: shoulder and knee actuators, shoulder bias, swing edge, knee scale.
+        self._legs = list(zip(self._shoulder.tolist(), self._knee.tolist(),
+                              self._shoulder_bias.tolist(), self._swing_edge.tolist(),
+                              self._knee_scale.tolist(), strict=True))  # fmt: skip
+        self._spine_list = self._spine_yaw.tolist()
         self.targets = np.zeros(model.nu)
         self._map()
         # The servos start at the first targets (the robot is posed there).
         self.commands = self.targets.copy()
 
     def _map(self) -> None:
+        # On Python floats: eleven values a millisecond, where NumPy's per-call cost
+        # (about 1 µs an operation) would be most of the drive's time.
         net = self.network
-        a, stance = net.joint_angles(), net.stance()
-        amp = net.amplitudes[0:8:2]
-        bias, edge = self._shoulder_bias, self._swing_edge
-        wave = np.divide(a[0:8:2] - bias, amp, out=np.zeros(4), where=amp > 0)
-        lift = np.minimum(np.maximum((wave - edge) / (1.0 - edge), 0.0), 1.0)
-        lift[stance] = 0.0
-        st = self._stance_shoulder
-        self.targets[self._shoulder] = st + lift * (bias + amp - st)
-        self.targets[self._knee] = self._knee_scale * (self._knee_offset - a[1:8:2])
-        self.targets[self._spine_yaw] = self._spine_bias - a[8:11]
+        a, stance, amp = net.joint_angles().tolist(), net.stance().tolist(), net.amplitudes.tolist()
+        t, st = self.targets, self._stance_shoulder
+        for leg, (sh, kn, bias, edge, scale) in enumerate(self._legs):
+            i = 2 * leg
+            wave = (a[i] - bias) / amp[i] if amp[i] > 0 else 0.0
+            lift = 0.0 if stance[leg] else min(max((wave - edge) / (1.0 - edge), 0.0), 1.0)
+            t[sh] = st + lift * (bias + amp[i] - st)
+            t[kn] = scale * (self._knee_offset - a[i + 1])
+        for j, sp in enumerate(self._spine_list):
+            t[sp] = self._spine_bias - a[8 + j]
 
     def pose(self, data: mujoco.MjData) -> None:
         """Set ``data``'s joints and controls to the commands (the robot posed where
