@@ -38,7 +38,13 @@ import numpy.typing as npt
 from bioavoid._checks import integer
 from bioavoid.sim.llvm_guard import before_first_renderer
 
-__all__ = ["ArenaEnv", "ForkAfterRenderError", "check_start_pose", "new_renderer"]
+__all__ = [
+    "ArenaEnv",
+    "ForkAfterRenderError",
+    "check_start_pose",
+    "new_renderer",
+    "render_segmentation_and_depth",
+]
 
 ObsType = TypeVar("ObsType")
 ActType = TypeVar("ActType")
@@ -82,6 +88,58 @@ def new_renderer(model: mujoco.MjModel, height: int, width: int) -> mujoco.Rende
     renderer = mujoco.Renderer(model, height, width)
     _RENDERED = True
     return renderer
+
+
+def render_segmentation_and_depth(
+    renderer: mujoco.Renderer, data: mujoco.MjData, camera: str | int
+) -> tuple[npt.NDArray[np.int32], npt.NDArray[np.float32]]:
+    """``camera``'s segmentation image (H, W, 2: object id and type, −1 for none) and
+    metric depth (H, W) from one render: what ``renderer.render()`` returns in its
+    segmentation and in its depth mode, which draw the scene with the same flags
+    (segment colours), for one render and one read-back instead of two each.
+
+    The depth follows MuJoCo 4.1's ``Renderer.render`` step by step (a reversed-Z
+    perspective buffer, float32 coefficients, the division in float64, the result in
+    float32), so that both arrays equal the two-render ones bit for bit (a test).
+    Reads the renderer's scene, context and viewport (mujoco is pinned)."""
+    renderer.update_scene(data, camera)
+    scene = renderer.scene
+    context, rect = renderer._mjr_context, renderer._rect
+    gl = renderer._gl_context
+    h, w = renderer.height, renderer.width
+    flags = scene.flags.copy()
+    try:
+        scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = True
+        scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = True
+        if gl:
+            gl.make_current()
+        colours = np.empty((h, w, 3), dtype=np.uint8)
+        z = np.empty((h, w), dtype=np.float32)
+        mujoco.mjr_render(rect, scene, context)
+        mujoco.mjr_readPixels(colours, z, rect, context)
+    finally:
+        np.copyto(scene.flags, flags)
+    if scene.camera[0].orthographic:
+        raise ValueError(f"camera: {camera!r} is orthographic; expected a perspective camera")
+    # Depth: undo the reversed-Z projection between the clipping planes.
+    extent = renderer.model.stat.extent
+    znear = np.float32(renderer.model.vis.map.znear * extent)
+    zfar = np.float32(renderer.model.vis.map.zfar * extent)
+    c = np.float32(-0.5) * (-(zfar + znear) / (zfar - znear)) - np.float32(0.5)
+    d = np.float32(-0.5) * (-(np.float32(2) * zfar * znear) / (zfar - znear))
+    depth = (d / (z.astype(np.float64) + c)).astype(np.float32)
+    # Segmentation: the colour is the segment id + 1 (0: background).
+    seg_id = colours[:, :, 0].astype(np.uint32) + (colours[:, :, 1].astype(np.uint32) << 8) + (
+        colours[:, :, 2].astype(np.uint32) << 16
+    )
+    lookup = np.full((scene.ngeom + 1, 2), -1, dtype=np.int32)
+    for g in scene.geoms[: scene.ngeom]:
+        if g.segid != -1:
+            lookup[g.segid + 1] = (g.objid, g.objtype)
+    seg = lookup[seg_id]
+    if gl:  # EGL and OSMesa images are bottom-up
+        seg, depth = np.flipud(seg), np.flipud(depth)
+    return np.ascontiguousarray(seg), np.ascontiguousarray(depth)
 
 
 def check_start_pose(pose: Any) -> tuple[float, float, float]:

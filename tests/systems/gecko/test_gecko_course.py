@@ -99,3 +99,38 @@ def test_a_short_run_with_the_loop_writes_its_trials_and_plots(tmp_path):
     for name in ("trials.csv", "gecko_loop_paths.png", "gecko_loop_modulation.png"):
         assert (tmp_path / name).stat().st_size > 0
     assert "loop paper/gt-single" in runner.format_table(results)
+
+
+def test_one_render_gives_the_segmentation_and_depth_of_two():
+    from bioavoid.sim.base import new_renderer, render_segmentation_and_depth
+    from bioavoid.systems.gecko.drive import GeckoDrive
+
+    model = build_course(1003, "two").spec.compile()
+    data = mujoco.MjData(model)
+    drive = GeckoDrive(model)
+    drive.pose(data)
+    mujoco.mj_forward(model, data)
+    renderer = new_renderer(model, 200, 320)
+    try:
+        for _ in range(3):
+            for _ in range(300):
+                data.ctrl[:] = drive.step()
+                mujoco.mj_step(model, data)
+            renderer.enable_segmentation_rendering()
+            renderer.update_scene(data, "head")
+            seg = renderer.render().copy()
+            renderer.enable_depth_rendering()
+            renderer.update_scene(data, "head")
+            depth = renderer.render().copy()
+            renderer.disable_depth_rendering()
+            seg1, depth1 = render_segmentation_and_depth(renderer, data, "head")
+            assert np.array_equal(seg, seg1) and seg1.dtype == np.int32
+            assert np.array_equal(depth, depth1) and depth1.dtype == np.float32
+            assert len(np.unique(seg1[..., 0])) > 3  # props, walls and floor in view
+        # The renderer's own modes are left as they were.
+        rgb = renderer.render()
+        assert rgb.shape == (200, 320, 3)
+        with pytest.raises(ValueError, match="camera"):
+            render_segmentation_and_depth(renderer, data, "no_such_camera")
+    finally:
+        renderer.close()

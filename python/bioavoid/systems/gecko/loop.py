@@ -41,7 +41,7 @@ from bioavoid.perception.detector import (
     labels_from_bodies,
     match_boxes,
 )
-from bioavoid.sim.base import new_renderer
+from bioavoid.sim.base import new_renderer, render_segmentation_and_depth
 from bioavoid.systems.gecko.avoidance import Avoidance, AvoidanceConfig
 from bioavoid.systems.gecko.course import GOAL_X_M, WALL_Y_M, build_course
 from bioavoid.systems.gecko.drive import FALL_TILT_DEG, GeckoDrive
@@ -236,14 +236,7 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
             if learned or config.video:
                 renderer.update_scene(data, "head")
                 rgb = renderer.render().copy()
-            renderer.enable_segmentation_rendering()
-            renderer.update_scene(data, "head")
-            seg = renderer.render().copy()
-            renderer.disable_segmentation_rendering()
-            renderer.enable_depth_rendering()
-            renderer.update_scene(data, "head")
-            depth = renderer.render().copy()
-            renderer.disable_depth_rendering()
+            seg, depth = render_segmentation_and_depth(renderer, data, "head")
             frame = Frame(rgb, depth, seg)
             boxes = detector.detect(frame)
             d = avoid.update(boxes, depth)
