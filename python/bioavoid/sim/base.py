@@ -129,8 +129,10 @@ def render_segmentation_and_depth(
     d = np.float32(-0.5) * (-(np.float32(2) * zfar * znear) / (zfar - znear))
     depth = (d / (z.astype(np.float64) + c)).astype(np.float32)
     # Segmentation: the colour is the segment id + 1 (0: background).
-    seg_id = colours[:, :, 0].astype(np.uint32) + (colours[:, :, 1].astype(np.uint32) << 8) + (
-        colours[:, :, 2].astype(np.uint32) << 16
+    seg_id = (
+        colours[:, :, 0].astype(np.uint32)
+        + (colours[:, :, 1].astype(np.uint32) << 8)
+        + (colours[:, :, 2].astype(np.uint32) << 16)
     )
     lookup = np.full((scene.ngeom + 1, 2), -1, dtype=np.int32)
     for g in scene.geoms[: scene.ngeom]:
