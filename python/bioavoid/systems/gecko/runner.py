@@ -273,7 +273,9 @@ def loop_block(trials: list[dict[str, Any]]) -> dict[str, Any]:
         fn = sum(t["detector"]["false_negative"] for t in trials)
         extra["detector"] = {
             "precision": tp / (tp + fp) if tp + fp else math.nan,
+            "precision_ci95": list(wilson_interval(tp, tp + fp)) if tp + fp else None,
             "recall": tp / (tp + fn) if tp + fn else math.nan,
+            "recall_ci95": list(wilson_interval(tp, tp + fn)) if tp + fn else None,
             "true_boxes": tp + fn,
         }
     return {
@@ -284,6 +286,7 @@ def loop_block(trials: list[dict[str, Any]]) -> dict[str, Any]:
         "collisions": coll,
         "collision_ci95": list(wilson_interval(coll, n)),
         "falls": falls,
+        "fall_ci95": list(wilson_interval(falls, n)),
         "wall_contact_trials": sum(t["wall_contact_steps"] > 0 for t in trials),
         "contacts_per_trial": float(np.mean([t["collisions"] for t in trials])),
         "min_clearance_m_median": float(np.median(clear)),
