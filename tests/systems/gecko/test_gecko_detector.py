@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 from bioavoid.config import config_from_mapping
 from bioavoid.perception.detection_metrics import evaluate_detections
-from bioavoid.perception.detector import Box, Frame, OnnxDetector
-from bioavoid.systems.gecko.dataset import IMAGE_SIZE, render_sample, scene_seed, split_indices
+from bioavoid.perception.detector import Frame, OnnxDetector
+from bioavoid.systems.gecko.dataset import label_boxes, render_sample, scene_seed, split_indices
 from bioavoid.systems.gecko.loop import TrialConfig, run_trial, shipped_model
 from bioavoid.systems.gecko.props import CLASSES
 from bioavoid.systems.gecko.train import EVAL_CONFIDENCE, EVAL_IOU, TrainConfig
@@ -29,14 +29,11 @@ def held_out():
     """(frames, true boxes) of the first IMAGES test-split images of the model's dataset."""
     recipe = json.loads(MANIFEST.read_text())["recipe"]
     test = split_indices(recipe["images"], recipe["dataset_seed"])["test"][:IMAGES]
-    h, w = IMAGE_SIZE
     frames, truths = [], []
     for k in test:
         rgb, labels = render_sample(scene_seed(k, recipe["dataset_seed"]))
         frames.append(Frame(rgb))
-        truths.append([Box(CLASSES[c], 1.0, (xc - bw / 2) * w, (yc - bh / 2) * h,
-                           (xc + bw / 2) * w, (yc + bh / 2) * h)
-                       for c, xc, yc, bw, bh in labels])  # fmt: skip
+        truths.append(label_boxes(labels))
     return frames, truths
 
 

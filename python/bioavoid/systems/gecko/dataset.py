@@ -24,12 +24,20 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from bioavoid.perception.detector import Frame, GroundTruthDetector, labels_from_bodies
+from bioavoid.perception.detector import Box, Frame, GroundTruthDetector, labels_from_bodies
 from bioavoid.sim.arena import WORLD_CONAFFINITY, WORLD_CONTYPE, add_material
 from bioavoid.sim.base import new_renderer
 from bioavoid.systems.gecko.props import CLASS_SHARES, CLASSES, Prop, add_prop
 
-__all__ = ["IMAGE_SIZE", "SPLITS", "export", "render_sample", "scene_seed", "split_indices"]
+__all__ = [
+    "IMAGE_SIZE",
+    "SPLITS",
+    "export",
+    "label_boxes",
+    "render_sample",
+    "scene_seed",
+    "split_indices",
+]
 
 #: Rendered images (height, width): the head camera's own frames
 #: (:data:`bioavoid.systems.gecko.loop.CAMERA_SIZE`), so that a prop at a given
@@ -135,6 +143,17 @@ def render_sample(seed: int) -> tuple[np.ndarray, list[tuple[int, float, float, 
     out = [(CLASSES.index(b.cls), (b.x0 + b.x1) / 2 / w, (b.y0 + b.y1) / 2 / h,
             (b.x1 - b.x0) / w, (b.y1 - b.y0) / h) for b in boxes]  # fmt: skip
     return rgb, out
+
+
+def label_boxes(
+    labels: list[tuple[int, float, float, float, float]], size: tuple[int, int] = IMAGE_SIZE
+) -> list[Box]:
+    """YOLO labels (class id, xc, yc, w, h; normalised) of an image of ``size``
+    (height, width) as pixel :class:`~bioavoid.perception.detector.Box` es of
+    confidence 1."""
+    h, w = size
+    return [Box(CLASSES[c], 1.0, (xc - bw / 2) * w, (yc - bh / 2) * h, (xc + bw / 2) * w,
+                (yc + bh / 2) * h) for c, xc, yc, bw, bh in labels]  # fmt: skip
 
 
 def split_indices(images: int, seed: int = 0) -> dict[str, list[int]]:

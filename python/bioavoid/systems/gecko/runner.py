@@ -205,28 +205,25 @@ def detector_jobs(model: str, images: int, dataset_seed: int, limit: int) -> lis
 
 
 def _run_detector_job(job: Job) -> dict[str, Any]:
-    """Render the job's test images, run the model on them (at the evaluation's
-    threshold, and timed at the loop's), and return boxes as tuples."""
-    from bioavoid.perception.detector import Frame, OnnxDetector
-    from bioavoid.systems.gecko.dataset import IMAGE_SIZE, render_sample, scene_seed
-    from bioavoid.systems.gecko.props import CLASSES
-    from bioavoid.systems.gecko.train import EVAL_CONFIDENCE, EVAL_IOU
+    """Render the job's test images, run the model on them
+    (:class:`~bioavoid.systems.gecko.train.DetectorMeter`), and return the boxes as
+    tuples."""
+    from bioavoid.perception.detector import Frame
+    from bioavoid.systems.gecko.dataset import label_boxes, render_sample, scene_seed
+    from bioavoid.systems.gecko.train import DetectorMeter
 
-    full = OnnxDetector(job.label, CLASSES, confidence=EVAL_CONFIDENCE, iou=EVAL_IOU)
-    operating = OnnxDetector(job.label, CLASSES, confidence=AvoidanceConfig().threshold)
-    h, w = IMAGE_SIZE
-    dets, truths, seconds = [], [], []
+    def rows(boxes: list[Any]) -> list[tuple[Any, ...]]:
+        return [(b.cls, b.confidence, b.x0, b.y0, b.x1, b.y1) for b in boxes]
+
+    meter = DetectorMeter(job.label)
+    dets, truths = [], []
     for k in job.images:
         rgb, labels = render_sample(scene_seed(k, job.dataset_seed))
-        frame = Frame(rgb)
-        dets.append([(b.cls, b.confidence, b.x0, b.y0, b.x1, b.y1) for b in full.detect(frame)])
-        t = time.perf_counter()
-        operating.detect(frame)
-        seconds.append(time.perf_counter() - t)
-        truths.append([(CLASSES[c], 1.0, (xc - bw / 2) * w, (yc - bh / 2) * h, (xc + bw / 2) * w,
-                        (yc + bh / 2) * h) for c, xc, yc, bw, bh in labels])  # fmt: skip
+        dets.append(rows(meter(Frame(rgb))))
+        truths.append(rows(label_boxes(labels)))
+    backend = meter.operating.backend
     return {"job": {"kind": "detector"}, "images": list(job.images), "detections": dets,
-            "truths": truths, "seconds": seconds, "backend": operating.backend}  # fmt: skip
+            "truths": truths, "seconds": meter.seconds, "backend": backend}  # fmt: skip
 
 
 def detector_block(runs: list[dict[str, Any]], model: str) -> dict[str, Any]:

@@ -44,6 +44,7 @@ __all__ = [
     "EVAL_CONFIDENCE",
     "EVAL_IOU",
     "MANIFEST_FILE",
+    "DetectorMeter",
     "TrainConfig",
     "evaluate_model",
     "read_labels",
@@ -112,24 +113,49 @@ def read_labels(path: str | os.PathLike[str], size: tuple[int, int]) -> list[Any
     """The boxes of a YOLO label file (``class xc yc w h``, normalised) of an image
     of ``size`` (height, width), as :class:`~bioavoid.perception.detector.Box` of
     confidence 1 (ValueError naming the file for a malformed line)."""
-    from bioavoid.perception.detector import Box
+    from bioavoid.systems.gecko.dataset import label_boxes
     from bioavoid.systems.gecko.props import CLASSES
 
-    h, w = size
-    boxes = []
+    labels = []
     for n, line in enumerate(Path(path).read_text().splitlines(), 1):
         if not line.strip():
             continue
         parts = line.split()
         try:
-            c, xc, yc, bw, bh = int(parts[0]), *(float(v) for v in parts[1:])
-            if len(parts) != 5 or not 0 <= c < len(CLASSES):
+            if len(parts) != 5:
                 raise ValueError
-        except (ValueError, IndexError):
+            c, xc, yc, bw, bh = int(parts[0]), *(float(v) for v in parts[1:])
+            if not 0 <= c < len(CLASSES):
+                raise ValueError
+        except ValueError:
             raise ValueError(f"{path}:{n}: expected 'class xc yc w h', got {line!r}") from None
-        boxes.append(Box(CLASSES[c], 1.0, (xc - bw / 2) * w, (yc - bh / 2) * h,
-                         (xc + bw / 2) * w, (yc + bh / 2) * h))  # fmt: skip
-    return boxes
+        labels.append((c, xc, yc, bw, bh))
+    return label_boxes(labels, size)
+
+
+class DetectorMeter:
+    """An ONNX model's boxes for the metrics (every box down to
+    :data:`EVAL_CONFIDENCE`) and its time per frame at the loop's operating point
+    (letterbox, inference and NMS at confidence 0.573, one thread)."""
+
+    def __init__(self, model: str | os.PathLike[str], backend: str = "auto") -> None:
+        from bioavoid.perception.detector import OnnxDetector
+        from bioavoid.systems.gecko.avoidance import AvoidanceConfig
+        from bioavoid.systems.gecko.props import CLASSES
+
+        self.full = OnnxDetector(model, CLASSES, confidence=EVAL_CONFIDENCE, iou=EVAL_IOU,
+                                 backend=backend)  # fmt: skip
+        self.operating = OnnxDetector(model, CLASSES, confidence=AvoidanceConfig().threshold,
+                                      backend=backend)  # fmt: skip
+        self.seconds: list[float] = []
+
+    def __call__(self, frame: Any) -> list[Any]:
+        """The frame's boxes for the metrics; times the operating point's detection."""
+        boxes = self.full.detect(frame)
+        t = time.perf_counter()
+        self.operating.detect(frame)
+        self.seconds.append(time.perf_counter() - t)
+        return boxes
 
 
 def evaluate_model(
@@ -143,41 +169,32 @@ def evaluate_model(
     """Run the ONNX ``model`` on the ``split`` images of an exported ``dataset``
     folder (:func:`bioavoid.systems.gecko.dataset.export`) and measure it
     (:func:`~bioavoid.perception.detection_metrics.evaluate_detections`), with its
-    median latency per frame at the loop's confidence threshold (letterbox, inference
-    and NMS on one thread)."""
+    median latency per frame (:class:`DetectorMeter`)."""
     import cv2
     import numpy as np
     from tqdm import tqdm
 
     from bioavoid.perception.detection_metrics import evaluate_detections
-    from bioavoid.perception.detector import Frame, OnnxDetector
-    from bioavoid.systems.gecko.avoidance import AvoidanceConfig
+    from bioavoid.perception.detector import Frame
     from bioavoid.systems.gecko.props import CLASSES
 
     root = Path(dataset)
     images = sorted((root / "images" / split).glob("*.png"))
     if not images:
         raise FileNotFoundError(f"dataset: no images in {root / 'images' / split}")
-    detector = OnnxDetector(model, CLASSES, confidence=EVAL_CONFIDENCE, iou=EVAL_IOU,
-                            backend=backend)  # fmt: skip
-    # The latency at the loop's operating point (its NMS sees that many boxes).
-    operating = OnnxDetector(model, CLASSES, confidence=AvoidanceConfig().threshold,
-                             backend=backend)  # fmt: skip
-    detections, truths, seconds = [], [], []
+    meter = DetectorMeter(model, backend)
+    detections, truths = [], []
     for path in tqdm(images, desc=f"evaluate {split}", unit="image", disable=not progress):
         bgr = cv2.imread(str(path), cv2.IMREAD_COLOR)
         if bgr is None:
             raise ValueError(f"dataset: {path} is not a readable image")
         frame = Frame(np.ascontiguousarray(bgr[:, :, ::-1]))
-        detections.append(detector.detect(frame))
-        t = time.perf_counter()
-        operating.detect(frame)
-        seconds.append(time.perf_counter() - t)
+        detections.append(meter(frame))
         truths.append(read_labels(root / "labels" / split / f"{path.stem}.txt", frame.size))
     metrics = evaluate_detections(detections, truths, CLASSES).to_dict()
-    metrics["latency_ms"] = round(1000 * float(np.median(seconds)), 2)
-    metrics["backend"] = detector.backend
-    metrics["input_size"] = list(detector.input_size)
+    metrics["latency_ms"] = round(1000 * float(np.median(meter.seconds)), 2)
+    metrics["backend"] = meter.operating.backend
+    metrics["input_size"] = list(meter.operating.input_size)
     return metrics
 
 
