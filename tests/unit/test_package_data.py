@@ -19,14 +19,16 @@ def test_markdown_in_the_package_is_model_cards_only():
     for path in found:
         rel = path.relative_to(PACKAGE).parts
         assert rel[0] == "systems" and rel[2] == "weights", path
-        assert path.with_suffix(".npz").is_file(), f"{path}: a card without its weights"
+        assert any(path.with_suffix(ext).is_file() for ext in (".npz", ".onnx")), (
+            f"{path}: a card without its weights"
+        )
 
 
 def test_every_system_ships_its_model_and_recipes():
     for name in systems():
         folder = PACKAGE / "systems" / name.replace("-", "_")
         assert list((folder / "assets").glob("*.xml")), name
-        for weights in (folder / "weights").glob("*.npz"):
+        for weights in [*(folder / "weights").glob("*.npz"), *(folder / "weights").glob("*.onnx")]:
             assert weights.with_suffix(".md").is_file(), f"{weights}: no model card"
         if systems()[name].train_config is not None:
             assert list((folder / "recipes").glob("*.toml")), name
