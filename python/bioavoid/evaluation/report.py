@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Figure", "Report", "json_default"]
+__all__ = ["Figure", "Report", "json_default", "mp4_writer"]
 
 
 @dataclass(frozen=True)
@@ -84,3 +84,16 @@ def json_default(value: Any) -> Any:
     if isinstance(value, tuple):
         return list(value)
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
+
+
+def mp4_writer(path: str | Path, fps: float, width: int, height: int) -> Any:
+    """An OpenCV ``VideoWriter`` of an mp4v video at ``path`` (BGR frames of ``width``
+    × ``height``), or OSError naming the file when OpenCV cannot open one."""
+    import cv2
+
+    # cv2's stubs lack VideoWriter_fourcc, which cv2 has.
+    fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]
+    writer = cv2.VideoWriter(str(path), fourcc, float(fps), (int(width), int(height)))
+    if not writer.isOpened():
+        raise OSError(f"{path}: cannot open an mp4v video writer")
+    return writer

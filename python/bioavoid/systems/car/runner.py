@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from bioavoid.evaluation.report import json_default
+from bioavoid.evaluation.report import json_default, mp4_writer
 from bioavoid.systems.car.protocol import PAPER, REPLAYS, TARGETS, RunConfig
 from bioavoid.systems.car.train import manifest_name
 
@@ -392,10 +392,7 @@ def _video(state: dict[str, Any], config: RunConfig, path: Path) -> None:
         return frame
 
     frame = render()
-    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"mp4v"),  # type: ignore[attr-defined]
-                             10.0, (frame.shape[1], frame.shape[0]))  # fmt: skip
-    if not writer.isOpened():
-        raise OSError(f"{path}: cannot open an mp4v video writer")
+    writer = mp4_writer(path, 10.0, frame.shape[1], frame.shape[0])
     try:
         while True:
             writer.write(cv2.cvtColor(frame, cv2.COLOR_RGB2BGR))

@@ -103,9 +103,11 @@ _COLOURS = ((40, 40, 230), (230, 120, 30), (40, 180, 40), (0, 200, 230), (200, 4
             (230, 230, 40), (120, 60, 200), (30, 130, 255))  # fmt: skip
 
 
-def _overlay(rgb: np.ndarray, boxes: list[Any], classes: tuple[str, ...], text: str) -> np.ndarray:
+def _overlay(rgb: np.ndarray, boxes: list[Any], text: str) -> np.ndarray:
     """A BGR copy of ``rgb`` with ``boxes`` (class and confidence) and ``text`` drawn."""
     import cv2
+
+    from bioavoid.systems.gecko.props import CLASSES as classes
 
     img = np.ascontiguousarray(rgb[:, :, ::-1])
     for b in boxes:
@@ -201,6 +203,10 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
         detector = OnnxDetector(config.model or shipped_model(), CLASSES)
     scored = learned or config.noise is not None
     writer = None
+    if config.video and closed:
+        from bioavoid.evaluation.report import mp4_writer
+
+        writer = mp4_writer(config.video, CAMERA_HZ, CAMERA_SIZE[1], CAMERA_SIZE[0])
     renderer = None
     avoid = None
     if closed:
@@ -259,21 +265,11 @@ def run_trial(config: TrialConfig) -> dict[str, Any]:
             if scored:
                 hit, miss_fp, miss_fn = match_boxes(kept, truth.true_boxes(frame))
                 tp, fp, fn = tp + hit, fp + miss_fp, fn + miss_fn
-            if config.video:
-                import cv2
-
-                from bioavoid.systems.gecko.props import CLASSES
-
-                if writer is None:
-                    fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]
-                    writer = cv2.VideoWriter(config.video, fourcc, CAMERA_HZ,
-                                             (CAMERA_SIZE[1], CAMERA_SIZE[0]))  # fmt: skip
-                    if not writer.isOpened():
-                        raise OSError(f"video: cannot open an mp4v writer for {config.video}")
+            if writer is not None:
                 side = f", turn {d.turn}" if d.turn else ""
                 text = (f"t {data.time:4.1f} s  f(rho) {d.f:.2f}  "
                         f"{net.frequency:.2f} Hz{side}")  # fmt: skip
-                writer.write(_overlay(np.asarray(rgb), kept, CLASSES, text))
+                writer.write(_overlay(np.asarray(rgb), kept, text))
             if config.record:
                 series["f"].append(d.f)
                 series["rho"].append(d.rho)

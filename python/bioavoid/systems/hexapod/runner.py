@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from bioavoid.control import check_gain
+from bioavoid.evaluation.report import mp4_writer
 from bioavoid.evaluation.stats import (
     collision_rate_fields,
     collision_rate_text,
@@ -272,12 +273,7 @@ def _trial_with_video(job: Job, lstm: Any) -> dict[str, Any]:
         assert rgb is not None  # make_env(render=True): an rgb_array env
         if not writer:
             h, w = rgb.shape[:2]
-            # cv2's stubs lack VideoWriter_fourcc, which cv2 has.
-            fourcc = cv2.VideoWriter_fourcc(*"mp4v")  # type: ignore[attr-defined]
-            vw = cv2.VideoWriter(str(job.video), fourcc, 1.0 / (every * tick), (w, h))
-            if not vw.isOpened():
-                raise OSError(f"{job.video}: cannot open an mp4v video writer")
-            writer.append(vw)
+            writer.append(mp4_writer(str(job.video), 1.0 / (every * tick), w, h))
         writer[0].write(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
 
     env.tick_hook = frame
