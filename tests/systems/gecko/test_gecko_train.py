@@ -12,7 +12,7 @@ from bioavoid.errors import ConfigError
 from bioavoid.systems import get
 from bioavoid.systems.gecko.train import TrainConfig, read_labels, train
 
-RECIPE = Path(__file__).parents[3] / "python/bioavoid/systems/gecko/recipes/detector.toml"
+RECIPES = Path(__file__).parents[3] / "python/bioavoid/systems/gecko/recipes"
 
 
 def test_the_defaults_are_table_4():
@@ -20,10 +20,22 @@ def test_the_defaults_are_table_4():
     assert (c.optimizer, c.lr0, c.momentum, c.batch, c.epochs) == ("Adam", 0.01, 0.937, 16, 100)
 
 
-def test_the_shipped_recipe_is_a_valid_config():
-    c = load_config(TrainConfig, RECIPE, "gecko")
-    assert c.architecture == "yolov5.yaml" and c.export_size == (224, 320)
+def test_the_shipped_recipes_are_two_stages_on_disjoint_datasets():
+    base = load_config(TrainConfig, RECIPES / "detector_base.toml", "gecko")
+    final = load_config(TrainConfig, RECIPES / "detector.toml", "gecko")
+    for c in (base, final):
+        assert c.architecture == "yolov5.yaml" and c.export_size == (224, 320)
+    assert not base.init and final.init == "base/trainer/weights/best.pt"
+    assert base.dataset_seed != final.dataset_seed  # stage two's test split is unseen
+    assert base.epochs + final.epochs == TrainConfig().epochs  # Table 4's 100 in all
     assert get("gecko").train_config is TrainConfig
+
+
+def test_a_missing_init_file_is_named_before_anything_runs(tmp_path):
+    with pytest.raises(ConfigError) as info:
+        train(TrainConfig(images=10, epochs=1, init=str(tmp_path / "none.pt")), tmp_path / "o")
+    assert info.value.field == "init"
+    assert not (tmp_path / "o").exists()
 
 
 @pytest.mark.parametrize(

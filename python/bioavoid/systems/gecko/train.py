@@ -81,6 +81,8 @@ class TrainConfig:
     dataset: str = option("", "an exported dataset folder to train on (default: render one)",
                           metavar="DIR")  # fmt: skip
     architecture: str = option("yolov5.yaml", "the trainer's architecture file", metavar="FILE")
+    init: str = option("", "the trainer's weights (.pt) of an earlier stage to start from "
+                       "(default: random weights)", metavar="FILE")  # fmt: skip
     depth: float = option(0.33, "depth multiple of the architecture")
     width: float = option(0.25, "width multiple of the architecture")
     imgsz: int = option(320, "training image size (px, square mosaics)", metavar="PX")
@@ -216,6 +218,12 @@ def _architecture(config: TrainConfig, folder: Path) -> Path:
     return path
 
 
+def _sha256(path: str) -> str:
+    import hashlib
+
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
 def model_card(manifest: dict[str, Any]) -> str:
     """The model card (Markdown) of the exported detector."""
     m, r = manifest["test"], manifest["recipe"]
@@ -226,7 +234,9 @@ def model_card(manifest: dict[str, Any]) -> str:
         f"**What it is.** A YOLO ({r['architecture']} at depth {r['depth']}, width "
         f"{r['width']}; {manifest['parameters']:,} parameters) for the eight classes "
         "chair, door, cabinet, toolbox, desk, screen, guardrail, vehicle, trained from "
-        f"random weights on {r['images']} rendered frames of `bioavoid gecko dataset` "
+        + (f"the weights of an earlier stage (sha256 {manifest['init_sha256'][:12]}…) "
+           if r.get("init") else "random weights ")
+        + f"on {r['images']} rendered frames of `bioavoid gecko dataset` "
         f"(seed {r['dataset_seed']}) for {r['epochs']} epochs in "
         f"{manifest['train_s'] / 60:.0f} min on {manifest['threads']} CPU threads with "
         f"{manifest['trainer']} {manifest['trainer_version']} ({TRAINER_LICENCE}). "
@@ -241,10 +251,19 @@ def model_card(manifest: dict[str, Any]) -> str:
         "| class | boxes | AP@0.5 | AP@0.5:0.95 |\n|---|---|---|---|\n" + ap + "\n\n"
         "**Limits.** Simulated frames only: MuJoCo's props, floor and lighting; it has "
         "never seen a camera image.\n\n"
-        "**Recipe.**\n\n```bash\npip install 'bioavoid[yolo]'\n"
-        "bioavoid train gecko --config python/bioavoid/systems/gecko/recipes/detector.toml "
-        "--out DIR\n```\n"
+        "**Recipe.**\n\n```bash\npip install 'bioavoid[yolo]'\n" + _commands(r) + "\n```\n"
     )
+
+
+def _commands(recipe: dict[str, Any]) -> str:
+    """The commands that made a model of ``recipe``: two stages if it starts from
+    earlier weights (the shipped model's ``detector_base.toml`` then ``detector.toml``),
+    run from one folder."""
+    root = "python/bioavoid/systems/gecko/recipes"
+    if recipe.get("init"):
+        return (f"bioavoid train gecko --config {root}/detector_base.toml --out base\n"
+                f"bioavoid train gecko --config {root}/detector.toml --out shipped")  # fmt: skip
+    return f"bioavoid train gecko --config {root}/detector_base.toml --out base"
 
 
 def train(
@@ -256,6 +275,8 @@ def train(
     weights: str | Path | None = None,
 ) -> dict[str, Any]:
     """Train, export and measure the detector (module docstring)."""
+    init = Path(config.init).resolve() if config.init else None
+    _check("init", init is None or init.is_file(), f"no such file {init}")
     try:
         import torch
         from ultralytics import YOLO
@@ -266,6 +287,7 @@ def train(
             f"pip install 'bioavoid[yolo]' (Ultralytics, {TRAINER_LICENCE})"
         ) from None
     from bioavoid.systems.gecko.dataset import export
+    from bioavoid.systems.gecko.props import CLASSES
 
     out = Path(out).resolve()
     folder = Path(weights).resolve() if weights is not None else out
@@ -284,14 +306,18 @@ def train(
     else:
         dataset = out / "dataset"
         export(dataset, config.images, seed=config.dataset_seed, progress=progress)
-    arch = _architecture(config, out)
-    model = YOLO(str(arch))
+    if init is not None:
+        model = YOLO(str(init))
+        nc = len(getattr(model, "names", None) or {})
+        _check("init", nc == len(CLASSES), f"{init} has {nc} classes, expected {len(CLASSES)}")
+    else:
+        model = YOLO(str(_architecture(config, out)))
     started = time.perf_counter()
     model.train(
         data=str(dataset / "data.yaml"), epochs=config.epochs, imgsz=config.imgsz,
         batch=config.batch, optimizer=config.optimizer, lr0=config.lr0,
         momentum=config.momentum, seed=config.seed, deterministic=True, device="cpu",
-        workers=min(threads, 2), pretrained=False, amp=False, plots=False,
+        workers=min(threads, 2), pretrained=bool(config.init), amp=False, plots=False,
         project=str(out), name="trainer", exist_ok=True, verbose=progress,
     )  # fmt: skip
     train_s = time.perf_counter() - started
@@ -313,10 +339,11 @@ def train(
     test = evaluate_model(target, dataset, "test", progress=progress)
     manifest = {
         "recipe": config_to_mapping(config),
-        "command": "bioavoid train gecko --config recipes/detector.toml --out DIR",
+        "command": _commands(config_to_mapping(config)),
         "trainer": TRAINER,
         "trainer_version": trainer_version,
         "trainer_licence": TRAINER_LICENCE,
+        "init_sha256": _sha256(config.init) if config.init else None,
         "parameters": int(sum(p.numel() for p in best.model.parameters())),
         "threads": threads,
         "train_s": round(train_s, 1),
