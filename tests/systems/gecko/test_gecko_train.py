@@ -20,14 +20,10 @@ def test_the_defaults_are_table_4():
     assert (c.optimizer, c.lr0, c.momentum, c.batch, c.epochs) == ("Adam", 0.01, 0.937, 16, 100)
 
 
-def test_the_shipped_recipes_are_two_stages_on_disjoint_datasets():
-    base = load_config(TrainConfig, RECIPES / "detector_base.toml", "gecko")
-    final = load_config(TrainConfig, RECIPES / "detector.toml", "gecko")
-    for c in (base, final):
-        assert c.architecture == "yolov5.yaml" and c.export_size == (224, 320)
-    assert not base.init and final.init == "base/trainer/weights/best.pt"
-    assert base.dataset_seed != final.dataset_seed  # stage two's test split is unseen
-    assert base.epochs + final.epochs == TrainConfig().epochs  # Table 4's 100 in all
+def test_the_shipped_recipe_is_a_valid_config():
+    c = load_config(TrainConfig, RECIPES / "detector.toml", "gecko")
+    assert c.architecture == "yolov5.yaml" and c.export_size == (224, 320)
+    assert not c.init  # from random weights
     assert get("gecko").train_config is TrainConfig
 
 

@@ -234,8 +234,11 @@ def model_card(manifest: dict[str, Any]) -> str:
         f"**What it is.** A YOLO ({r['architecture']} at depth {r['depth']}, width "
         f"{r['width']}; {manifest['parameters']:,} parameters) for the eight classes "
         "chair, door, cabinet, toolbox, desk, screen, guardrail, vehicle, trained from "
-        + (f"the weights of an earlier stage (sha256 {manifest['init_sha256'][:12]}…) "
-           if r.get("init") else "random weights ")
+        + (
+            f"the weights of an earlier stage (sha256 {manifest['init_sha256'][:12]}…) "
+            if r.get("init")
+            else "random weights "
+        )
         + f"on {r['images']} rendered frames of `bioavoid gecko dataset` "
         f"(seed {r['dataset_seed']}) for {r['epochs']} epochs in "
         f"{manifest['train_s'] / 60:.0f} min on {manifest['threads']} CPU threads with "
@@ -256,14 +259,11 @@ def model_card(manifest: dict[str, Any]) -> str:
 
 
 def _commands(recipe: dict[str, Any]) -> str:
-    """The commands that made a model of ``recipe``: two stages if it starts from
-    earlier weights (the shipped model's ``detector_base.toml`` then ``detector.toml``),
-    run from one folder."""
-    root = "python/bioavoid/systems/gecko/recipes"
-    if recipe.get("init"):
-        return (f"bioavoid train gecko --config {root}/detector_base.toml --out base\n"
-                f"bioavoid train gecko --config {root}/detector.toml --out shipped")  # fmt: skip
-    return f"bioavoid train gecko --config {root}/detector_base.toml --out base"
+    """The command that made a model of ``recipe`` (the shipped recipe's, with
+    ``--init FILE`` if it started from earlier weights)."""
+    command = ("bioavoid train gecko --config python/bioavoid/systems/gecko/recipes/"
+               "detector.toml --out DIR")  # fmt: skip
+    return command + " --init EARLIER/trainer/weights/best.pt" if recipe.get("init") else command
 
 
 def train(
