@@ -9,5 +9,41 @@ take seconds each (training, multi-process pools, closed-loop runs).
 
 import os
 
+import pytest
+
 # MuJoCo renders offscreen through EGL (Mesa's software renderer without a GPU).
 os.environ.setdefault("MUJOCO_GL", "egl")
+
+
+@pytest.fixture(scope="session")
+def ray_head(tmp_path_factory):
+    """The address of a Ray head on 127.0.0.1 with two worker CPUs, started for the
+    tests (its workers import the tests' job modules) and stopped after them."""
+    import shutil
+    import socket
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("ray")
+    ray_cli = shutil.which("ray") or str(Path(sys.executable).with_name("ray"))
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    here = Path(__file__).parent
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(here / "unit"), *filter(None, [os.environ.get("PYTHONPATH")])])}  # fmt: skip
+    env["RAY_USAGE_STATS_ENABLED"] = "0"
+    temp = tmp_path_factory.mktemp("ray")
+    start = [ray_cli, "start", "--head", "--node-ip-address=127.0.0.1", f"--port={port}",
+             "--num-cpus=2", "--include-dashboard=false", "--disable-usage-stats",
+             f"--temp-dir={temp}"]  # fmt: skip
+    subprocess.run(start, env=env, check=True, capture_output=True, timeout=120)
+    address = f"127.0.0.1:{port}"
+    try:
+        yield address
+    finally:
+        import ray
+
+        ray.shutdown()
+        subprocess.run([ray_cli, "stop", "--force"], env=env, capture_output=True, timeout=120)

@@ -14,7 +14,7 @@ from bioavoid.cli.options import CliError
 __all__ = ["CliError", "build_parser", "main"]
 
 #: Modules under bioavoid.cli that add subcommands (one per command group).
-COMMAND_MODULES = ["systems", "run", "train", "lgmd", "gait", "gecko", "pool"]
+COMMAND_MODULES = ["systems", "run", "train", "sweep", "lgmd", "gait", "gecko", "pool"]
 
 
 def build_parser() -> argparse.ArgumentParser:

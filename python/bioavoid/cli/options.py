@@ -4,12 +4,14 @@ defaults, a TOML file and the command line (:mod:`bioavoid.config`)."""
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 from bioavoid.config import load_config, option_name
 from bioavoid.errors import ConfigError
 
-__all__ = ["CliError", "config_error", "load_system_config"]
+__all__ = ["CliError", "add_backend_options", "backend_of", "config_error", "load_system_config"]
 
 
 class CliError(Exception):
@@ -41,3 +43,35 @@ def positive_workers(args: argparse.Namespace) -> int | None:
         raise CliError(f"--workers: must be ≥ 1, got {args.workers}")
     workers: int | None = args.workers
     return workers
+
+
+def add_backend_options(p: argparse.ArgumentParser) -> None:
+    """``--backend local|ray`` and ``--address ADDR`` (:mod:`bioavoid.evaluation.backends`)."""
+    p.add_argument("--backend", choices=("local", "ray"), default="local",
+                   help="where the jobs run: worker processes here (local, the default) or "
+                        "a Ray cluster (ray; pip install 'bioavoid[ray]')")  # fmt: skip
+    p.add_argument("--address", default=None, metavar="ADDR",
+                   help="the Ray cluster's address (default: RAY_ADDRESS, else a Ray "
+                        "instance started here); with --backend ray only")  # fmt: skip
+
+
+@contextmanager
+def backend_of(args: argparse.Namespace) -> Iterator[None]:
+    """Run the command's jobs on the backend its options chose (CliError if Ray is
+    missing or the options do not fit)."""
+    from bioavoid.evaluation.backends import use_backend
+
+    backend, address = getattr(args, "backend", "local"), getattr(args, "address", None)
+    if address is not None and backend != "ray":
+        raise CliError("--address: only with --backend ray")
+    try:
+        context = use_backend(backend, address)
+        context.__enter__()
+    except ImportError as exc:
+        raise CliError(f"--backend: {exc}".replace("backend: ", "", 1)) from None
+    try:
+        yield
+    except ConnectionError as exc:
+        raise CliError(f"--address: {exc}".replace("address: ", "", 1)) from None
+    finally:
+        context.__exit__(None, None, None)

@@ -19,7 +19,14 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, cast
 
-from bioavoid.cli.options import CliError, config_error, load_system_config, positive_workers
+from bioavoid.cli.options import (
+    CliError,
+    add_backend_options,
+    backend_of,
+    config_error,
+    load_system_config,
+    positive_workers,
+)
 from bioavoid.config import add_options, apply_options, option_name
 from bioavoid.errors import ConfigError
 
@@ -59,6 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="report", metavar="DIR", help="report folder (report/)")
     p.add_argument("--workers", type=int, default=None, help="worker processes (all cores)")
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    add_backend_options(p)
     added: set[str] = set(COMMON)
     for name, system in known.items():
         group = p.add_argument_group(f"{name} options ({system.paper.citation})")
@@ -122,9 +130,10 @@ def _run(args: argparse.Namespace) -> int:
         if len(names) > 1:
             print(f"bioavoid run: {name}", file=sys.stderr)
         try:
-            report = get(name).run(
-                configs[name], out / name, workers=workers, progress=not args.no_progress
-            )
+            with backend_of(args):
+                report = get(name).run(
+                    configs[name], out / name, workers=workers, progress=not args.no_progress
+                )
         except ConfigError as exc:
             raise config_error(exc) from None
         except OSError as exc:

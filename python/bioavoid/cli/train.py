@@ -12,7 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from bioavoid.cli.options import CliError, config_error, load_system_config, positive_workers
+from bioavoid.cli.options import (
+    CliError,
+    add_backend_options,
+    backend_of,
+    config_error,
+    load_system_config,
+    positive_workers,
+)
 from bioavoid.config import add_options, apply_options
 from bioavoid.errors import ConfigError
 
@@ -89,6 +96,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         )  # fmt: skip
         h.add_argument("--workers", type=int, default=None, help="processes (all cores)")
         h.add_argument("--no-progress", action="store_true", help="hide the progress bars")
+        add_backend_options(h)
         add_options(h, system.train_config, dest_prefix=_DEST)
         h.set_defaults(func=_train_system, system=name)
 
@@ -219,9 +227,11 @@ def _train_system(args: argparse.Namespace) -> int:
     except ConfigError as exc:
         raise config_error(exc) from None
     try:
-        report = system.train(
-            config, args.out, workers=workers, progress=not args.no_progress, weights=args.weights
-        )
+        with backend_of(args):
+            report = system.train(
+                config, args.out, workers=workers, progress=not args.no_progress,
+                weights=args.weights,
+            )  # fmt: skip
     except ConfigError as exc:
         raise config_error(exc) from None
     except ImportError as exc:  # a trainer that is an optional extra

@@ -7,6 +7,9 @@ job's result never comes. :func:`imap_unordered` runs the jobs on a
 dies; the jobs that had not finished then run again in a new pool, at most
 ``restarts`` times, and after that a RuntimeError says so. The experiments' jobs
 are deterministic, so a rerun job gives what it would have given.
+
+:func:`imap_unordered` runs on the backend :func:`bioavoid.evaluation.backends.use_backend`
+selected: this local pool by default (:func:`local_imap_unordered`), or Ray.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 from typing import TypeVar
 
-__all__ = ["POOL_RESTARTS", "imap_unordered"]
+__all__ = ["POOL_RESTARTS", "imap_unordered", "local_imap_unordered"]
 
 J = TypeVar("J")
 R = TypeVar("R")
@@ -35,6 +38,28 @@ def _warn(message: str) -> None:
 
 
 def imap_unordered(
+    fn: Callable[[J], R],
+    jobs: Sequence[J],
+    workers: int,
+    *,
+    initializer: Callable[[], None] | None = None,
+    restarts: int = POOL_RESTARTS,
+    counter: dict[str, int] | None = None,
+    warn: Callable[[str], None] = _warn,
+) -> Iterator[R]:
+    """Yield ``fn(job)`` for every job, in completion order, on the current backend
+    (:mod:`bioavoid.evaluation.backends`): :func:`local_imap_unordered` over
+    ``workers`` processes, or Ray tasks (its own retries replace ``restarts``).
+    Exceptions raised by ``fn`` propagate as they are."""
+    from bioavoid.evaluation.backends import current_backend, ray_imap_unordered
+
+    if current_backend()[0] == "ray":
+        return ray_imap_unordered(fn, jobs, workers, initializer=initializer, warn=warn)
+    return local_imap_unordered(fn, jobs, workers, initializer=initializer, restarts=restarts,
+                                counter=counter, warn=warn)  # fmt: skip
+
+
+def local_imap_unordered(
     fn: Callable[[J], R],
     jobs: Sequence[J],
     workers: int,

@@ -51,7 +51,10 @@ class System:
     ``envs`` its Gymnasium env ids with their entry points; ``run_entry`` and
     ``train_entry`` (``"module:function"``, imported when called) the functions
     ``run(config, out, *, workers, progress, log) -> Report`` and, where it trains,
-    ``train(config, out, *, workers, progress, weights) -> dict``.
+    ``train(config, out, *, workers, progress, weights) -> dict``; ``sweep_entry``
+    (where it has one) the function ``trial(config, *, seed, index) -> dict`` of one
+    sweep job on its run config (:mod:`bioavoid.evaluation.sweep`), whose scalar
+    metrics include ``headline``.
     """
 
     name: str
@@ -63,6 +66,8 @@ class System:
     run_entry: str
     train_config: type | None = None
     train_entry: str | None = None
+    sweep_entry: str | None = None
+    headline: str | None = None
 
     def run(
         self,
@@ -103,6 +108,12 @@ class System:
             config, Path(out), workers=workers, progress=progress, weights=weights
         )
         return result
+
+    def sweep_trial(self) -> Callable[..., dict[str, Any]]:
+        """The function of one sweep job (ValueError if the system has none)."""
+        if self.sweep_entry is None:
+            raise ValueError(f"system: {self.name} has no sweep")
+        return _load(self.sweep_entry)
 
 
 def _load(entry: str) -> Callable[..., Any]:

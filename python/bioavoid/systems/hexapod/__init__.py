@@ -55,6 +55,8 @@ SYSTEM = register(
         run_entry="bioavoid.systems.hexapod.protocol:run",
         train_config=TrainConfig,
         train_entry="bioavoid.systems.hexapod.train:train",
+        sweep_entry="bioavoid.systems.hexapod.protocol:trial",
+        headline="success",
     )
 )
 
