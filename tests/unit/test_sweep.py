@@ -136,3 +136,19 @@ def test_intervals_of_a_continuous_metric():
     assert mean == 2.5 and hi - mean == pytest.approx(1.96 * (5 / 3) ** 0.5 / 2)
     assert lo == pytest.approx(2 * mean - hi)
     assert S._interval([3.5]) == (3.5, 3.5, 3.5)
+
+
+def test_the_example_grids_plan():
+    import re
+    from pathlib import Path
+
+    from bioavoid.systems import get
+
+    folder = Path(__file__).parents[2] / "examples" / "sweeps"
+    files = sorted(folder.glob("*.toml"))
+    assert len(files) == 5
+    for path in files:
+        # Each file's first line is the command that runs it.
+        name = re.match(r"# bioavoid sweep (\S+) --grid", path.read_text()).group(1)
+        jobs = S.plan_sweep(get(name), S.load_grid(path))
+        assert len(jobs) >= 10, path.name

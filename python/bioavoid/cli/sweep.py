@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import os
 import textwrap
+from typing import Any
 
 from bioavoid.cli.options import CliError, add_backend_options, backend_of, config_error
 from bioavoid.errors import ConfigError
@@ -37,11 +38,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         '  perception = "nearness"\n'
         "  [sweep.grid]          # fields swept: every combination\n"
         "  lstm_gain = [0.8, 1.0]\n\n"
-        f"Systems with a sweep: {', '.join(sweepable)}.",
+        f"Systems with a sweep: {', '.join(sweepable)}; `bioavoid sweep SYSTEM --fields` "
+        "lists a system's fields.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("system", metavar="SYSTEM", help=f"one of {', '.join(sweepable)}")
-    p.add_argument("--grid", required=True, metavar="FILE.toml", help="the sweep's grid file")
+    p.add_argument("--grid", metavar="FILE.toml", help="the sweep's grid file")
+    p.add_argument("--fields", action="store_true",
+                   help="list SYSTEM's sweep fields with their defaults, and exit")  # fmt: skip
     p.add_argument("--out", default="sweep", metavar="DIR", help="output folder (sweep/)")
     p.add_argument("--workers", type=int, default=None,
                    help="local worker processes (all cores); Ray uses the cluster's")  # fmt: skip
@@ -49,6 +53,23 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     add_backend_options(p)
     p.set_defaults(func=_sweep)
+
+
+def fields_text(system: Any) -> str:
+    """The fields of ``system``'s sweep config, one per line: name, default, help."""
+    import dataclasses
+
+    from bioavoid.evaluation.sweep import sweep_config_of
+
+    cls = sweep_config_of(system)
+    lines = [f"{system.name} sweep fields ({cls.__name__}; headline metric: "
+             f"{system.headline}):"]  # fmt: skip
+    for f in dataclasses.fields(cls):
+        default = f.default if f.default is not dataclasses.MISSING else "(required)"
+        choices = f.metadata.get("choices")
+        extra = f" (one of {', '.join(map(str, choices))})" if choices else ""
+        lines.append(f"  {f.name:<18} {default!r:<16} {f.metadata.get('help', '')}{extra}")
+    return "\n".join(lines)
 
 
 def _sweep(args: argparse.Namespace) -> int:
@@ -61,6 +82,11 @@ def _sweep(args: argparse.Namespace) -> int:
         raise CliError(f"SYSTEM: {exc}".replace("system: ", "", 1)) from None
     if system.sweep_entry is None:
         raise CliError(f"SYSTEM: {system.name} has no sweep")
+    if args.fields:
+        print(fields_text(system))
+        return 0
+    if args.grid is None:
+        raise CliError("--grid: required (or --fields to list the fields)")
     if args.workers is not None and args.workers < 1:
         raise CliError(f"--workers: must be ≥ 1, got {args.workers}")
     os.environ.setdefault("MUJOCO_GL", "egl")

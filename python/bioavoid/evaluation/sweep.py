@@ -1,5 +1,5 @@
 """``bioavoid sweep SYSTEM --grid FILE.toml``: a system's trials over a grid of its
-run-config values and seeds, as one table and one plot per swept field.
+config values and seeds, as one table and one plot per swept field.
 
 The grid file (``examples/sweeps/`` has one per system that sweeps)::
 
@@ -8,12 +8,14 @@ The grid file (``examples/sweeps/`` has one per system that sweeps)::
     trials = 2            # trials per seed and grid point: index 0 … trials − 1
     metric = "success"    # the plotted metric (default: the system's headline)
 
-    [sweep.set]           # run-config fields of every job, as in --config's [SYSTEM]
+    [sweep.set]           # sweep-config fields of every job
     perception = "nearness"
 
-    [sweep.grid]          # run-config fields swept: every combination of their values
+    [sweep.grid]          # sweep-config fields swept: every combination of their values
     lstm_gain = [0.8, 1.0]
 
+The fields are those of the system's sweep config (its run config, or the
+``sweep_config`` it registers: ``bioavoid sweep --help`` lists them per system).
 A job is one trial, the system's ``sweep_entry`` (``trial(config, *, seed, index)``):
 a pure function of its config, seed and index, so that any backend
 (:mod:`bioavoid.evaluation.backends`) gives the same result. Jobs run in the order
@@ -164,20 +166,27 @@ def plan_sweep(system: Any, grid: SweepGrid) -> list[SweepJob]:
     checked here, before anything runs (ConfigError naming the field and the file)."""
     if system.sweep_entry is None:
         raise ValueError(f"system: {system.name} has no sweep")
-    known = {f.name for f in dataclasses.fields(system.config)}
+    cls = sweep_config_of(system)
+    known = [f.name for f in dataclasses.fields(cls)]
     for name in (*grid.fixed, *grid.grid):
         if name not in known:
-            hint = f"bioavoid run {system.name} --help lists them"
-            raise ConfigError(name, f"not a field of {system.name}'s run config ({hint})",
-                              grid.source)  # fmt: skip
+            raise ConfigError(name, f"not a field of {system.name}'s sweep config (expected "
+                              f"one of {', '.join(known)})", grid.source)  # fmt: skip
     jobs = []
     for point in grid.points:
-        config = config_from_mapping(system.config, {**grid.fixed, **point}, grid.source)
+        config = config_from_mapping(cls, {**grid.fixed, **point}, grid.source)
         for seed in grid.seeds:
             for index in range(grid.trials):
                 jobs.append(SweepJob(system.sweep_entry, config, tuple(point.items()), seed,
                                      index))  # fmt: skip
     return jobs
+
+
+def sweep_config_of(system: Any) -> type:
+    """The config type of ``system``'s sweep jobs: its ``sweep_config``, else its run
+    config."""
+    cls: type = getattr(system, "sweep_config", None) or system.config
+    return cls
 
 
 def _interval(values: list[float]) -> tuple[float, float, float]:
@@ -238,6 +247,8 @@ def _plot(summary: dict[str, Any], metric: str, system: str, out: Path) -> dict[
         err = [[m - e["ci95"][0] for m, e in zip(means, entries, strict=True)],
                [e["ci95"][1] - m for m, e in zip(means, entries, strict=True)]]  # fmt: skip
         ax.errorbar(xs, means, yerr=err, fmt="o-", capsize=4)
+        if all(0.0 <= e["ci95"][0] and e["ci95"][1] <= 1.0 for e in entries):
+            ax.set_ylim(-0.05, 1.05)  # a share: its whole range
         if not numeric:
             ax.set_xticks(xs, labels)
         ax.set_xlabel(name)

@@ -53,8 +53,9 @@ class System:
     ``run(config, out, *, workers, progress, log) -> Report`` and, where it trains,
     ``train(config, out, *, workers, progress, weights) -> dict``; ``sweep_entry``
     (where it has one) the function ``trial(config, *, seed, index) -> dict`` of one
-    sweep job on its run config (:mod:`bioavoid.evaluation.sweep`), whose scalar
-    metrics include ``headline``.
+    sweep job (:mod:`bioavoid.evaluation.sweep`) on the config type
+    ``sweep_config_entry`` names (``"module:Class"``; default: the run config), whose
+    scalar metrics include ``headline``.
     """
 
     name: str
@@ -67,6 +68,7 @@ class System:
     train_config: type | None = None
     train_entry: str | None = None
     sweep_entry: str | None = None
+    sweep_config_entry: str | None = None
     headline: str | None = None
 
     def run(
@@ -114,6 +116,14 @@ class System:
         if self.sweep_entry is None:
             raise ValueError(f"system: {self.name} has no sweep")
         return _load(self.sweep_entry)
+
+    @property
+    def sweep_config(self) -> type:
+        """The config type of the system's sweep jobs (module docstring)."""
+        if self.sweep_config_entry is None:
+            return self.config
+        cls: type = _load(self.sweep_config_entry)
+        return cls
 
 
 def _load(entry: str) -> Callable[..., Any]:

@@ -28,5 +28,8 @@ SYSTEM = register(
         run_entry="bioavoid.systems.car.protocol:run",
         train_config=TrainConfig,
         train_entry="bioavoid.systems.car.train:train",
+        sweep_entry="bioavoid.systems.car.sweep:trial",
+        sweep_config_entry="bioavoid.systems.car.sweep:SweepConfig",
+        headline="goal",
     )
 )

@@ -33,5 +33,8 @@ SYSTEM = register(
         run_entry="bioavoid.systems.gecko.protocol:run",
         train_config=TrainConfig,
         train_entry="bioavoid.systems.gecko.train:train",
+        sweep_entry="bioavoid.systems.gecko.sweep:trial",
+        sweep_config_entry="bioavoid.systems.gecko.sweep:SweepConfig",
+        headline="success",
     )
 )

@@ -55,7 +55,8 @@ SYSTEM = register(
         run_entry="bioavoid.systems.hexapod.protocol:run",
         train_config=TrainConfig,
         train_entry="bioavoid.systems.hexapod.train:train",
-        sweep_entry="bioavoid.systems.hexapod.protocol:trial",
+        sweep_entry="bioavoid.systems.hexapod.sweep:trial",
+        sweep_config_entry="bioavoid.systems.hexapod.sweep:SweepConfig",
         headline="success",
     )
 )

@@ -19,7 +19,7 @@ from bioavoid.evaluation.report import Figure, Report
 from bioavoid.evaluation.stats import collision_rate_text, success_interval_text
 from bioavoid.systems.hexapod.config import PERCEPTIONS, RunConfig
 
-__all__ = ["controllers_of", "figures", "resolve_weights", "run", "trial"]
+__all__ = ["controllers_of", "figures", "resolve_weights", "run"]
 
 CITATION = "cizek2017"
 
@@ -181,39 +181,3 @@ def run(
         files=dict(results["files"]),
         wall_s=float(wall) if wall is not None and math.isfinite(wall) else 0.0,
     )
-
-
-def trial(config: RunConfig, *, seed: int, index: int) -> dict[str, Any]:
-    """One aimed trial (seed 000 §4.2) of ``config`` as a sweep job
-    (:mod:`bioavoid.evaluation.sweep`): trial ``index`` of experiment ``seed``, by
-    ``config.controller`` (default lstm; "all" is not one controller), with the run's
-    perception, lighting, camera rate, sensor errors, path, timeout and LSTM gain. The
-    same job as the trial of ``bioavoid run hexapod --seed SEED``: it gives the same
-    outcome. Returns the scalar metrics: ``success`` (1/0, the headline), ``collision``,
-    ``outcome``, ``path_m`` and ``sim_time_s``."""
-    from bioavoid.systems.hexapod import runner
-    from bioavoid.systems.hexapod import trials as T
-    from bioavoid.systems.hexapod.config import camera_rate_or_default
-    from bioavoid.systems.hexapod.perception import Sensing
-
-    if config.controller == "all":
-        raise ConfigError("controller", "a sweep job runs one controller, not all")
-    T._check_seed(seed)
-    controller = config.controller or "lstm"
-    sensing = Sensing(
-        perception=config.perception,
-        camera_rate=camera_rate_or_default(config.camera_hz),
-        lighting=config.lighting,
-        sensor_errors=(config.gyro_error_deg, config.odometry_error),
-    )
-    job = runner.Job("trial", controller, index, seed, str(resolve_weights(config)),
-                     path_m=config.path_m, timeout_s=config.timeout_s, sensing=sensing,
-                     lstm_gain=config.lstm_gain)  # fmt: skip
-    rec = runner.run_job(job)
-    return {
-        "success": int(rec["success"]),
-        "collision": int(rec["outcome"] == "collision"),
-        "outcome": rec["outcome"],
-        "path_m": round(float(rec["path_m"]), 6),
-        "sim_time_s": round(float(rec["sim_time_s"]), 6),
-    }

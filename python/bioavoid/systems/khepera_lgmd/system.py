@@ -29,5 +29,8 @@ SYSTEM = register(
         ),
         config=RunConfig,
         run_entry="bioavoid.systems.khepera_lgmd.protocol:run",
+        sweep_entry="bioavoid.systems.khepera_lgmd.sweep:trial",
+        sweep_config_entry="bioavoid.systems.khepera_lgmd.sweep:SweepConfig",
+        headline="success",
     )
 )

@@ -32,5 +32,8 @@ SYSTEM = register(
         run_entry="bioavoid.systems.khepera_q.protocol:run",
         train_config=TrainConfig,
         train_entry="bioavoid.systems.khepera_q.train:train",
+        sweep_entry="bioavoid.systems.khepera_q.sweep:trial",
+        sweep_config_entry="bioavoid.systems.khepera_q.sweep:SweepConfig",
+        headline="learned",
     )
 )
