@@ -31,8 +31,11 @@ def ray_head(tmp_path_factory):
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     here = Path(__file__).parent
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-        [str(here / "unit"), *filter(None, [os.environ.get("PYTHONPATH")])])}  # fmt: skip
+    import bioavoid
+
+    # The workers import the bioavoid under test and the tests' job modules.
+    paths = [here / "unit", Path(bioavoid.__file__).parents[1]]
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p.resolve()) for p in paths)}
     env["RAY_USAGE_STATS_ENABLED"] = "0"
     temp = tmp_path_factory.mktemp("ray")
     start = [ray_cli, "start", "--head", "--node-ip-address=127.0.0.1", f"--port={port}",

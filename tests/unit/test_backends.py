@@ -141,3 +141,24 @@ def test_a_ray_job_whose_workers_keep_dying_is_lost_not_hung(ray_head, tmp_path)
     assert isinstance(out[1], JobFailure) and out[1].error == "WorkerLost"
     assert str(backends.RAY_TASK_RETRIES + 1) in out[1].message
     assert out[0] == {"job": 0} and out[2] == {"job": 2}
+
+
+def test_a_function_of_the_drivers_own_script_runs_on_ray(ray_head, tmp_path):
+    import subprocess
+
+    script = tmp_path / "script.py"
+    script.write_text(
+        "from bioavoid.evaluation.backends import run_jobs, use_backend\n"
+        "def triple(x):\n    return 3 * x\n"
+        'if __name__ == "__main__":\n'
+        f"    with use_backend('ray', {ray_head!r}):\n"
+        "        print(sorted(run_jobs(triple, [1, 2, 3], 2)))\n"
+    )
+    import bioavoid
+
+    # The bioavoid under test, wherever it is imported from.
+    env = {**os.environ, "PYTHONPATH": str(Path(bioavoid.__file__).parents[1])}
+    out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
+                         timeout=300, cwd=tmp_path, env=env)  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip().splitlines()[-1] == "[(0, 3), (1, 6), (2, 9)]"

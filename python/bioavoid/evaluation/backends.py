@@ -18,9 +18,9 @@ is the form that keeps going past a failing job: it gives each job's result or i
 
 What travels to a Ray worker (``docs/cluster.md``):
 
-* the function by reference and the job pickled: the worker runs its own installed
-  bioavoid (the same version as the driver's), which builds the MuJoCo models from
-  the job's config;
+* the function by reference (by value if it is defined in the driver's script) and
+  the job pickled: the worker runs its own installed bioavoid (the same version as
+  the driver's), which builds the MuJoCo models from the job's config;
 * every file a job names (a ``str`` or ``Path`` anywhere in it, naming an existing
   file outside the installed package: weights, ONNX models) as data: each distinct
   file goes into Ray's object store once, the worker writes its copy under its temp
@@ -321,7 +321,7 @@ def _ray_task(env: dict[str, str], payload: bytes, shas: list[str], *contents: b
     modules import MuJoCo), then the job, guarded; the outcome pickled (so that
     arrays come back writable, as from a local worker)."""
     os.environ.update(env)
-    fn, initializer, index, job = pickle.loads(payload)
+    fn, initializer, index, job = pickle.loads(payload)  # cloudpickle's output loads so
     if initializer is not None:
         key = f"{getattr(initializer, '__module__', '')}:{getattr(initializer, '__qualname__', '')}"
         if key not in _INITIALIZED:
@@ -364,7 +364,9 @@ def _ray_outcomes(
             if sha not in stored:
                 stored[sha] = ray.put(data)
         shas = sorted(files)
-        payload = pickle.dumps((fn, initializer, index, packed))
+        # cloudpickle: a function of the driver's own script travels by value (a
+        # module's function still travels by reference).
+        payload = ray.cloudpickle.dumps((fn, initializer, index, packed))
         refs[task.remote(env, payload, shas, *(stored[s] for s in shas))] = index
     pending = list(refs)
     try:
