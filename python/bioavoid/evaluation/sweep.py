@@ -154,9 +154,11 @@ class SweepJob:
 def run_sweep_job(job: SweepJob) -> dict[str, Any]:
     """Run one :class:`SweepJob` here (in a worker of either backend): the trial's
     scalar metrics."""
-    from bioavoid.systems.registry import _load
+    import importlib
 
-    metrics: dict[str, Any] = _load(job.entry)(job.config, seed=job.seed, index=job.index)
+    module, _, name = job.entry.partition(":")
+    trial = getattr(importlib.import_module(module), name)
+    metrics: dict[str, Any] = trial(job.config, seed=job.seed, index=job.index)
     return metrics
 
 
@@ -174,7 +176,7 @@ def plan_sweep(system: Any, grid: SweepGrid) -> list[SweepJob]:
                               f"one of {', '.join(known)})", grid.source)  # fmt: skip
     jobs = []
     for point in grid.points:
-        config = config_from_mapping(cls, {**grid.fixed, **point}, grid.source)
+        config: Any = config_from_mapping(cls, {**grid.fixed, **point}, grid.source)
         for seed in grid.seeds:
             for index in range(grid.trials):
                 jobs.append(SweepJob(system.sweep_entry, config, tuple(point.items()), seed,

@@ -122,7 +122,9 @@ class System:
         """The config type of the system's sweep jobs (module docstring)."""
         if self.sweep_config_entry is None:
             return self.config
-        cls: type = _load(self.sweep_config_entry)
+        cls = _load(self.sweep_config_entry)
+        if not isinstance(cls, type):
+            raise TypeError(f"sweep_config_entry: {self.sweep_config_entry} is not a class")
         return cls
 
 
