@@ -36,17 +36,23 @@ def empty(job: int) -> int:
 
 
 def _trials(n: int) -> list[SweepJob]:
-    from bioavoid.systems.hexapod.config import RunConfig
+    from bioavoid.systems.hexapod.sweep import SweepConfig
 
-    config = RunConfig(controller="lstm", perception="nearness", path_m=2.0)
-    return [SweepJob("bioavoid.systems.hexapod.protocol:trial", config, (), k % 4, k // 4)
+    config = SweepConfig(controller="lstm", perception="nearness", path_m=2.0)
+    return [SweepJob("bioavoid.systems.hexapod.sweep:trial", config, (), k % 4, k // 4)
             for k in range(n)]  # fmt: skip
 
 
 def _timed(fn, jobs, workers: int) -> tuple[float, list]:
+    from bioavoid.evaluation.backends import JobFailure
+
     t = time.perf_counter()
     out = dict(run_jobs(fn, jobs, workers))
-    return time.perf_counter() - t, [out[k] for k in sorted(out)]
+    seconds = time.perf_counter() - t
+    failed = [v for v in out.values() if isinstance(v, JobFailure)]
+    if failed:
+        raise SystemExit(f"compare_backends: {len(failed)} jobs failed: {failed[0]}")
+    return seconds, [out[k] for k in sorted(out)]
 
 
 def measure(backend: str, address: str | None, n_empty: int, n_trials: int) -> dict:

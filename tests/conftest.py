@@ -49,4 +49,24 @@ def ray_head(tmp_path_factory):
         import ray
 
         ray.shutdown()
-        subprocess.run([ray_cli, "stop", "--force"], env=env, capture_output=True, timeout=120)
+        _kill_processes_naming(str(temp))
+
+
+def _kill_processes_naming(text: str) -> None:
+    """SIGKILL the processes whose command line contains ``text`` (this head's own:
+    they name its temp folder), not every Ray process on the machine."""
+    import signal
+    from pathlib import Path
+
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit() or int(proc.name) == os.getpid():
+            continue
+        try:
+            cmdline = (proc / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+        except OSError:
+            continue
+        if text in cmdline:
+            try:
+                os.kill(int(proc.name), signal.SIGKILL)
+            except ProcessLookupError:
+                pass

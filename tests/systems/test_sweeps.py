@@ -13,6 +13,24 @@ from bioavoid.errors import ConfigError
 pytestmark = [pytest.mark.sim, pytest.mark.slow]
 
 
+def test_hexapod_trial_k_is_the_runs_trial_k():
+    from bioavoid.systems.hexapod import runner
+    from bioavoid.systems.hexapod.perception import Sensing
+    from bioavoid.systems.hexapod.sweep import SweepConfig, trial
+    from bioavoid.systems.hexapod.weights import shipped_weights
+
+    got = trial(SweepConfig(controller="lstm", perception="nearness", path_m=2.0), seed=4,
+                index=1)  # fmt: skip
+    weights = str(shipped_weights("nearness"))
+    ref = runner.run_job(runner.Job("trial", "lstm", 1, 4, weights, path_m=2.0,
+                                    sensing=Sensing(perception="nearness")))  # fmt: skip
+    assert (got["outcome"], got["sim_time_s"]) == (ref["outcome"], round(ref["sim_time_s"], 6))
+    assert got["walked_m"] == round(ref["path_m"], 6)
+    with pytest.raises(ConfigError) as info:
+        SweepConfig(controller="all")
+    assert info.value.field == "controller"
+
+
 def test_gecko_trial_k_of_seed_0_is_the_runs_course_k():
     from bioavoid.systems.gecko.loop import TrialConfig, run_trial
     from bioavoid.systems.gecko.runner import EVAL_SEED0

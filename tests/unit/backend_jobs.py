@@ -21,7 +21,13 @@ def read_file(job: dict) -> dict:
     read from (a folder is not a file the backend names back), the path as seen."""
     path = job["file"]
     return {"text": Path(path).read_text(), "folder": str(Path(path).parent), "path": path,
-            "is_path": isinstance(path, Path), "gl": os.environ.get("MUJOCO_GL")}  # fmt: skip
+            "is_path": isinstance(path, Path), "lp": os.environ.get("LP_NUM_THREADS")}  # fmt: skip
+
+
+def write_file(job: dict) -> dict:
+    """Write to the file the job names."""
+    Path(job["file"]).write_text("changed")
+    return {}
 
 
 def crash_once(job: tuple[int, str]) -> dict:
@@ -35,9 +41,12 @@ def crash_once(job: tuple[int, str]) -> dict:
 
 
 def crash_always(job: tuple[int, str]) -> dict:
-    if job[0] == 1:
+    """Job 1 kills its worker every time, leaving a file per attempt."""
+    k, flag_dir = job
+    if k == 1:
+        (Path(flag_dir) / f"attempt-{os.getpid()}").touch()
         os.kill(os.getpid(), signal.SIGKILL)
-    return {"job": job[0]}
+    return {"job": k}
 
 
 def trial(config, *, seed: int, index: int) -> dict:

@@ -54,9 +54,15 @@ def test_local_workers_that_keep_dying_are_reported_as_lost(tmp_path):
     out = _by_index(run_jobs(backend_jobs.crash_always, jobs, 2, warn=lambda m: None))
     assert sorted(out) == [0, 1, 2]
     assert isinstance(out[1], JobFailure) and out[1].error == "WorkerLost"
+    # The pool's last restart gone, the jobs it had not finished are lost with job 1.
+    for k in (0, 2):
+        assert out[k] == {"job": k} or (isinstance(out[k], JobFailure)
+                                        and out[k].error == "WorkerLost")  # fmt: skip
+    assert len(list(tmp_path.glob("attempt-*"))) == 3  # the first pool and 2 restarts
 
 
 def test_file_refs_walk_dataclasses_dicts_and_tuples(tmp_path):
+    import dataclasses
     from dataclasses import dataclass
 
     @dataclass(frozen=True)
@@ -76,6 +82,26 @@ def test_file_refs_walk_dataclasses_dicts_and_tuples(tmp_path):
     assert isinstance(packed["a"].weights, backends._FileRef)
     assert packed["b"] == job["b"]  # an output (a video) and plain strings stay
     assert job["a"].weights == str(w)  # the job itself is not changed
+    # A dict subclass, a set and a dataclass field derived in __post_init__.
+    from collections import defaultdict
+
+    tree = defaultdict(list, {"w": [str(w)]})
+    packed_tree = backends._pack_files({"d": tree, "s": {str(m)}}, files)
+    assert isinstance(packed_tree["d"], defaultdict) and packed_tree["d"].default_factory is list
+    assert isinstance(packed_tree["d"]["w"][0], backends._FileRef)
+    assert isinstance(next(iter(packed_tree["s"])), backends._FileRef)
+
+    @dataclass(frozen=True)
+    class Derived:
+        weights: str
+        sig: str = dataclasses.field(init=False)
+
+        def __post_init__(self) -> None:
+            object.__setattr__(self, "sig", self.weights + ".sig")
+
+    d = backends._pack_files(Derived(str(w)), files)
+    got, _ = backends._unpack_files(d, files)
+    assert got.sig == got.weights + ".sig" and got.weights != str(w)
     unpacked, back = backends._unpack_files(packed, files)
     assert isinstance(unpacked["a"].model, Path) and isinstance(unpacked["a"].weights, str)
     assert Path(unpacked["a"].weights).read_bytes() == b"weights"
@@ -88,8 +114,9 @@ def test_files_inside_the_package_are_not_sent():
 
     inside = Path(bioavoid.__file__)
     files: dict[str, bytes] = {}
-    assert backends._pack_files({"f": str(inside)}, files) == {"f": str(inside)}
-    assert not files
+    packed = backends._pack_files({"f": str(inside)}, files)
+    assert not files  # read from the worker's own install: a path inside the package
+    assert packed["f"] == backends._PackageRef("__init__.py", str(inside), False)
 
 
 # -- on a Ray head with two workers ---------------------------------------------------
@@ -113,17 +140,32 @@ def test_ray_raises_a_jobs_own_exception_as_it_was(ray_head):
         list(imap_unordered(backend_jobs.square, jobs, 2))
 
 
-def test_files_travel_to_ray_workers_as_data(ray_head, tmp_path):
+def test_files_travel_to_ray_workers_as_data(ray_head, tmp_path, monkeypatch):
     f = tmp_path / "weights.txt"
     f.write_text("the weights")
-    os.environ["MUJOCO_GL"] = "egl"
+    monkeypatch.setenv("LP_NUM_THREADS", "3")  # the head was started without it
     with use_backend("ray", ray_head):
         out = _by_index(run_jobs(backend_jobs.read_file, [{"file": f}, {"file": str(f)}], 2))
+        run_jobs_done = _by_index(run_jobs(backend_jobs.write_file, [{"file": f}], 1))
+        again = _by_index(run_jobs(backend_jobs.read_file, [{"file": f}], 1))
     for k, is_path in ((0, True), (1, False)):
         assert out[k]["text"] == "the weights"
         assert "bioavoid-ray-files" in out[k]["folder"]  # the worker read its own copy
         assert out[k]["path"] == (f if is_path else str(f))  # named back as given
-        assert out[k]["is_path"] is is_path and out[k]["gl"] == "egl"
+        assert out[k]["is_path"] is is_path and out[k]["lp"] == "3"
+    # A job that writes to its copy (root may, read-only or not) changes neither the
+    # driver's file nor what the next job reads: a copy is used only if its hash holds.
+    assert run_jobs_done == {0: {}} or isinstance(run_jobs_done[0], JobFailure)
+    assert f.read_text() == "the weights" and again[0]["text"] == "the weights"
+
+
+def test_package_files_are_read_from_the_workers_install(ray_head):
+    import bioavoid
+
+    inside = Path(bioavoid.__file__).parent / "py.typed"
+    with use_backend("ray", ray_head):
+        out = _by_index(run_jobs(backend_jobs.read_file, [{"file": inside}], 1))
+    assert out[0]["path"] == inside and "bioavoid-ray-files" not in out[0]["folder"]
 
 
 def test_a_dead_ray_worker_is_rerun(ray_head, tmp_path):
@@ -139,7 +181,8 @@ def test_a_ray_job_whose_workers_keep_dying_is_lost_not_hung(ray_head, tmp_path)
     with use_backend("ray", ray_head):
         out = _by_index(run_jobs(backend_jobs.crash_always, jobs, 2))
     assert isinstance(out[1], JobFailure) and out[1].error == "WorkerLost"
-    assert str(backends.RAY_TASK_RETRIES + 1) in out[1].message
+    # Tried once and rerun RAY_TASK_RETRIES times; on Ray the other jobs are not lost.
+    assert len(list(tmp_path.glob("attempt-*"))) == backends.RAY_TASK_RETRIES + 1
     assert out[0] == {"job": 0} and out[2] == {"job": 2}
 
 

@@ -132,10 +132,29 @@ def test_ctrl_c_keeps_the_rows_done(tmp_path, monkeypatch):
 
 
 def test_intervals_of_a_continuous_metric():
-    mean, lo, hi = S._interval([1.0, 2.0, 3.0, 4.0])
+    mean, lo, hi = S._interval([1.0, 2.0, 3.0, 4.0], binary=False)
     assert mean == 2.5 and hi - mean == pytest.approx(1.96 * (5 / 3) ** 0.5 / 2)
     assert lo == pytest.approx(2 * mean - hi)
-    assert S._interval([3.5]) == (3.5, 3.5, 3.5)
+    assert S._interval([3.5], binary=False) == (3.5, None, None)
+    # A count that happens to be 0 or 1 at one value keeps the normal interval.
+    rows = [{"status": "ok", "g": g, "m": m} for g, m in ((1, 0), (1, 1), (2, 3), (2, 5))]
+    by = {e["value"]: e for e in S.summarise(rows, ["g"], "m")["g"]}
+    lo, hi = by[1]["ci95"]
+    assert hi - 0.5 == pytest.approx(1.96 * 0.5**0.5 / 2**0.5)  # not Wilson's
+    rows.append({"status": "ok", "g": 2, "m": None})
+    assert S.summarise(rows, ["g"], "m")["g"][1]["missing"] == 1
+
+
+def test_an_unknown_metric_and_a_clashing_one_are_named(tmp_path):
+    g = _grid(tmp_path, '[sweep]\nseeds = [0]\nmetric = "sucess"\n')
+    with pytest.raises(ConfigError) as info:
+        S.run_sweep(TOY, g, tmp_path / "a", workers=1, progress=False, plots=False)
+    assert info.value.field == "metric" and "success" in str(info.value)
+    g = _grid(tmp_path, '[sweep]\nseeds = [0]\n[sweep.grid]\nlabel = ["a"]\n')
+    with pytest.raises(ValueError, match="'label'.*also a column"):
+        S.run_sweep(TOY, g, tmp_path / "b", workers=1, progress=False, plots=False)
+    with pytest.raises(ValueError, match="workers"):
+        S.run_sweep(TOY, _grid(tmp_path, "[sweep]\nseeds = [0]\n"), tmp_path / "c", workers=0)
 
 
 def test_the_example_grids_plan():

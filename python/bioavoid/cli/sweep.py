@@ -102,6 +102,8 @@ def _sweep(args: argparse.Namespace) -> int:
                                progress=not args.no_progress, plots=not args.no_plots)  # fmt: skip
     except ConfigError as exc:
         raise config_error(exc) from None
+    except ValueError as exc:
+        raise CliError(str(exc)) from None
     except KeyboardInterrupt:
         print(f"bioavoid sweep: interrupted; the rows done are in {args.out}/sweep.csv")
         return 130
@@ -112,8 +114,11 @@ def _sweep(args: argparse.Namespace) -> int:
           f"{result['wall_s']:.1f} s, {failed} failed")  # fmt: skip
     for name, entries in result["summary"].items():
         for e in entries:
-            print(f"  {name} = {e['value']!s:<10} {result['metric']} {e['mean']:.3f} "
-                  f"[{e['ci95'][0]:.3f}, {e['ci95'][1]:.3f}] (n={e['n']})")  # fmt: skip
+            mean = "—" if e["mean"] is None else f"{e['mean']:.3f}"
+            ci = "" if e["ci95"] is None else f" [{e['ci95'][0]:.3f}, {e['ci95'][1]:.3f}]"
+            gap = f", {e['missing']} without a value" if e["missing"] else ""
+            print(f"  {name} = {e['value']!s:<10} {result['metric']} {mean}{ci} "
+                  f"(n={e['n']}{gap})")  # fmt: skip
     for f in result["failures"]:
         print(f"  failed: job {f['job']} {f['point']} seed {f['seed']} trial {f['index']}: "
               f"{f['error']}: {f['message']}")  # fmt: skip

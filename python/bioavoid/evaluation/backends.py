@@ -161,27 +161,37 @@ def run_jobs(
     warn: Callable[[str], None] | None = None,
 ) -> Iterator[tuple[int, R | JobFailure]]:
     """(index, ``fn(jobs[index])`` or its :class:`JobFailure`) for every job, in
-    completion order, on the current backend (``workers`` processes on the local one).
-    A job whose workers kept dying is a JobFailure of error "WorkerLost"."""
-    if _CURRENT.name == "ray":
-        yield from _ray_outcomes(fn, jobs, workers, initializer, warn)
-        return
-    from bioavoid.evaluation.parallel import _warn, local_imap_unordered
+    completion order, on the backend current at the call (``workers`` processes on
+    the local one). A job whose workers kept dying is a JobFailure of error
+    "WorkerLost": on Ray that job alone; on the local pool, once no pool restart is
+    left, every job not finished by then."""
+    if workers < 1:
+        raise ValueError(f"workers: must be >= 1, got {workers}")
+    backend = _CURRENT
+    if backend.name == "ray":
+        return _ray_outcomes(backend, fn, jobs, workers, initializer, warn)
+    return _local_outcomes(fn, jobs, workers, initializer, warn)
+
+
+def _local_outcomes(
+    fn: Callable[[Any], Any],
+    jobs: Sequence[Any],
+    workers: int,
+    initializer: Callable[[], None] | None,
+    warn: Callable[[str], None] | None,
+) -> Iterator[tuple[int, Any]]:
+    from bioavoid.evaluation.parallel import WorkerLostError, _warn, local_imap_unordered
 
     items = list(enumerate(jobs))
-    done: set[int] = set()
     try:
         for index, (status, value) in local_imap_unordered(
             _Guarded(fn), items, workers, initializer=initializer, warn=warn or _warn
         ):
-            done.add(index)
             yield index, value if status == "ok" else value[0]
-    except RuntimeError as exc:  # no pool restart left
-        if "worker process died" not in str(exc):
-            raise
-        for index, _ in items:
-            if index not in done:
-                yield index, JobFailure(index, "WorkerLost", str(exc), "")
+    except WorkerLostError as exc:  # no pool restart left
+        for position in exc.unfinished:
+            index = items[position][0]
+            yield index, JobFailure(index, "WorkerLost", str(exc), "")
 
 
 def ray_imap_unordered(
@@ -194,8 +204,10 @@ def ray_imap_unordered(
 ) -> Iterator[R]:
     """``fn(job)`` for every job on Ray, in completion order; a job's exception is
     raised again here as it was raised (after cancelling the others)."""
-    for _, value in _ray_outcomes(fn, jobs, workers, initializer, warn, raise_first=True):
-        yield value
+    if workers < 1:
+        raise ValueError(f"workers: must be >= 1, got {workers}")
+    outcomes = _ray_outcomes(_CURRENT, fn, jobs, workers, initializer, warn, raise_first=True)
+    return (value for _, value in outcomes)
 
 
 # -- Ray ----------------------------------------------------------------------------
@@ -233,39 +245,69 @@ class _FileRef:
     is_path: bool
 
 
-def _is_input_file(value: str | os.PathLike[str]) -> bool:
+@dataclass(frozen=True)
+class _PackageRef:
+    """A file of the installed package a job names: its path inside the package, read
+    from the worker's own install."""
+
+    relative: str
+    original: str
+    is_path: bool
+
+
+def _file_ref(value: str | os.PathLike[str], files: dict[str, bytes]) -> Any:
+    """``value`` as a :class:`_FileRef` or :class:`_PackageRef` if it names an input
+    file (an existing file that is not one of :data:`OUTPUT_SUFFIXES`), else itself."""
     try:
         path = Path(value)
         if not path.is_file() or path.suffix.lower() in OUTPUT_SUFFIXES:
-            return False
-        return _PACKAGE not in path.resolve().parents
+            return value
+        resolved = path.resolve()
     except (OSError, ValueError):  # a string no file system would take
-        return False
+        return value
+    is_path = isinstance(value, Path)
+    if _PACKAGE in resolved.parents:
+        return _PackageRef(str(resolved.relative_to(_PACKAGE)), os.fspath(value), is_path)
+    data = resolved.read_bytes()
+    sha = hashlib.sha256(data).hexdigest()
+    files.setdefault(sha, data)
+    return _FileRef(sha, path.name, os.fspath(value), is_path)
 
 
-def _walk(obj: Any, leaf: Callable[[Any], Any]) -> Any:
-    """``obj`` with ``leaf`` applied to every str, Path and _FileRef inside its
-    dataclasses, dicts, lists and tuples (a copy where something changed)."""
-    if isinstance(obj, (str, os.PathLike, _FileRef)):
+def _walk(obj: Any, leaf: Callable[[Any], Any], rebuild: bool = False) -> Any:
+    """``obj`` with ``leaf`` applied to every str, Path and file reference inside its
+    dataclasses, dicts (keys and values), lists, tuples and sets (a copy where
+    something changed). With ``rebuild``, a dataclass is rebuilt through
+    ``dataclasses.replace`` where it can be, so that the fields its ``__post_init__``
+    derives follow the new paths (not while the paths are placeholders)."""
+    if isinstance(obj, (str, os.PathLike, _FileRef, _PackageRef)):
         return leaf(obj)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         changed = {}
         for f in dataclasses.fields(obj):
             value = getattr(obj, f.name)
-            new = _walk(value, leaf)
+            new = _walk(value, leaf, rebuild)
             if new is not value:
                 changed[f.name] = new
         if not changed:
             return obj
+        init = {f.name for f in dataclasses.fields(obj) if f.init}
+        if rebuild and set(changed) <= init:
+            return dataclasses.replace(obj, **changed)
         out = copy.copy(obj)
         for name, value in changed.items():
-            object.__setattr__(out, name, value)  # frozen dataclasses too
+            object.__setattr__(out, name, value)  # a field outside __init__
         return out
     if isinstance(obj, dict):
-        items = {k: _walk(v, leaf) for k, v in obj.items()}
-        return obj if all(items[k] is obj[k] for k in obj) else type(obj)(items)
-    if isinstance(obj, (list, tuple)):
-        seq = [_walk(v, leaf) for v in obj]
+        items = [(_walk(k, leaf, rebuild), _walk(v, leaf, rebuild)) for k, v in obj.items()]
+        if all(a is k and b is v for (a, b), (k, v) in zip(items, obj.items(), strict=True)):
+            return obj
+        out_dict = copy.copy(obj)  # keeps a dict subclass's type and state
+        out_dict.clear()
+        out_dict.update(items)
+        return out_dict
+    if isinstance(obj, (list, tuple, set, frozenset)):
+        seq = [_walk(v, leaf, rebuild) for v in obj]
         if all(a is b for a, b in zip(seq, obj, strict=True)):
             return obj
         if isinstance(obj, tuple) and hasattr(obj, "_fields"):  # a namedtuple
@@ -275,73 +317,117 @@ def _walk(obj: Any, leaf: Callable[[Any], Any]) -> Any:
 
 
 def _pack_files(job: Any, files: dict[str, bytes]) -> Any:
-    """``job`` with each input file replaced by a :class:`_FileRef`; ``files`` gains
-    their contents by hash."""
+    """``job`` with each input file replaced by a file reference; ``files`` gains the
+    contents of those outside the package, by hash."""
 
     def leaf(value: Any) -> Any:
-        if isinstance(value, _FileRef) or not _is_input_file(value):
+        if isinstance(value, (_FileRef, _PackageRef)):
             return value
-        data = Path(value).read_bytes()
-        sha = hashlib.sha256(data).hexdigest()
-        files.setdefault(sha, data)
-        return _FileRef(sha, Path(value).name, os.fspath(value), isinstance(value, Path))
+        return _file_ref(value, files)
 
     return _walk(job, leaf)
 
 
 def _file_cache() -> Path:
-    return Path(tempfile.gettempdir()) / "bioavoid-ray-files"
+    """This user's folder of the files sent to this worker (mode 0700)."""
+    uid = os.getuid() if hasattr(os, "getuid") else 0
+    folder = Path(tempfile.gettempdir()) / f"bioavoid-ray-files-{uid}"
+    folder.mkdir(mode=0o700, exist_ok=True)
+    if folder.stat().st_mode & 0o077 or (hasattr(os, "getuid") and folder.stat().st_uid != uid):
+        raise PermissionError(f"{folder}: not this user's private folder")
+    return folder
+
+
+def _cached_copy(ref: _FileRef, data: bytes) -> Path:
+    """This worker's read-only copy of a sent file, one per content and driver path
+    (a copy found there is used only if its content hash matches)."""
+    key = hashlib.sha256(ref.original.encode()).hexdigest()[:16]
+    target = _file_cache() / ref.sha256 / key / ref.name
+    if target.is_file() and hashlib.sha256(target.read_bytes()).hexdigest() == ref.sha256:
+        return target
+    target.parent.mkdir(parents=True, exist_ok=True)
+    part = target.with_name(f".{target.name}.{os.getpid()}")
+    part.write_bytes(data)
+    part.chmod(0o444)  # a job that writes to its input fails instead of changing it
+    os.replace(part, target)
+    return target
 
 
 def _unpack_files(job: Any, contents: dict[str, bytes]) -> tuple[Any, dict[str, str]]:
-    """``job`` with each :class:`_FileRef` replaced by the path of this worker's copy
-    (written once, by hash); and the map copy → driver's name."""
+    """``job`` with each file reference replaced by the path of this worker's copy
+    (or of its own install's file); and the map local path → driver's name."""
     given_back: dict[str, str] = {}
 
     def leaf(value: Any) -> Any:
-        if not isinstance(value, _FileRef):
+        if isinstance(value, _FileRef):
+            local = _cached_copy(value, contents[value.sha256])
+        elif isinstance(value, _PackageRef):
+            local = _PACKAGE / value.relative
+        else:
             return value
-        target = _file_cache() / value.sha256 / value.name
-        if not target.is_file():
-            target.parent.mkdir(parents=True, exist_ok=True)
-            part = target.with_name(f".{target.name}.{os.getpid()}")
-            part.write_bytes(contents[value.sha256])
-            os.replace(part, target)
-        given_back[str(target)] = value.original
-        return target if value.is_path else str(target)
+        given_back[str(local)] = value.original
+        return local if value.is_path else str(local)
 
-    return _walk(job, leaf), given_back
+    return _walk(job, leaf, rebuild=True), given_back
+
+
+def _give_back(value: Any, given_back: dict[str, str]) -> Any:
+    """``value`` with every worker path of ``given_back`` named as the driver named it
+    (whole strings and Paths; inside a failure's message and traceback too)."""
+    if isinstance(value, JobFailure):
+        message, tb = value.message, value.traceback
+        for local, original in given_back.items():
+            message, tb = message.replace(local, original), tb.replace(local, original)
+        return dataclasses.replace(value, message=message, traceback=tb)
+
+    def leaf(v: Any) -> Any:
+        name = given_back.get(os.fspath(v))
+        if name is None:
+            return v
+        return Path(name) if isinstance(v, Path) else name
+
+    return _walk(value, leaf)
 
 
 _INITIALIZED: set[str] = set()
 
 
-def _ray_task(env: dict[str, str], payload: bytes, shas: list[str], *contents: bytes) -> bytes:
-    """One job on a Ray worker: the driver's environment first (before the job's
-    modules import MuJoCo), then the job, guarded; the outcome pickled (so that
-    arrays come back writable, as from a local worker)."""
-    os.environ.update(env)
-    fn, initializer, index, job = pickle.loads(payload)  # cloudpickle's output loads so
-    if initializer is not None:
-        key = f"{getattr(initializer, '__module__', '')}:{getattr(initializer, '__qualname__', '')}"
-        if key not in _INITIALIZED:
-            initializer()
-            _INITIALIZED.add(key)
-    job, given_back = _unpack_files(job, dict(zip(shas, contents, strict=True)))
-    _, (status, value) = _Guarded(fn)((index, job))
-    if status == "ok" and given_back:
+def _ray_task(payload: bytes, shas: list[str], *contents: bytes) -> bytes:
+    """One job on a Ray worker (the driver's environment variables are the task's
+    runtime environment): the job's modules loaded, its files placed, the job run,
+    guarded; the outcome pickled (so that arrays come back writable, as from a local
+    worker). Nothing raises out of here but a dying worker."""
+    index = -1
+    try:
+        fn, initializer, index, job = pickle.loads(payload)  # cloudpickle's output loads so
+        if initializer is not None:
+            key = f"{getattr(initializer, '__module__', '')}:{initializer.__qualname__}"
+            if key not in _INITIALIZED:
+                initializer()
+                _INITIALIZED.add(key)
+        job, given_back = _unpack_files(job, dict(zip(shas, contents, strict=True)))
+        _, (status, value) = _Guarded(fn)((index, job))
+        if status == "failed":
+            failure, raised = value
+            value = (_give_back(failure, given_back), raised)
+        else:
+            value = _give_back(value, given_back)
+        return pickle.dumps((status, value))
+    except Exception as exc:  # loading the job, its files or its result failed
+        tb = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        failure = JobFailure(index, type(exc).__name__, f"on the Ray worker: {exc}", tb)
+        return pickle.dumps(("failed", (failure, None)))
 
-        def leaf(v: Any) -> Any:
-            name = given_back.get(os.fspath(v)) if not isinstance(v, _FileRef) else None
-            if name is None:
-                return v
-            return Path(name) if isinstance(v, Path) else name
 
-        value = _walk(value, leaf)
-    return pickle.dumps((status, value))
+def _lost(ray: Any, exc: BaseException) -> bool:
+    """Whether a task's error is its worker's or node's death (or its result lost)."""
+    kinds = ("WorkerCrashedError", "NodeDiedError", "OutOfMemoryError", "ObjectLostError",
+             "LocalRayletDiedError", "RaySystemError", "TaskUnschedulableError")  # fmt: skip
+    return any(isinstance(exc, getattr(ray.exceptions, k, ())) for k in kinds)
 
 
 def _ray_outcomes(
+    backend: _Backend,
     fn: Callable[[Any], Any],
     jobs: Sequence[Any],
     workers: int,
@@ -350,11 +436,11 @@ def _ray_outcomes(
     *,
     raise_first: bool = False,
 ) -> Iterator[tuple[int, Any]]:
-    if workers < 1:
-        raise ValueError(f"workers: must be >= 1, got {workers}")
-    ray = _connect(_CURRENT.address, workers)
-    task = ray.remote(num_cpus=1, max_retries=RAY_TASK_RETRIES, retry_exceptions=False)(_ray_task)
+    ray = _connect(backend.address, workers)
     env = {k: os.environ[k] for k in FORWARDED_ENV if k in os.environ}
+    task = ray.remote(num_cpus=1, max_retries=RAY_TASK_RETRIES, retry_exceptions=False)(
+        _ray_task
+    ).options(runtime_env={"env_vars": env} if env else None)
     stored: dict[str, Any] = {}
     refs: dict[Any, int] = {}
     for index, job in enumerate(jobs):
@@ -367,7 +453,7 @@ def _ray_outcomes(
         # cloudpickle: a function of the driver's own script travels by value (a
         # module's function still travels by reference).
         payload = ray.cloudpickle.dumps((fn, initializer, index, packed))
-        refs[task.remote(env, payload, shas, *(stored[s] for s in shas))] = index
+        refs[task.remote(payload, shas, *(stored[s] for s in shas))] = index
     pending = list(refs)
     try:
         while pending:
@@ -376,13 +462,14 @@ def _ray_outcomes(
                 index = refs[ref]
                 try:
                     status, value = pickle.loads(ray.get(ref))
-                except ray.exceptions.RayError as exc:  # its workers kept dying
-                    lost = JobFailure(
-                        index, "WorkerLost",
-                        f"its Ray worker died {RAY_TASK_RETRIES + 1} times ({type(exc).__name__})",
-                        str(exc),
-                    )  # fmt: skip
-                    status, value = "failed", (lost, None)
+                except ray.exceptions.RayError as exc:
+                    if _lost(ray, exc):
+                        reason = (f"its Ray worker died {RAY_TASK_RETRIES + 1} times "
+                                  f"({type(exc).__name__})")  # fmt: skip
+                        failure = JobFailure(index, "WorkerLost", reason, str(exc))
+                    else:
+                        failure = JobFailure(index, type(exc).__name__, str(exc), "")
+                    status, value = "failed", (failure, None)
                 if status == "failed":
                     failure, raised = value
                     if raise_first:

@@ -19,7 +19,13 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 from typing import TypeVar
 
-__all__ = ["POOL_RESTARTS", "imap_unordered", "local_imap_unordered"]
+__all__ = [
+    "POOL_RESTARTS",
+    "WorkerLostError",
+    "imap_unordered",
+    "local_imap_unordered",
+    "runs_here",
+]
 
 J = TypeVar("J")
 R = TypeVar("R")
@@ -35,6 +41,23 @@ _UNGUARDED = (
 
 def _warn(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
+
+
+class WorkerLostError(RuntimeError):
+    """Worker processes kept dying: no pool restart is left. ``unfinished`` holds the
+    indices of the jobs that never finished."""
+
+    def __init__(self, message: str, unfinished: Sequence[int]) -> None:
+        super().__init__(message)
+        self.unfinished = tuple(unfinished)
+
+
+def runs_here(workers: int, jobs: int = 2) -> bool:
+    """Whether a runner runs its ``jobs`` in this process: one worker, or one job, on
+    the local backend. On Ray every job is a task."""
+    from bioavoid.evaluation.backends import current_backend
+
+    return current_backend()[0] == "local" and (workers <= 1 or jobs <= 1)
 
 
 def imap_unordered(
@@ -102,9 +125,10 @@ def local_imap_unordered(
             if done >= restarts:
                 # No job finished at all: most often the workers died starting up.
                 hint = f" (if this runs from a script: {_UNGUARDED})" if left == len(jobs) else ""
-                raise RuntimeError(
+                raise WorkerLostError(
                     f"a worker process died in pool {done + 1} of {restarts + 1} (no restart "
-                    f"left); {left} of {len(jobs)} jobs unfinished{hint}"
+                    f"left); {left} of {len(jobs)} jobs unfinished{hint}",
+                    [i for i in pending if i not in finished],
                 ) from None
             done += 1
             if counter is not None:

@@ -191,41 +191,56 @@ def sweep_config_of(system: Any) -> type:
     return cls
 
 
-def _interval(values: list[float]) -> tuple[float, float, float]:
-    """(mean, low, high): Wilson for 0/1 values, else mean ± 1.96 standard errors."""
+def _interval(values: list[float], binary: bool) -> tuple[float, float | None, float | None]:
+    """(mean, low, high): Wilson for a 0/1 metric, else mean ± 1.96 standard errors
+    (no interval from one value)."""
     from bioavoid.evaluation.stats import wilson_interval
 
     n = len(values)
     mean = sum(values) / n
-    if all(v in (0, 1) for v in values):
+    if binary:
         low, high = wilson_interval(int(sum(values)), n)
         return mean, low, high
     if n < 2:
-        return mean, mean, mean
+        return mean, None, None
     sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
     half = 1.96 * sd / math.sqrt(n)
     return mean, mean - half, mean + half
 
 
+def _number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 def summarise(rows: list[dict[str, Any]], names: list[str], metric: str) -> dict[str, Any]:
     """Per swept field and value: n, mean and 95 % interval of ``metric`` over the
-    finished rows (the other fields, the seeds and the trials pooled)."""
+    finished rows (the other fields, the seeds and the trials pooled), and how many
+    finished rows have no value of it (``missing``). The interval is Wilson's if the
+    metric is 0 or 1 in every finished row, else mean ± 1.96 standard errors."""
     summary: dict[str, Any] = {}
-    ok = [r for r in rows if r["status"] == "ok" and isinstance(r.get(metric), (int, float))]
+    ok = [r for r in rows if r["status"] == "ok"]
+    binary = all(r.get(metric) in (0, 1) for r in ok if _number(r.get(metric)))
     for name in names or ["seed"]:
         values: dict[str, list[float]] = {}
+        missing: dict[str, int] = {}
         order: list[Any] = []
         for r in ok:
             key = r[name]
             if repr(key) not in values:
                 order.append(key)
-            values.setdefault(repr(key), []).append(float(r[metric]))
+                values[repr(key)], missing[repr(key)] = [], 0
+            if _number(r.get(metric)):
+                values[repr(key)].append(float(r[metric]))
+            else:
+                missing[repr(key)] += 1
         entries = []
         for key in order:
             v = values[repr(key)]
-            mean, low, high = _interval(v)
-            entries.append({"value": key, "n": len(v), "mean": round(mean, 6),
-                            "ci95": [round(low, 6), round(high, 6)]})  # fmt: skip
+            mean, low, high = _interval(v, binary) if v else (None, None, None)
+            entries.append({"value": key, "n": len(v), "missing": missing[repr(key)],
+                            "mean": None if mean is None else round(mean, 6),
+                            "ci95": None if low is None or high is None
+                            else [round(low, 6), round(high, 6)]})  # fmt: skip
         summary[name] = entries
     return summary
 
@@ -238,6 +253,7 @@ def _plot(summary: dict[str, Any], metric: str, system: str, out: Path) -> dict[
 
     files = {}
     for name, entries in summary.items():
+        entries = [e for e in entries if e["mean"] is not None]
         if not entries:
             continue
         fig, ax = plt.subplots(figsize=(5.5, 3.6))
@@ -246,10 +262,11 @@ def _plot(summary: dict[str, Any], metric: str, system: str, out: Path) -> dict[
                       for e in entries)  # fmt: skip
         xs = [float(e["value"]) for e in entries] if numeric else list(range(len(entries)))
         means = [e["mean"] for e in entries]
-        err = [[m - e["ci95"][0] for m, e in zip(means, entries, strict=True)],
-               [e["ci95"][1] - m for m, e in zip(means, entries, strict=True)]]  # fmt: skip
+        ci = [e["ci95"] or [e["mean"], e["mean"]] for e in entries]
+        err = [[m - c[0] for m, c in zip(means, ci, strict=True)],
+               [c[1] - m for m, c in zip(means, ci, strict=True)]]  # fmt: skip
         ax.errorbar(xs, means, yerr=err, fmt="o-", capsize=4)
-        if all(0.0 <= e["ci95"][0] and e["ci95"][1] <= 1.0 for e in entries):
+        if all(0.0 <= c[0] and c[1] <= 1.0 for c in ci):
             ax.set_ylim(-0.05, 1.05)  # a share: its whole range
         if not numeric:
             ax.set_xticks(xs, labels)
@@ -317,7 +334,10 @@ def run_sweep(
     if metric is None:
         raise ConfigError("metric", f"{system.name} names no headline metric; set one",
                           grid.source)  # fmt: skip
+    if workers is not None and (isinstance(workers, bool) or workers < 1):
+        raise ValueError(f"workers: must be >= 1, got {workers}")
     names = list(grid.grid)
+    reserved = {"job", "seed", "index", "status", "error", *names}
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     backend, address = current_backend()
@@ -334,9 +354,10 @@ def run_sweep(
     t0 = time.perf_counter()
     bar = tqdm(total=len(jobs), desc=f"sweep {system.name}", unit="job", disable=not progress)
     say = log or bar.write
+    outcomes = run_jobs(run_sweep_job, jobs, n_workers,
+                        warn=lambda m: bar.write(f"bioavoid sweep: {m}"))  # fmt: skip
     try:
-        warn = lambda m: bar.write(f"bioavoid sweep: {m}")  # noqa: E731
-        for index, outcome in run_jobs(run_sweep_job, jobs, n_workers, warn=warn):
+        for index, outcome in outcomes:
             job = jobs[index]
             row: dict[str, Any] = {"job": index, **dict(job.point), "seed": job.seed,
                                    "index": job.index}  # fmt: skip
@@ -348,12 +369,22 @@ def run_sweep(
                                  "traceback": outcome.traceback})  # fmt: skip
                 say(f"bioavoid sweep: job {index} ({_describe(job)}) failed: {outcome}")
             else:
+                clash = sorted(reserved & set(outcome))
+                if clash:
+                    raise ValueError(f"metric {clash[0]!r} of {job.entry} is also a column "
+                                     "of the table (a field or job, seed, index, status, "
+                                     "error)")  # fmt: skip
+                if metric not in outcome:
+                    raise ConfigError("metric", f"{metric!r} is not a metric of "
+                                      f"{system.name} (its metrics: {', '.join(outcome)})",
+                                      grid.source)  # fmt: skip
                 row.update(status="ok", error=None, metrics=list(outcome), **outcome)
             rows.append(row)
             bar.update()
     except KeyboardInterrupt:
         interrupted = True
     finally:
+        getattr(outcomes, "close", lambda: None)()  # stop the workers' remaining jobs
         bar.close()
         header.update(interrupted=interrupted, wall_s=round(time.perf_counter() - t0, 3))
         result = _write(outdir, header, rows, failures, names, metric, system.name, plots)

@@ -272,10 +272,25 @@ def train(
     records: list[dict[str, Any]] = []
     results: Iterator[dict[str, Any]]
     reported = {"episodes": 0}
-    if n_workers == 1:
+    from bioavoid.evaluation.backends import current_backend
+    from bioavoid.evaluation.parallel import runs_here
+
+    pumped = n_workers > 1 and current_backend()[0] == "local"
+    if runs_here(n_workers):
         # In this process: the bar moves episode by episode.
         jobs: list[tuple[Any, ...]] = [(config, s) for s in range(config.seeds)]
         results = (train_one(job, lambda e, r: bar.update(1)) for job in jobs)
+    elif not pumped:
+        # On Ray no queue reaches the driver: the bar moves a seed at a time.
+        jobs = [(config, s) for s in range(config.seeds)]
+
+        def each_seed() -> Iterator[dict[str, Any]]:
+            for rec in imap_unordered(train_one, jobs, n_workers):
+                bar.update(config.episodes)
+                reported["episodes"] += config.episodes
+                yield rec
+
+        results = each_seed()
     else:
         # Workers report their episodes through a queue; a thread moves the bar.
         manager = mp.get_context("spawn").Manager()
@@ -302,10 +317,11 @@ def train(
         rec["file"] = path.name
         path.with_suffix(".md").write_text(model_card(rec, config))
         records.append(rec)
-    if n_workers > 1:
+    if pumped:
         stop.set()
         thread.join()
         manager.shutdown()
+    if n_workers > 1 or not pumped:
         bar.update(config.episodes * config.seeds - reported["episodes"])
     bar.close()
     records.sort(key=lambda r: r["seed"])

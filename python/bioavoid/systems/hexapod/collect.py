@@ -308,7 +308,9 @@ def collect(
     out: dict[int, Trajectory] = {}
     bar = tqdm(total=samples, unit="frame", desc="collect", disable=not progress)
     try:
-        if workers == 1 or len(jobs) == 1:
+        from bioavoid.evaluation.parallel import runs_here
+
+        if runs_here(workers, len(jobs)):
             for job in jobs:
                 k, tr = _job(job)
                 out[k] = tr

@@ -308,13 +308,13 @@ def _execute(
     :func:`bioavoid.evaluation.parallel.imap_unordered`)."""
     from tqdm import tqdm
 
-    from bioavoid.evaluation.parallel import imap_unordered
+    from bioavoid.evaluation.parallel import imap_unordered, runs_here
 
     t0 = time.perf_counter()
     results: list[dict[str, Any]] = []
     counter = {"restarts": 0}
     bar = tqdm(total=len(jobs), desc="bioavoid run", unit="job", disable=not progress)
-    if workers <= 1 or len(jobs) <= 1:
+    if runs_here(workers, len(jobs)):
         for job in jobs:
             results.append(job_fn(job))
             bar.update()

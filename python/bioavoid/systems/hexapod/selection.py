@@ -21,7 +21,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any, TypeVar
 
 from bioavoid.control import check_gain
-from bioavoid.evaluation.parallel import imap_unordered
+from bioavoid.evaluation.parallel import imap_unordered, runs_here
 from bioavoid.systems.hexapod.perception import Sensing
 
 __all__ = ["closed_loop_successes", "crawl_collisions", "selection_seed"]
@@ -56,7 +56,8 @@ def _trial(job: tuple[str, Sensing, int, int, float]) -> tuple[str, int, bool]:
 def _each(fn: Callable[[J], R], jobs: list[J], workers: int, bar: Any) -> Iterator[R]:
     """fn(job) for every job, in this process (``workers`` 1) or over worker
     processes, in completion order; ``bar`` (tqdm) counts them."""
-    results = map(fn, jobs) if workers == 1 else imap_unordered(fn, jobs, workers, warn=bar.write)
+    here = runs_here(workers)
+    results = map(fn, jobs) if here else imap_unordered(fn, jobs, workers, warn=bar.write)
     for result in results:
         yield result
         bar.update()

@@ -48,7 +48,7 @@ SweepConfig = dataclasses.make_dataclass(
 def trial(config: Any, *, seed: int, index: int) -> dict[str, Any]:
     """Trial ``index`` of experiment ``seed`` by ``config.controller`` (default lstm)
     (module docstring). Returns the scalar metrics: ``success`` (1/0, the headline),
-    ``collision``, ``outcome``, ``path_m`` and ``sim_time_s``."""
+    ``collision``, ``outcome``, ``walked_m`` (the path walked) and ``sim_time_s``."""
     from bioavoid.systems.hexapod import runner
     from bioavoid.systems.hexapod import trials as T
     from bioavoid.systems.hexapod.config import camera_rate_or_default
@@ -71,6 +71,6 @@ def trial(config: Any, *, seed: int, index: int) -> dict[str, Any]:
         "success": int(rec["success"]),
         "collision": int(rec["outcome"] == "collision"),
         "outcome": rec["outcome"],
-        "path_m": round(float(rec["path_m"]), 6),
+        "walked_m": round(float(rec["path_m"]), 6),
         "sim_time_s": round(float(rec["sim_time_s"]), 6),
     }

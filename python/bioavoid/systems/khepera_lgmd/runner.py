@@ -360,7 +360,7 @@ def run_experiment(
     and write ``out``: results.json, frames.csv and (``config.plots``) the PNGs."""
     from tqdm import tqdm
 
-    from bioavoid.evaluation.parallel import imap_unordered
+    from bioavoid.evaluation.parallel import imap_unordered, runs_here
 
     t0 = time.perf_counter()
     out.mkdir(parents=True, exist_ok=True)
@@ -369,7 +369,7 @@ def run_experiment(
     results: list[dict[str, Any]] = []
     bar = tqdm(total=len(jobs), desc="khepera-lgmd", unit="world", disable=not progress)
     try:
-        if n_workers == 1:
+        if runs_here(n_workers):
             for job in jobs:
                 results.append(run_job(job))
                 bar.update()

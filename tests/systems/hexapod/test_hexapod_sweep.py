@@ -7,9 +7,12 @@ from __future__ import annotations
 
 import csv
 import json
+import os
+import signal
 import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
 from bioavoid.cli import main
@@ -61,25 +64,30 @@ def test_a_ray_sweep_equals_the_local_one_field_for_field(local_sweep, ray_head)
     assert json.loads((out / "sweep.json").read_text())["backend"] == "ray"
 
 
+def _task_workers() -> list[int]:
+    """PIDs of the Ray workers running a job now (Ray titles them ``ray::_ray_task``)."""
+    pids = []
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit():
+            try:
+                if (proc / "cmdline").read_bytes().startswith(b"ray::_ray_task"):
+                    pids.append(int(proc.name))
+            except OSError:
+                continue
+    return pids
+
+
 def _kill_one_task_worker(killed: list[int], stop: threading.Event) -> None:
-    """Kill the first Ray worker seen running a job (its process title is Ray's
-    ``ray::_ray_task``), after the sweep has started."""
-    import os
-    import signal
-
-    import psutil
-
+    """Kill the first Ray worker seen running a job, half a second into it."""
     while not stop.is_set() and not killed:
-        for proc in psutil.process_iter(["cmdline"]):
-            cmd = " ".join(proc.info["cmdline"] or [])
-            if cmd.startswith("ray::_ray_task"):
-                time.sleep(0.5)  # in the middle of its trial
-                try:
-                    os.kill(proc.pid, signal.SIGKILL)
-                    killed.append(proc.pid)
-                except ProcessLookupError:
-                    continue
-                return
+        for pid in _task_workers():
+            time.sleep(0.5)  # in the middle of its trial
+            try:
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+            except ProcessLookupError:
+                continue
+            return
         time.sleep(0.05)
 
 
