@@ -119,3 +119,16 @@ def test_the_cli_trains_a_recipe_with_options_over_it(tmp_path, capsys):
     assert (tmp_path / policy_name("authors", 0)).is_file()
     assert main([*argv[:-1], "--gamma", "2"]) == 2
     assert "--gamma" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_training_on_ray_gives_the_local_policies(trained, ray_head, tmp_path):
+    from bioavoid.evaluation.backends import use_backend
+
+    folder, _ = trained
+    with use_backend("ray", ray_head):
+        train(TINY_AUTHORS, tmp_path, workers=2, progress=True)
+    for s in range(TINY_AUTHORS.seeds):
+        local = Lstm.load(folder / policy_name("authors", s)).parameters()
+        remote = Lstm.load(tmp_path / policy_name("authors", s)).parameters()
+        assert np.array_equal(local, remote)
