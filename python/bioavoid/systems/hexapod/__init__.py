@@ -55,6 +55,9 @@ SYSTEM = register(
         run_entry="bioavoid.systems.hexapod.protocol:run",
         train_config=TrainConfig,
         train_entry="bioavoid.systems.hexapod.train:train",
+        sweep_entry="bioavoid.systems.hexapod.sweep:trial",
+        sweep_config_entry="bioavoid.systems.hexapod.sweep:SweepConfig",
+        headline="success",
     )
 )
 
