@@ -47,7 +47,7 @@ def ort_detector(model: str, threads: int, spinning: bool) -> OnnxDetector:
         options.add_session_config_entry(
             "session.intra_op.allow_spinning", "1" if spinning else "0"
         )
-        det._session = ort.InferenceSession(model, options, providers=["CPUExecutionProvider"])
+        det._runtime = ort.InferenceSession(model, options, providers=["CPUExecutionProvider"])
     return det
 
 

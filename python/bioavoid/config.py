@@ -26,7 +26,7 @@ import os
 import sys
 import types
 import typing
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -46,6 +46,7 @@ __all__ = [
     "load_config",
     "option",
     "option_name",
+    "subconfig",
 ]
 
 C = TypeVar("C")
@@ -69,6 +70,29 @@ def option(
     if isinstance(default, list | dict | set):
         raise TypeError("option: a mutable default must be a tuple")
     return dataclasses.field(default=default, metadata=meta)
+
+
+def subconfig(
+    name: str,
+    source: type,
+    keep: Callable[[str], bool],
+    *,
+    module: str,
+    doc: str,
+    check: Callable[[Any], object],
+    before: Sequence[tuple[str, Any, Any]] = (),
+    after: Sequence[tuple[str, Any, Any]] = (),
+) -> type:
+    """A frozen config class of the fields of ``source`` that ``keep`` accepts (their
+    defaults, help and choices), between the fields ``before`` and ``after`` (``(name,
+    type, option(...))``), checked by ``check(self)`` after construction."""
+    fields = [(f.name, f.type, dataclasses.field(default=f.default, metadata=f.metadata))
+              for f in dataclasses.fields(source) if keep(f.name)]  # fmt: skip
+    cls: type = dataclasses.make_dataclass(
+        name, [*before, *fields, *after], frozen=True,
+        namespace={"__post_init__": check, "__module__": module, "__doc__": doc},
+    )  # fmt: skip
+    return cls
 
 
 def option_name(name: str) -> str:

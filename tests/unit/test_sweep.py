@@ -21,8 +21,8 @@ class ToyConfig:
     label: str = option("a", "label")
 
 
-TOY = SimpleNamespace(name="toy", config=ToyConfig, sweep_entry="backend_jobs:trial",
-                      headline="success")  # fmt: skip
+TOY = SimpleNamespace(name="toy", config=ToyConfig, sweep_config=ToyConfig,
+                      sweep_entry="backend_jobs:trial", headline="success")  # fmt: skip
 
 
 def _grid(tmp_path, text: str):

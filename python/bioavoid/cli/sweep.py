@@ -59,9 +59,7 @@ def fields_text(system: Any) -> str:
     """The fields of ``system``'s sweep config, one per line: name, default, help."""
     import dataclasses
 
-    from bioavoid.evaluation.sweep import sweep_config_of
-
-    cls = sweep_config_of(system)
+    cls = system.sweep_config
     lines = [f"{system.name} sweep fields ({cls.__name__}; headline metric: "
              f"{system.headline}):"]  # fmt: skip
     for f in dataclasses.fields(cls):

@@ -231,6 +231,11 @@ def _connect(address: str | None, workers: int) -> Any:
         except ConnectionError as exc:
             raise ConnectionError(f"address: no Ray cluster at {target} ({exc})") from None
         _CONNECTED["address"] = target
+        _CONNECTED.pop("task", None)
+    if "task" not in _CONNECTED:  # the task function, sent once per connection
+        _CONNECTED["task"] = ray.remote(
+            num_cpus=1, max_retries=RAY_TASK_RETRIES, retry_exceptions=False
+        )(_ray_task)
     return ray
 
 
@@ -438,9 +443,7 @@ def _ray_outcomes(
 ) -> Iterator[tuple[int, Any]]:
     ray = _connect(backend.address, workers)
     env = {k: os.environ[k] for k in FORWARDED_ENV if k in os.environ}
-    task = ray.remote(num_cpus=1, max_retries=RAY_TASK_RETRIES, retry_exceptions=False)(
-        _ray_task
-    ).options(runtime_env={"env_vars": env} if env else None)
+    task = _CONNECTED["task"].options(runtime_env={"env_vars": env} if env else None)
     stored: dict[str, Any] = {}
     refs: dict[Any, int] = {}
     for index, job in enumerate(jobs):

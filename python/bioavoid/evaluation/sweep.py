@@ -168,7 +168,7 @@ def plan_sweep(system: Any, grid: SweepGrid) -> list[SweepJob]:
     checked here, before anything runs (ConfigError naming the field and the file)."""
     if system.sweep_entry is None:
         raise ValueError(f"system: {system.name} has no sweep")
-    cls = sweep_config_of(system)
+    cls: type = system.sweep_config
     known = [f.name for f in dataclasses.fields(cls)]
     for name in (*grid.fixed, *grid.grid):
         if name not in known:
@@ -182,13 +182,6 @@ def plan_sweep(system: Any, grid: SweepGrid) -> list[SweepJob]:
                 jobs.append(SweepJob(system.sweep_entry, config, tuple(point.items()), seed,
                                      index))  # fmt: skip
     return jobs
-
-
-def sweep_config_of(system: Any) -> type:
-    """The config type of ``system``'s sweep jobs: its ``sweep_config``, else its run
-    config."""
-    cls: type = getattr(system, "sweep_config", None) or system.config
-    return cls
 
 
 def _interval(values: list[float], binary: bool) -> tuple[float, float | None, float | None]:

@@ -436,12 +436,12 @@ class OnnxDetector:
             # A spinning thread would take the core the simulation runs on.
             options.add_session_config_entry("session.intra_op.allow_spinning", "0")
             try:
-                self._session = ort.InferenceSession(
+                self._runtime = ort.InferenceSession(
                     str(self.path), options, providers=["CPUExecutionProvider"]
                 )
             except Exception as exc:  # onnxruntime raises its own exception types
                 raise ValueError(f"model: {self.path} is not a usable ONNX model ({exc})") from exc
-            inp = self._session.get_inputs()[0]
+            inp = self._runtime.get_inputs()[0]
             self._input_name, shape = inp.name, inp.shape
         else:
             import cv2
@@ -462,7 +462,7 @@ class OnnxDetector:
 
     def _forward(self, tensor: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]:
         if self.backend == "onnxruntime":
-            out = self._session.run(None, {self._input_name: tensor})[0]
+            out = self._runtime.run(None, {self._input_name: tensor})[0]
         else:
             self._net.setInput(tensor)
             out = self._net.forward()

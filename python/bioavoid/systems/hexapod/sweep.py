@@ -9,9 +9,9 @@ help and checks. Trial ``index`` of experiment ``seed`` is the trial of
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
+from bioavoid.config import subconfig
 from bioavoid.errors import ConfigError
 from bioavoid.systems.hexapod.config import RunConfig
 
@@ -30,18 +30,11 @@ def run_config(config: Any) -> RunConfig:
     return RunConfig(**values, crawl=False)
 
 
-def _post_init(self: Any) -> None:
-    run_config(self)
-
-
-SweepConfig = dataclasses.make_dataclass(
-    "SweepConfig",
-    [(f.name, f.type, dataclasses.field(default=f.default, metadata=f.metadata))
-     for f in dataclasses.fields(RunConfig) if f.name in SWEEP_FIELDS],
-    frozen=True,
-    namespace={"__post_init__": _post_init, "__module__": __name__,
-               "__doc__": "One aimed trial's settings: the run config's fields of "
-                          "SWEEP_FIELDS, with its defaults and checks."},
+SweepConfig = subconfig(
+    "SweepConfig", RunConfig, lambda name: name in SWEEP_FIELDS, module=__name__,
+    doc="One aimed trial's settings: the run config's fields of SWEEP_FIELDS, with its "
+        "defaults and checks.",
+    check=run_config,
 )  # fmt: skip
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from bioavoid.config import option
+from bioavoid.config import option, subconfig
 from bioavoid.systems.khepera_q.train import CONTROLLER_NAMES, TrainConfig
 
 __all__ = ["SweepConfig", "trial"]
@@ -31,7 +31,7 @@ def train_config(config: Any) -> TrainConfig:
     return TrainConfig(**values, controllers=(config.controller,), seeds=1)
 
 
-def _post_init(self: Any) -> None:
+def _check(self: Any) -> None:
     from bioavoid.errors import ConfigError
 
     train_config(self)
@@ -39,16 +39,15 @@ def _post_init(self: Any) -> None:
         raise ConfigError("eval_steps", f"must be ≥ 1, got {self.eval_steps}")
 
 
-SweepConfig = dataclasses.make_dataclass(
-    "SweepConfig",
-    [("controller", str, option("A", "the controller to learn", choices=CONTROLLER_NAMES)),
-     *[(f.name, f.type, dataclasses.field(default=f.default, metadata=f.metadata))
-       for f in dataclasses.fields(TrainConfig) if f.name not in _NOT_SWEPT],
-     ("eval_steps", int, option(3000, "greedy steps of the run after learning", metavar="N"))],
-    frozen=True,
-    namespace={"__post_init__": _post_init, "__module__": __name__,
-               "__doc__": "One learning run: a controller, the training recipe's fields "
-                          "and the greedy run's length."},
+SweepConfig = subconfig(
+    "SweepConfig", TrainConfig, lambda name: name not in _NOT_SWEPT, module=__name__,
+    doc="One learning run: a controller, the training recipe's fields and the greedy "
+        "run's length.",
+    check=_check,
+    before=[("controller", str, option("A", "the controller to learn",
+                                       choices=CONTROLLER_NAMES))],
+    after=[("eval_steps", int, option(3000, "greedy steps of the run after learning",
+                                      metavar="N"))],
 )  # fmt: skip
 
 
